@@ -1,0 +1,104 @@
+cmake_minimum_required(VERSION 3.25)
+project(tessera VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(TESSERA_BUILD_TESTS "Build the unit tests" ON)
+option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs libstb-dev)" ON)
+option(TESSERA_WERROR "Treat warnings as errors" OFF)
+
+include(cmake/TesseraSimd.cmake)  # sets TESSERA_SIMD_FLAGS and TESSERA_SIMD_WIDTH
+include(GNUInstallDirs)
+
+set(TESSERA_WARNINGS -Wall -Wextra)
+if(TESSERA_WERROR)
+  list(APPEND TESSERA_WARNINGS -Werror)
+endif()
+
+# The start-up ISA check lives in its own library, compiled without ISA flags, so it can run on
+# any x86-64 CPU and explain what is missing instead of dying with SIGILL.
+add_library(tessera_isa_guard STATIC src/simd/isa_guard.cpp)
+target_include_directories(tessera_isa_guard PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(tessera_isa_guard PRIVATE TESSERA_SIMD_WIDTH=${TESSERA_SIMD_WIDTH})
+target_compile_options(tessera_isa_guard PRIVATE ${TESSERA_WARNINGS})
+set_target_properties(tessera_isa_guard PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The core library: standard C++ only.
+add_library(tessera STATIC
+  src/status.cpp
+  src/math/mat4.cpp
+  src/image/image.cpp
+  src/texture/texture.cpp
+  src/clip/clip.cpp
+  src/raster/triangle_setup.cpp
+)
+add_library(tessera::tessera ALIAS tessera)
+target_include_directories(tessera PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The ISA flags and the lane width are part of the interface: shaders are user code compiled
+# against the lane types. Contraction of a*b+c into FMA is off so that every width and the
+# reference pipeline round identically.
+target_compile_definitions(tessera PUBLIC TESSERA_SIMD_WIDTH=${TESSERA_SIMD_WIDTH})
+target_compile_options(tessera PUBLIC ${TESSERA_SIMD_FLAGS} -ffp-contract=off
+  PRIVATE ${TESSERA_WARNINGS})
+target_link_libraries(tessera PUBLIC tessera_isa_guard)
+set_target_properties(tessera PROPERTIES POSITION_INDEPENDENT_CODE ON)
+find_package(Threads REQUIRED)
+target_link_libraries(tessera PUBLIC Threads::Threads)
+
+# Image files (PNG/JPEG in, PNG out) through Debian's stb: a separate library so that the core
+# depends on nothing but the standard library.
+find_library(STB_LIBRARY NAMES stb)
+find_path(STB_INCLUDE_DIR NAMES stb_image.h PATH_SUFFIXES stb)
+if(STB_LIBRARY AND STB_INCLUDE_DIR)
+  add_library(tessera_io STATIC src/io/image_io.cpp)
+  add_library(tessera::io ALIAS tessera_io)
+  target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${STB_LIBRARY})
+  target_include_directories(tessera_io PRIVATE ${STB_INCLUDE_DIR})
+  target_compile_options(tessera_io PRIVATE ${TESSERA_WARNINGS})
+  set_target_properties(tessera_io PROPERTIES EXPORT_NAME io)
+  set(TESSERA_HAVE_IO ON)
+else()
+  message(WARNING "libstb-dev not found: image loading/saving and the tools are not built "
+                  "(apt-get install libstb-dev)")
+  set(TESSERA_HAVE_IO OFF)
+endif()
+
+if(TESSERA_BUILD_TOOLS AND TESSERA_HAVE_IO)
+  add_subdirectory(tools)
+endif()
+
+if(TESSERA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Installation: find_package(tessera) gives tessera::tessera (and tessera::io when built).
+set(TESSERA_INSTALL_TARGETS tessera tessera_isa_guard)
+if(TESSERA_HAVE_IO)
+  list(APPEND TESSERA_INSTALL_TARGETS tessera_io)
+endif()
+install(TARGETS ${TESSERA_INSTALL_TARGETS} EXPORT tesseraTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tesseraTargets NAMESPACE tessera:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/tesseraConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)

@@ -1,0 +1,89 @@
+#include "tessera/image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <string>
+
+#include "tessera/texture.h"
+
+namespace tessera {
+
+namespace {
+
+uint8_t to_unorm8(float c) {
+    if (!(c > 0.0f)) return 0;  // also NaN
+    if (c >= 1.0f) return 255;
+    return uint8_t(std::lrint(c * 255.0f));
+}
+
+template <class Pixel>
+Status allocate(std::vector<Pixel>& storage, int width, int height, const char* what) {
+    if (Status s = check_image_size(width, height, what); !s.ok()) return s;
+    try {
+        storage.assign(size_t(width) * size_t(height), Pixel{});
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory, std::string("cannot allocate ") + what + " of " +
+                                              std::to_string(width) + "x" +
+                                              std::to_string(height)};
+    }
+    return Status::success();
+}
+
+}  // namespace
+
+Rgba8 to_rgba8(const vec4& c) {
+    return {to_unorm8(c.x), to_unorm8(c.y), to_unorm8(c.z), to_unorm8(c.w)};
+}
+
+vec4 to_vec4(Rgba8 c) { return vec4(c.r, c.g, c.b, c.a) / 255.0f; }
+
+Status check_image_size(int width, int height, const char* what) {
+    if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
+        return {ErrorCode::invalid_argument,
+                std::string(what) + " size " + std::to_string(width) + "x" +
+                    std::to_string(height) + " is outside 1x1 .. " +
+                    std::to_string(kMaxImageSize) + "x" + std::to_string(kMaxImageSize)};
+    }
+    return Status::success();
+}
+
+Result<ColorImage> ColorImage::create(int width, int height) {
+    ColorImage image;
+    if (Status s = allocate(image.pixels_, width, height, "colour image"); !s.ok()) return s;
+    image.width_ = width;
+    image.height_ = height;
+    return image;
+}
+
+void ColorImage::clear(Rgba8 colour) { std::fill(pixels_.begin(), pixels_.end(), colour); }
+
+TextureView ColorImage::as_texture() const {
+    TextureView view;
+    view.format = TextureFormat::rgba8;
+    if (empty()) return view;
+    view.level_count = 1;
+    view.levels[0] = {width_, height_, pixels_.data()};
+    return view;
+}
+
+Result<DepthImage> DepthImage::create(int width, int height) {
+    DepthImage image;
+    if (Status s = allocate(image.depths_, width, height, "depth image"); !s.ok()) return s;
+    image.width_ = width;
+    image.height_ = height;
+    return image;
+}
+
+void DepthImage::clear(float depth) { std::fill(depths_.begin(), depths_.end(), depth); }
+
+TextureView DepthImage::as_texture() const {
+    TextureView view;
+    view.format = TextureFormat::r32f;
+    if (empty()) return view;
+    view.level_count = 1;
+    view.levels[0] = {width_, height_, depths_.data()};
+    return view;
+}
+
+}  // namespace tessera

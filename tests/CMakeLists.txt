@@ -1,0 +1,27 @@
+# One test executable per module folder; every *.cpp in the folder belongs to it, so adding a
+# test is adding a file.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(tessera_test_module module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE tessera GTest::gtest_main ${ARGN})
+  target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(test_${module} PRIVATE ${TESSERA_WARNINGS})
+  target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240)
+endfunction()
+
+foreach(module simd math image texture clip raster reference)
+  tessera_test_module(${module})
+endforeach()
+if(TESSERA_HAVE_IO)
+  tessera_test_module(io tessera_io)
+endif()
+if(TARGET tessera-render)
+  tessera_test_module(tools tessera_io)
+endif()
