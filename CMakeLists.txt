@@ -39,6 +39,7 @@ add_library(tessera STATIC
   src/texture/texture.cpp
   src/clip/clip.cpp
   src/raster/triangle_setup.cpp
+  src/draw/validate_draw.cpp
 )
 add_library(tessera::tessera ALIAS tessera)
 target_include_directories(tessera PUBLIC

@@ -1,0 +1,82 @@
+#include "tessera/detail/triangle_setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::detail {
+
+namespace {
+
+// Keeps lrint defined for any input; real post-clip values are far inside this range.
+int32_t snap(float fixed) {
+    constexpr float kLimit = float(1 << 24);
+    if (!(fixed > -kLimit)) return -(1 << 24);  // also NaN
+    if (fixed > kLimit) return 1 << 24;
+    return int32_t(std::lrint(fixed));
+}
+
+EdgeFunction make_edge(const WindowVertex& from, const WindowVertex& to) {
+    const int64_t dx = int64_t(to.x) - from.x, dy = int64_t(to.y) - from.y;
+    EdgeFunction e;
+    e.a = dy;
+    e.b = -dx;
+    e.c = dx * from.y - dy * from.x;
+    // With positive area and y growing downward, the interior lies to the left of the
+    // direction of travel: left edges run downward, top edges run toward -x.
+    const bool top_left = dy > 0 || (dy == 0 && dx < 0);
+    e.bias = top_left ? 0 : -1;
+    return e;
+}
+
+// First pixel whose centre is at or after fixed-point coordinate v, and last at or before.
+int first_pixel_at_or_after(int64_t v) {
+    return int((v - kPixelCentre + kSubPixelScale - 1) >> kSubPixelBits);
+}
+int last_pixel_at_or_before(int64_t v) { return int((v - kPixelCentre) >> kSubPixelBits); }
+
+}  // namespace
+
+WindowVertex to_window(const vec4& clip, int width, int height) {
+    const float inv_w = 1.0f / clip.w;
+    const float half_w = float(width) * float(kSubPixelScale / 2);
+    const float half_h = float(height) * float(kSubPixelScale / 2);
+    WindowVertex v;
+    v.x = snap(clip.x * inv_w * half_w + half_w);
+    v.y = snap(half_h - clip.y * inv_w * half_h);
+    v.z = clip.z * inv_w * 0.5f + 0.5f;
+    v.q = inv_w;
+    return v;
+}
+
+SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                           CullMode cull, int width, int height, TriangleSetup& out) {
+    const int64_t area = make_edge(b, c).at(a.x, a.y);
+    if (area == 0) return SetupResult::degenerate;
+    out.front_facing = area > 0;
+    if ((cull == CullMode::back && !out.front_facing) ||
+        (cull == CullMode::front && out.front_facing))
+        return SetupResult::culled;
+
+    out.v[0] = a;
+    out.order[0] = 0;
+    if (out.front_facing) {
+        out.v[1] = b, out.v[2] = c;
+        out.order[1] = 1, out.order[2] = 2;
+    } else {
+        out.v[1] = c, out.v[2] = b;
+        out.order[1] = 2, out.order[2] = 1;
+    }
+    out.area = area > 0 ? area : -area;
+    for (int i = 0; i < 3; ++i) out.edge[i] = make_edge(out.v[(i + 1) % 3], out.v[(i + 2) % 3]);
+
+    const int64_t x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
+    const int64_t y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
+    out.min_x = std::max(first_pixel_at_or_after(x0), 0);
+    out.max_x = std::min(last_pixel_at_or_before(x1), width - 1);
+    out.min_y = std::max(first_pixel_at_or_after(y0), 0);
+    out.max_y = std::min(last_pixel_at_or_before(y1), height - 1);
+    if (out.min_x > out.max_x || out.min_y > out.max_y) return SetupResult::empty;
+    return SetupResult::ok;
+}
+
+}  // namespace tessera::detail

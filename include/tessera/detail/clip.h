@@ -1,0 +1,51 @@
+// Clipping of triangles in homogeneous clip space, shared by every pipeline so that all of them
+// cut the same triangles at the same points.
+//
+// The six planes are z = -w, z = +w (near, far) and x, y = +-g w, where g is the guard band:
+// the visible x/y range widened so that a triangle that pokes out of the viewport is not cut
+// geometrically (its rasterization is bounded by the target instead, which gives exactly the
+// picture an infinitely precise six-plane clip would, without snapping new vertices), while any
+// vertex that survives still fits the fixed-point range of the rasterizer.
+#pragma once
+
+#include <array>
+
+#include "tessera/math/vec.h"
+#include "tessera/shader.h"
+
+namespace tessera::detail {
+
+// Pixels of guard band beyond each edge of the target: post-clip window coordinates lie in
+// [-kGuardBandPixels, size + kGuardBandPixels], which with 8 sub-pixel bits is within +-2^22.
+inline constexpr int kGuardBandPixels = 8192;
+
+// Sutherland-Hodgman against six planes adds at most one vertex per plane.
+inline constexpr int kMaxClippedVertices = 3 + 6;
+
+struct ClipVertex {
+    vec4 position;
+    std::array<float, kMaxVaryings> varyings;
+};
+
+// The guard-band factors g_x, g_y for a target of this size.
+struct ClipSpace {
+    float guard_x, guard_y;
+    static ClipSpace for_target(int width, int height);
+};
+
+enum class ClipResult {
+    inside,   // entirely inside all planes: draw the input triangle unchanged
+    outside,  // entirely outside one plane (or degenerate after clipping): draw nothing
+    clipped,  // cut: draw the polygon written to `out` as a fan from out[0]
+};
+
+// Bit i set when the position is outside plane i (order: -x, +x, -y, +y, near, far).
+unsigned outcode(const vec4& clip_position, const ClipSpace& space);
+
+// Clips the triangle (a, b, c) interpolating `varying_count` varyings; on `clipped`, writes the
+// polygon's vertices to `out` (in the triangle's winding) and their number to `out_count`.
+ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
+                         int varying_count, const ClipSpace& space,
+                         std::array<ClipVertex, kMaxClippedVertices>& out, int& out_count);
+
+}  // namespace tessera::detail

@@ -1,0 +1,70 @@
+// What a draw call is given besides its shader: the index buffer and the fixed-function state.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace tessera {
+
+// Counter-clockwise (as seen in the picture) triangles are front faces.
+enum class CullMode { none, back, front };
+
+// Passes when `fragment_depth FUNC stored_depth`.
+enum class DepthFunc { never, less, lequal, equal, greater, gequal, notequal, always };
+
+struct DrawState {
+    CullMode cull = CullMode::back;
+    DepthFunc depth_func = DepthFunc::less;
+    bool depth_write = true;  // passing fragments store their depth (ALWAYS + no write = no test)
+    bool color_write = true;
+};
+
+enum class IndexType { u16, u32 };
+
+// A triangle list: three indices per triangle, u16 or u32.
+class Indices {
+public:
+    Indices(std::span<const uint16_t> indices)
+        : data_(indices.data()), count_(indices.size()), type_(IndexType::u16) {}
+    Indices(std::span<const uint32_t> indices)
+        : data_(indices.data()), count_(indices.size()), type_(IndexType::u32) {}
+
+    size_t size() const { return count_; }
+    IndexType type() const { return type_; }
+    uint32_t operator[](size_t i) const {
+        return type_ == IndexType::u16 ? static_cast<const uint16_t*>(data_)[i]
+                                       : static_cast<const uint32_t*>(data_)[i];
+    }
+
+private:
+    const void* data_;
+    size_t count_;
+    IndexType type_;
+};
+
+// Counters of one draw.
+struct DrawStats {
+    uint64_t triangles_in = 0;       // index count / 3
+    uint64_t triangles_invalid = 0;  // a vertex position was NaN or infinite
+    uint64_t triangles_culled = 0;   // back/front-face culled, outside the frustum, or zero area
+    uint64_t triangles_clipped = 0;  // crossed a clip plane and were cut
+    uint64_t triangles_rasterized = 0;  // after clipping (a clipped triangle may give several)
+    uint64_t fragments_shaded = 0;      // covered pixels that passed the depth test
+    uint64_t fragments_discarded = 0;
+
+    DrawStats& operator+=(const DrawStats& o);
+};
+
+inline DrawStats& DrawStats::operator+=(const DrawStats& o) {
+    triangles_in += o.triangles_in;
+    triangles_invalid += o.triangles_invalid;
+    triangles_culled += o.triangles_culled;
+    triangles_clipped += o.triangles_clipped;
+    triangles_rasterized += o.triangles_rasterized;
+    fragments_shaded += o.fragments_shaded;
+    fragments_discarded += o.fragments_discarded;
+    return *this;
+}
+
+}  // namespace tessera

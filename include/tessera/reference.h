@@ -1,0 +1,197 @@
+// The reference pipeline: single-threaded, one triangle and one pixel at a time, no tiles, no
+// caches, no SIMD. It is the oracle the fast pipeline is tested against, so it favours being
+// obviously right over being fast: every pixel of the bounding box is tested with the exact
+// 64-bit edge functions, and interpolation uses double-precision barycentrics.
+//
+// It shares with every pipeline only the pieces that define the picture: clipping (clip.h) and
+// fixed-point setup (triangle_setup.h).
+#pragma once
+
+#include <cmath>
+#include <span>
+#include <string>
+
+#include "tessera/detail/clip.h"
+#include "tessera/detail/triangle_setup.h"
+#include "tessera/draw.h"
+#include "tessera/image.h"
+#include "tessera/shader.h"
+#include "tessera/status.h"
+
+namespace tessera {
+
+inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
+    switch (f) {
+        case DepthFunc::never: return false;
+        case DepthFunc::less: return fragment < stored;
+        case DepthFunc::lequal: return fragment <= stored;
+        case DepthFunc::equal: return fragment == stored;
+        case DepthFunc::greater: return fragment > stored;
+        case DepthFunc::gequal: return fragment >= stored;
+        case DepthFunc::notequal: return fragment != stored;
+        case DepthFunc::always: return true;
+    }
+    return false;
+}
+
+namespace detail {
+
+// Checks what every pipeline requires of a draw's arguments; on success `width`/`height` are
+// the target's size.
+Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
+                     int& width, int& height);
+
+template <Shader S>
+void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVertex* const v[3],
+                         const DrawState& state, const Framebuffer& target, DrawStats& stats) {
+    constexpr int K = S::varying_count;
+    const double inv_area = 1.0 / double(t.area);
+
+    // Screen-space gradients of v/w and 1/w, from the barycentrics' gradients: moving one pixel
+    // moves the sample by kSubPixelScale fixed-point units.
+    double dl_dx[3], dl_dy[3];
+    for (int i = 0; i < 3; ++i) {
+        dl_dx[i] = double(t.edge[i].a) * kSubPixelScale * inv_area;
+        dl_dy[i] = double(t.edge[i].b) * kSubPixelScale * inv_area;
+    }
+    VaryingGradients<K> gradients;
+    double dq_dx = 0, dq_dy = 0;
+    for (int i = 0; i < 3; ++i) {
+        dq_dx += dl_dx[i] * t.v[i].q;
+        dq_dy += dl_dy[i] * t.v[i].q;
+    }
+    gradients.dq_dx = float(dq_dx);
+    gradients.dq_dy = float(dq_dy);
+    for (int j = 0; j < K; ++j) {
+        double gx = 0, gy = 0;
+        for (int i = 0; i < 3; ++i) {
+            gx += dl_dx[i] * t.v[i].q * v[i]->varyings[j];
+            gy += dl_dy[i] * t.v[i].q * v[i]->varyings[j];
+        }
+        gradients.dx[j] = float(gx);
+        gradients.dy[j] = float(gy);
+    }
+
+    const bool use_depth = target.depth != nullptr;
+    for (int py = t.min_y; py <= t.max_y; ++py) {
+        for (int px = t.min_x; px <= t.max_x; ++px) {
+            const int64_t X = int64_t(px) * kSubPixelScale + kPixelCentre;
+            const int64_t Y = int64_t(py) * kSubPixelScale + kPixelCentre;
+            if (!t.edge[0].covers(X, Y) || !t.edge[1].covers(X, Y) || !t.edge[2].covers(X, Y))
+                continue;
+            double l[3];
+            for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
+
+            double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
+            const float depth = float(z < 0.0 ? 0.0 : z > 1.0 ? 1.0 : z);
+            if (use_depth &&
+                !depth_test_passes(state.depth_func, depth, target.depth->at(px, py)))
+                continue;
+
+            const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
+            FragmentInput<1, K> in;
+            in.position = {float(px) + 0.5f, float(py) + 0.5f};
+            in.depth = depth;
+            in.w = float(1.0 / q);
+            for (int j = 0; j < K; ++j) {
+                double p = 0;
+                for (int i = 0; i < 3; ++i) p += l[i] * t.v[i].q * v[i]->varyings[j];
+                in.varyings[j] = float(p / q);
+            }
+            in.gradients = &gradients;
+            in.front_facing = t.front_facing;
+
+            FragmentOutput<1> out;
+            shader.template fragment<1>(in, out);
+            ++stats.fragments_shaded;
+            if (out.discarded.v) {
+                ++stats.fragments_discarded;
+                continue;
+            }
+            if (use_depth && state.depth_write) target.depth->at(px, py) = depth;
+            if (target.color && state.color_write) {
+                const Vec4<Float<1>>& c = out.color;
+                target.color->at(px, py) = to_rgba8(vec4(c.x.v, c.y.v, c.z.v, c.w.v));
+            }
+        }
+    }
+}
+
+}  // namespace detail
+
+namespace reference {
+
+// Draws a triangle list: `indices` picks three vertices per triangle from `vertices`.
+// Errors (nothing is drawn): index count not a multiple of 3, an index >= vertices.size(), no
+// target, or colour and depth targets of different sizes. Triangles with a NaN or infinite
+// position are dropped and counted in DrawStats::triangles_invalid.
+template <Shader S>
+Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
+                       Indices indices, const DrawState& state, const Framebuffer& target) {
+    using namespace detail;
+    constexpr int K = S::varying_count;
+    int width = 0, height = 0;
+    if (Status s = validate_draw(vertices.size(), indices, target, width, height); !s.ok())
+        return s;
+
+    const ClipSpace space = ClipSpace::for_target(width, height);
+    DrawStats stats;
+    stats.triangles_in = indices.size() / 3;
+    std::array<ClipVertex, kMaxClippedVertices> polygon;
+
+    for (size_t t = 0; t < indices.size(); t += 3) {
+        ClipVertex corner[3];
+        bool finite = true;
+        for (int i = 0; i < 3; ++i) {
+            const VertexOutput<K> out = shader.vertex(vertices[indices[t + i]]);
+            corner[i].position = out.position;
+            for (int j = 0; j < K; ++j) corner[i].varyings[j] = out.varyings[j];
+            for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(out.position[c]);
+        }
+        if (!finite) {
+            ++stats.triangles_invalid;
+            continue;
+        }
+
+        int count = 3;
+        const ClipVertex* poly[kMaxClippedVertices] = {&corner[0], &corner[1], &corner[2]};
+        switch (clip_triangle(corner[0], corner[1], corner[2], K, space, polygon, count)) {
+            case ClipResult::outside: ++stats.triangles_culled; continue;
+            case ClipResult::inside: break;
+            case ClipResult::clipped:
+                ++stats.triangles_clipped;
+                for (int i = 0; i < count; ++i) poly[i] = &polygon[i];
+                break;
+        }
+
+        WindowVertex window[kMaxClippedVertices];
+        bool usable = true;
+        for (int i = 0; i < count; ++i) {
+            // After clipping w >= 0; w == 0 only for the degenerate clip-space origin.
+            usable = usable && poly[i]->position.w > 0.0f;
+            window[i] = to_window(poly[i]->position, width, height);
+        }
+        if (!usable) {
+            ++stats.triangles_culled;
+            continue;
+        }
+        bool any_drawn = false;
+        for (int i = 1; i + 1 < count; ++i) {
+            TriangleSetup setup;
+            const int fan[3] = {0, i, i + 1};
+            if (setup_triangle(window[0], window[i], window[i + 1], state.cull, width, height,
+                               setup) != SetupResult::ok)
+                continue;
+            const ClipVertex* v[3];
+            for (int k = 0; k < 3; ++k) v[k] = poly[fan[setup.order[k]]];
+            ++stats.triangles_rasterized;
+            any_drawn = true;
+            reference_rasterize(shader, setup, v, state, target, stats);
+        }
+        if (!any_drawn) ++stats.triangles_culled;
+    }
+    return stats;
+}
+
+}  // namespace reference
+}  // namespace tessera

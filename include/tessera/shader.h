@@ -1,0 +1,87 @@
+// The shader interface: vertex and fragment shaders are plain C++ types supplied by the user.
+//
+// A shader is a struct (its data members are the uniforms) with
+//
+//   using Vertex = ...;                              // element type of the vertex buffer
+//   static constexpr int varying_count = K;          // floats passed vertex -> fragment, <= 32
+//   VertexOutput<K> vertex(const Vertex& v) const;   // clip-space position + varyings
+//   template <int N>
+//   void fragment(const FragmentInput<N, K>& in, FragmentOutput<N>& out) const;
+//
+// The pipelines call these directly (templates, no virtual call or function pointer per vertex
+// or fragment). `fragment` runs on N fragments at once, N being 1 in the reference pipeline and
+// the build's SIMD width in the fast one; written over Float<N> and Vec*<Float<N>> it reads
+// like scalar code.
+#pragma once
+
+#include <array>
+#include <concepts>
+
+#include "tessera/math/vec.h"
+
+namespace tessera {
+
+inline constexpr int kMaxVaryings = 32;
+
+template <int K>
+struct VertexOutput {
+    vec4 position;  // clip space: visible where -w <= x, y, z <= w
+    std::array<float, K> varyings{};
+};
+
+// Screen-space gradients of a triangle's perspective-divided varyings (v / w) and of 1 / w, per
+// pixel step in x and y: enough to give the exact derivative of any varying at any pixel.
+template <int K>
+struct VaryingGradients {
+    std::array<float, K> dx{}, dy{};
+    float dq_dx = 0.0f, dq_dy = 0.0f;  // q = 1 / w
+};
+
+template <int N, int K>
+struct FragmentInput {
+    using F = Float<N>;
+
+    Vec2<F> position;  // pixel centres in window coordinates: (x + 0.5, y + 0.5), row 0 on top
+    F depth;           // window depth in [0, 1]
+    F w;               // clip-space w, interpolated perspective-correctly
+    std::array<F, K> varyings;
+    const VaryingGradients<K>* gradients = nullptr;
+    bool front_facing = true;
+    // Lanes that hold a covered fragment that passed the depth test. The other lanes run the
+    // shader too (their results are thrown away); a shader with side effects checks this.
+    Mask<N> active{true};
+
+    F operator[](int i) const { return varyings[i]; }
+    Vec2<F> vec2_at(int i) const { return {varyings[i], varyings[i + 1]}; }
+    Vec3<F> vec3_at(int i) const { return {varyings[i], varyings[i + 1], varyings[i + 2]}; }
+    Vec4<F> vec4_at(int i) const {
+        return {varyings[i], varyings[i + 1], varyings[i + 2], varyings[i + 3]};
+    }
+
+    // Exact screen-space derivatives of varying i: d(P/q) = (dP - v dq) / q, with 1/q = w.
+    F ddx(int i) const { return (F(gradients->dx[i]) - varyings[i] * F(gradients->dq_dx)) * w; }
+    F ddy(int i) const { return (F(gradients->dy[i]) - varyings[i] * F(gradients->dq_dy)) * w; }
+    Vec2<F> ddx2(int i) const { return {ddx(i), ddx(i + 1)}; }
+    Vec2<F> ddy2(int i) const { return {ddy(i), ddy(i + 1)}; }
+};
+
+template <int N>
+struct FragmentOutput {
+    Vec4<Float<N>> color{Float<N>(0.0f)};
+    Mask<N> discarded{false};
+
+    // Drops the fragments whose lanes are set in m: no depth or colour write for them.
+    void discard(Mask<N> m) { discarded |= m; }
+    void discard() { discarded = Mask<N>(true); }
+};
+
+template <class S>
+concept Shader = requires(const S& shader, const typename S::Vertex& vertex,
+                          const FragmentInput<1, S::varying_count>& in,
+                          FragmentOutput<1>& out) {
+    requires S::varying_count >= 0 && S::varying_count <= kMaxVaryings;
+    { shader.vertex(vertex) } -> std::same_as<VertexOutput<S::varying_count>>;
+    shader.template fragment<1>(in, out);
+};
+
+}  // namespace tessera

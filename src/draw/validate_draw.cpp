@@ -1,0 +1,43 @@
+// The argument checks every pipeline makes before it draws anything.
+#include <string>
+
+#include "tessera/reference.h"
+
+namespace tessera::detail {
+
+Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
+                     int& width, int& height) {
+    if (!target.color && !target.depth)
+        return {ErrorCode::invalid_argument, "draw: the framebuffer has neither a colour nor a depth target"};
+    if (target.color && target.color->empty())
+        return {ErrorCode::invalid_argument, "draw: the colour target is an empty image"};
+    if (target.depth && target.depth->empty())
+        return {ErrorCode::invalid_argument, "draw: the depth target is an empty image"};
+    if (target.color && target.depth &&
+        (target.color->width() != target.depth->width() ||
+         target.color->height() != target.depth->height())) {
+        return {ErrorCode::mismatch,
+                "draw: colour target is " + std::to_string(target.color->width()) + "x" +
+                    std::to_string(target.color->height()) + " but depth target is " +
+                    std::to_string(target.depth->width()) + "x" +
+                    std::to_string(target.depth->height())};
+    }
+    width = target.color ? target.color->width() : target.depth->width();
+    height = target.color ? target.color->height() : target.depth->height();
+
+    if (indices.size() % 3 != 0) {
+        return {ErrorCode::invalid_argument,
+                "draw: " + std::to_string(indices.size()) +
+                    " indices is not a whole number of triangles (a multiple of 3)"};
+    }
+    for (size_t i = 0; i < indices.size(); ++i) {
+        if (indices[i] >= vertex_count) {
+            return {ErrorCode::out_of_range,
+                    "draw: index " + std::to_string(i) + " is " + std::to_string(indices[i]) +
+                        " but there are only " + std::to_string(vertex_count) + " vertices"};
+        }
+    }
+    return Status::success();
+}
+
+}  // namespace tessera::detail
