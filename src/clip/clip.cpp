@@ -9,28 +9,31 @@ namespace {
 
 constexpr int kPlaneCount = 6;
 
-// Signed distance to plane i, >= 0 inside.
-float plane_distance(int plane, const vec4& p, const ClipSpace& s) {
+// Signed distance to plane i, >= 0 inside. In double: a vertex a million units away and one
+// near the eye differ by far more than float can resolve at the near plane.
+double plane_distance(int plane, const vec4& p, const ClipSpace& s) {
+    const double x = p.x, y = p.y, z = p.z, w = p.w;
     switch (plane) {
-        case 0: return p.x + s.guard_x * p.w;
-        case 1: return s.guard_x * p.w - p.x;
-        case 2: return p.y + s.guard_y * p.w;
-        case 3: return s.guard_y * p.w - p.y;
-        case 4: return p.z + p.w;
-        default: return p.w - p.z;
+        case 0: return x + double(s.guard_x) * w;
+        case 1: return double(s.guard_x) * w - x;
+        case 2: return y + double(s.guard_y) * w;
+        case 3: return double(s.guard_y) * w - y;
+        case 4: return z + w;
+        default: return w - z;
     }
 }
 
 // The point where the edge from `in` (inside) to `out` (outside) crosses the plane. Always
 // interpolating from the inside end makes the two triangles that share an edge compute the
-// same point bit for bit, which keeps clipped meshes watertight.
-void intersect(const ClipVertex& in, float d_in, const ClipVertex& out, float d_out,
+// same point bit for bit, which keeps clipped meshes watertight. Double precision keeps the
+// new vertex accurate even when the edge is huge compared with where it is cut.
+void intersect(const ClipVertex& in, double d_in, const ClipVertex& out, double d_out,
                int varying_count, ClipVertex& result) {
-    const float t = d_in / (d_in - d_out);
-    for (int i = 0; i < 4; ++i)
-        result.position[i] = in.position[i] + (out.position[i] - in.position[i]) * t;
+    const double t = d_in / (d_in - d_out);
+    auto mix = [t](float a, float b) { return float(double(a) + (double(b) - double(a)) * t); };
+    for (int i = 0; i < 4; ++i) result.position[i] = mix(in.position[i], out.position[i]);
     for (int i = 0; i < varying_count; ++i)
-        result.varyings[i] = in.varyings[i] + (out.varyings[i] - in.varyings[i]) * t;
+        result.varyings[i] = mix(in.varyings[i], out.varyings[i]);
 }
 
 }  // namespace
@@ -43,7 +46,7 @@ ClipSpace ClipSpace::for_target(int width, int height) {
 unsigned outcode(const vec4& p, const ClipSpace& space) {
     unsigned code = 0;
     for (int plane = 0; plane < kPlaneCount; ++plane)
-        if (!(plane_distance(plane, p, space) >= 0.0f)) code |= 1u << plane;
+        if (!(plane_distance(plane, p, space) >= 0.0)) code |= 1u << plane;
     return code;
 }
 
@@ -70,9 +73,9 @@ ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVer
         for (int i = 0; i < count; ++i) {
             const ClipVertex& p = (*src)[i];
             const ClipVertex& q = (*src)[(i + 1) % count];
-            const float dp = plane_distance(plane, p.position, space);
-            const float dq = plane_distance(plane, q.position, space);
-            const bool p_in = dp >= 0.0f, q_in = dq >= 0.0f;
+            const double dp = plane_distance(plane, p.position, space);
+            const double dq = plane_distance(plane, q.position, space);
+            const bool p_in = dp >= 0.0, q_in = dq >= 0.0;
             // A convex polygon gains at most one vertex per plane; rounding can make a sliver
             // non-convex, and such a triangle is dropped rather than overflow the buffer.
             if (n + int(p_in) + int(p_in != q_in) > kMaxClippedVertices) return ClipResult::outside;

@@ -1,0 +1,193 @@
+#include "tessera/texture.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <new>
+#include <string>
+
+namespace tessera {
+
+namespace {
+
+// Box filter taps along one axis. Halving an even size averages pairs. An odd size 2k+1 -> k
+// uses the exact area weights (k - i, k, i + 1) / (2k + 1) over source texels 2i .. 2i+2: each
+// destination texel covers (2k+1)/k source texels, so every source texel contributes the same
+// total weight and the mean of the level is preserved.
+struct AxisFilter {
+    struct Taps {
+        int count;
+        std::array<int, 3> index;
+        std::array<uint32_t, 3> weight;
+    };
+    std::vector<Taps> taps;  // one per destination texel
+    uint32_t denominator;
+};
+
+AxisFilter make_axis_filter(int src, int dst) {
+    AxisFilter f;
+    f.taps.resize(size_t(dst));
+    if (src == 1) {
+        f.denominator = 1;
+        f.taps[0] = {1, {0, 0, 0}, {1, 0, 0}};
+    } else if (src % 2 == 0) {
+        f.denominator = 2;
+        for (int i = 0; i < dst; ++i) f.taps[i] = {2, {2 * i, 2 * i + 1, 0}, {1, 1, 0}};
+    } else {
+        const int k = src / 2;
+        f.denominator = uint32_t(src);
+        for (int i = 0; i < dst; ++i) {
+            f.taps[i] = {3,
+                         {2 * i, 2 * i + 1, 2 * i + 2},
+                         {uint32_t(k - i), uint32_t(k), uint32_t(i + 1)}};
+        }
+    }
+    return f;
+}
+
+uint32_t pack_rgba8(const std::array<uint64_t, 4>& channels) {
+    uint32_t texel = 0;
+    for (int c = 0; c < 4; ++c) texel |= uint32_t(channels[c]) << (8 * c);
+    return texel;
+}
+
+void downsample(TextureFormat format, int src_w, int src_h, const uint32_t* src, int dst_w,
+                int dst_h, uint32_t* dst) {
+    const AxisFilter fx = make_axis_filter(src_w, dst_w);
+    const AxisFilter fy = make_axis_filter(src_h, dst_h);
+    const uint64_t denominator = uint64_t(fx.denominator) * fy.denominator;
+    for (int y = 0; y < dst_h; ++y) {
+        const AxisFilter::Taps& ty = fy.taps[y];
+        for (int x = 0; x < dst_w; ++x) {
+            const AxisFilter::Taps& tx = fx.taps[x];
+            if (format == TextureFormat::rgba8) {
+                // Integer sums, then round half up: the exact box average, correctly rounded.
+                std::array<uint64_t, 4> sum{};
+                for (int j = 0; j < ty.count; ++j) {
+                    const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w);
+                    for (int i = 0; i < tx.count; ++i) {
+                        const uint64_t w = uint64_t(ty.weight[j]) * tx.weight[i];
+                        const uint32_t t = row[tx.index[i]];
+                        for (int c = 0; c < 4; ++c) sum[c] += w * ((t >> (8 * c)) & 0xffu);
+                    }
+                }
+                for (uint64_t& s : sum) s = (2 * s + denominator) / (2 * denominator);
+                dst[size_t(y) * size_t(dst_w) + size_t(x)] = pack_rgba8(sum);
+            } else {
+                double sum = 0.0;
+                for (int j = 0; j < ty.count; ++j) {
+                    const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w);
+                    for (int i = 0; i < tx.count; ++i) {
+                        float v;
+                        std::memcpy(&v, &row[tx.index[i]], 4);
+                        sum += double(ty.weight[j]) * double(tx.weight[i]) * double(v);
+                    }
+                }
+                const float avg = float(sum / double(denominator));
+                std::memcpy(&dst[size_t(y) * size_t(dst_w) + size_t(x)], &avg, 4);
+            }
+        }
+    }
+}
+
+int mip_count(int width, int height) {
+    int count = 1;
+    while (width > 1 || height > 1) {
+        width = std::max(1, width / 2);
+        height = std::max(1, height / 2);
+        ++count;
+    }
+    return count;
+}
+
+std::string size_text(int width, int height) {
+    return std::to_string(width) + "x" + std::to_string(height);
+}
+
+}  // namespace
+
+Result<Texture> Texture::create(TextureFormat format, int width, int height, const void* texels,
+                                bool build_mips) {
+    if (format != TextureFormat::rgba8 && format != TextureFormat::r32f) {
+        return {ErrorCode::invalid_argument,
+                "texture format " + std::to_string(int(format)) + " is neither rgba8 nor r32f"};
+    }
+    if (Status s = check_image_size(width, height, "texture"); !s.ok()) return s;
+    if (texels == nullptr) {
+        return {ErrorCode::invalid_argument,
+                "texels of the " + size_text(width, height) + " texture are a null pointer"};
+    }
+    Texture texture;
+    texture.format_ = format;
+    try {
+        Level level{width, height, {}};
+        level.texels.resize(size_t(width) * size_t(height));
+        std::memcpy(level.texels.data(), texels, level.texels.size() * sizeof(uint32_t));
+        texture.levels_.push_back(std::move(level));
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory,
+                "cannot allocate a " + size_text(width, height) + " texture"};
+    }
+    if (build_mips) {
+        texture.build_mips();
+        if (texture.level_count() != mip_count(width, height)) {
+            return {ErrorCode::out_of_memory,
+                    "cannot allocate the mip chain of a " + size_text(width, height) + " texture"};
+        }
+    }
+    return texture;
+}
+
+Result<Texture> Texture::from_image(const ColorImage& image, bool build_mips) {
+    if (image.empty()) {
+        return {ErrorCode::invalid_argument, "cannot make a texture from an empty colour image"};
+    }
+    return create(TextureFormat::rgba8, image.width(), image.height(), image.pixels().data(),
+                  build_mips);
+}
+
+Result<Texture> Texture::from_depth(const DepthImage& image, bool build_mips) {
+    if (image.empty()) {
+        return {ErrorCode::invalid_argument, "cannot make a texture from an empty depth image"};
+    }
+    return create(TextureFormat::r32f, image.width(), image.height(), image.depths().data(),
+                  build_mips);
+}
+
+TextureView Texture::view() const {
+    TextureView view;
+    view.format = format_;
+    view.level_count = std::min(int(levels_.size()), kMaxMipLevels);
+    for (int i = 0; i < view.level_count; ++i) {
+        view.levels[i] = {levels_[i].width, levels_[i].height, levels_[i].texels.data()};
+    }
+    return view;
+}
+
+// The API never throws: when memory runs out the texture is left as it was (create() notices
+// the missing levels and reports out_of_memory).
+void Texture::build_mips() {
+    if (levels_.empty()) return;
+    try {
+        const int count = mip_count(levels_[0].width, levels_[0].height);
+        levels_.reserve(size_t(count));  // so that appending below cannot fail
+        std::vector<Level> mips;
+        mips.reserve(size_t(count - 1));
+        int w = levels_[0].width, h = levels_[0].height;
+        const uint32_t* src = levels_[0].texels.data();
+        while (w > 1 || h > 1) {
+            const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
+            Level level{dw, dh, std::vector<uint32_t>(size_t(dw) * size_t(dh))};
+            downsample(format_, w, h, src, dw, dh, level.texels.data());
+            mips.push_back(std::move(level));
+            src = mips.back().texels.data();
+            w = dw;
+            h = dh;
+        }
+        levels_.resize(1);
+        for (Level& level : mips) levels_.push_back(std::move(level));
+    } catch (const std::bad_alloc&) {
+    }
+}
+
+}  // namespace tessera

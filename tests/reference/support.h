@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "tessera/math/mat4.h"
 #include "tessera/reference.h"
 
 namespace tessera::test {

@@ -174,10 +174,6 @@ inline V floor(const V& a) {
     return map(a, [](auto p) { return floor(p); });
 }
 template <Vector V>
-inline V saturate(const V& a) {
-    return map(a, [](auto p) { return saturate(p); });
-}
-template <Vector V>
 inline V lerp(const V& a, const V& b, typename V::scalar t) {
     return a + (b - a) * t;
 }

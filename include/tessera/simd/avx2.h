@@ -1,0 +1,212 @@
+// Width-8 lanes on AVX2 + FMA: Float<8> is an __m256, Int<8> an __m256i, and Mask<8> an __m256
+// whose lanes are all ones (true) or all zeros (false).
+//
+// Every operation matches scalar.h lane by lane, bit for bit. As in sse4.h, each type also
+// exposes its register as `v` and an explicit constructor from it, for the SIMD headers' use.
+#pragma once
+
+#include <immintrin.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "tessera/simd/lane_types.h"
+#include "tessera/simd/scalar.h"
+#include "tessera/simd/sse4.h"  // the reductions finish on the 4-lane halves
+
+namespace tessera::simd {
+
+template <>
+struct Mask<8> {
+    static constexpr int lanes = 8;
+    __m256 v = _mm256_setzero_ps();
+
+    Mask() = default;
+    explicit Mask(__m256 x) : v(x) {}
+    Mask(bool b) : v(_mm256_castsi256_ps(_mm256_set1_epi32(b ? -1 : 0))) {}
+    static Mask from_bits(uint32_t bits) {
+        const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256i sel = _mm256_and_si256(_mm256_set1_epi32(int32_t(bits)), lane_bit);
+        return Mask(_mm256_castsi256_ps(_mm256_cmpeq_epi32(sel, lane_bit)));
+    }
+    uint32_t bits() const { return uint32_t(_mm256_movemask_ps(v)); }
+    bool lane(int i) const { return (bits() >> i) & 1u; }
+
+    friend Mask operator&(Mask a, Mask b) { return Mask(_mm256_and_ps(a.v, b.v)); }
+    friend Mask operator|(Mask a, Mask b) { return Mask(_mm256_or_ps(a.v, b.v)); }
+    friend Mask operator^(Mask a, Mask b) { return Mask(_mm256_xor_ps(a.v, b.v)); }
+    friend Mask operator~(Mask a) { return Mask(_mm256_xor_ps(a.v, Mask(true).v)); }
+    friend Mask and_not(Mask a, Mask b) { return Mask(_mm256_andnot_ps(a.v, b.v)); }  // ~a & b
+    Mask& operator&=(Mask o) { return *this = *this & o; }
+    Mask& operator|=(Mask o) { return *this = *this | o; }
+};
+
+inline bool any(Mask<8> m) { return m.bits() != 0; }
+inline bool all(Mask<8> m) { return m.bits() == 0xFFu; }
+inline bool none(Mask<8> m) { return m.bits() == 0; }
+inline int popcount(Mask<8> m) { return std::popcount(m.bits()); }
+
+template <>
+struct Int<8> {
+    static constexpr int lanes = 8;
+    __m256i v;
+
+    Int() = default;
+    Int(int32_t x) : v(_mm256_set1_epi32(x)) {}
+    explicit Int(__m256i x) : v(x) {}
+    static Int load(const int32_t* p) {
+        return Int(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+    }
+    void store(int32_t* p) const { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), v); }
+    static Int iota() { return Int(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)); }
+    int32_t lane(int i) const {
+        alignas(32) int32_t t[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(t), v);
+        return t[i];
+    }
+
+    friend Int operator+(Int a, Int b) { return Int(_mm256_add_epi32(a.v, b.v)); }
+    friend Int operator-(Int a, Int b) { return Int(_mm256_sub_epi32(a.v, b.v)); }
+    friend Int operator*(Int a, Int b) { return Int(_mm256_mullo_epi32(a.v, b.v)); }
+    friend Int operator-(Int a) { return Int(_mm256_sub_epi32(_mm256_setzero_si256(), a.v)); }
+    friend Int operator&(Int a, Int b) { return Int(_mm256_and_si256(a.v, b.v)); }
+    friend Int operator|(Int a, Int b) { return Int(_mm256_or_si256(a.v, b.v)); }
+    friend Int operator^(Int a, Int b) { return Int(_mm256_xor_si256(a.v, b.v)); }
+    friend Int operator~(Int a) { return Int(_mm256_xor_si256(a.v, _mm256_set1_epi32(-1))); }
+    friend Int operator<<(Int a, int n) { return Int(_mm256_slli_epi32(a.v, n)); }
+    friend Int operator>>(Int a, int n) { return Int(_mm256_srai_epi32(a.v, n)); }
+    friend Int shift_right_logical(Int a, int n) { return Int(_mm256_srli_epi32(a.v, n)); }
+    Int& operator+=(Int o) { return *this = *this + o; }
+    Int& operator-=(Int o) { return *this = *this - o; }
+
+    // AVX2 has only == and > on integers; the rest are swaps and complements of those.
+    friend Mask<8> operator==(Int a, Int b) { return as_mask(_mm256_cmpeq_epi32(a.v, b.v)); }
+    friend Mask<8> operator!=(Int a, Int b) { return ~(a == b); }
+    friend Mask<8> operator<(Int a, Int b) { return as_mask(_mm256_cmpgt_epi32(b.v, a.v)); }
+    friend Mask<8> operator<=(Int a, Int b) { return ~(a > b); }
+    friend Mask<8> operator>(Int a, Int b) { return as_mask(_mm256_cmpgt_epi32(a.v, b.v)); }
+    friend Mask<8> operator>=(Int a, Int b) { return ~(a < b); }
+
+private:
+    static Mask<8> as_mask(__m256i m) { return Mask<8>(_mm256_castsi256_ps(m)); }
+};
+
+inline Int<8> min(Int<8> a, Int<8> b) { return Int<8>(_mm256_min_epi32(a.v, b.v)); }
+inline Int<8> max(Int<8> a, Int<8> b) { return Int<8>(_mm256_max_epi32(a.v, b.v)); }
+inline Int<8> select(Mask<8> m, Int<8> a, Int<8> b) {
+    return Int<8>(_mm256_castps_si256(
+        _mm256_blendv_ps(_mm256_castsi256_ps(b.v), _mm256_castsi256_ps(a.v), m.v)));
+}
+inline Int<8> gather(const int32_t* base, Int<8> index) {
+    return Int<8>(_mm256_i32gather_epi32(base, index.v, 4));
+}
+inline void store_masked(int32_t* p, Mask<8> m, Int<8> x) {
+    _mm256_maskstore_epi32(p, _mm256_castps_si256(m.v), x.v);
+}
+
+template <>
+struct Float<8> {
+    static constexpr int lanes = 8;
+    __m256 v;
+
+    Float() = default;
+    Float(float x) : v(_mm256_set1_ps(x)) {}
+    explicit Float(__m256 x) : v(x) {}
+    static Float load(const float* p) { return Float(_mm256_loadu_ps(p)); }
+    void store(float* p) const { _mm256_storeu_ps(p, v); }
+    static Float iota() {
+        return Float(_mm256_setr_ps(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f));
+    }
+    float lane(int i) const {
+        alignas(32) float t[8];
+        _mm256_store_ps(t, v);
+        return t[i];
+    }
+
+    friend Float operator+(Float a, Float b) { return Float(_mm256_add_ps(a.v, b.v)); }
+    friend Float operator-(Float a, Float b) { return Float(_mm256_sub_ps(a.v, b.v)); }
+    friend Float operator*(Float a, Float b) { return Float(_mm256_mul_ps(a.v, b.v)); }
+    friend Float operator/(Float a, Float b) { return Float(_mm256_div_ps(a.v, b.v)); }
+    // A sign flip, not 0 - a, so that -(+0) is -0 and NaNs keep their payload, as in C++.
+    friend Float operator-(Float a) { return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))); }
+    Float& operator+=(Float o) { return *this = *this + o; }
+    Float& operator-=(Float o) { return *this = *this - o; }
+    Float& operator*=(Float o) { return *this = *this * o; }
+    Float& operator/=(Float o) { return *this = *this / o; }
+
+    // Ordered predicates except != (NEQ_UQ), which is true on NaN as in C++; quiet for == and !=
+    // and signaling for the orderings, as C++ and the SSE compares are.
+    friend Mask<8> operator==(Float a, Float b) { return cmp<_CMP_EQ_OQ>(a, b); }
+    friend Mask<8> operator!=(Float a, Float b) { return cmp<_CMP_NEQ_UQ>(a, b); }
+    friend Mask<8> operator<(Float a, Float b) { return cmp<_CMP_LT_OS>(a, b); }
+    friend Mask<8> operator<=(Float a, Float b) { return cmp<_CMP_LE_OS>(a, b); }
+    friend Mask<8> operator>(Float a, Float b) { return cmp<_CMP_GT_OS>(a, b); }
+    friend Mask<8> operator>=(Float a, Float b) { return cmp<_CMP_GE_OS>(a, b); }
+
+private:
+    template <int predicate>
+    static Mask<8> cmp(Float a, Float b) {
+        return Mask<8>(_mm256_cmp_ps(a.v, b.v, predicate));
+    }
+};
+
+inline Float<8> min(Float<8> a, Float<8> b) { return Float<8>(_mm256_min_ps(a.v, b.v)); }
+inline Float<8> max(Float<8> a, Float<8> b) { return Float<8>(_mm256_max_ps(a.v, b.v)); }
+inline Float<8> abs(Float<8> a) {
+    return Float<8>(_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v));
+}
+inline Float<8> sqrt(Float<8> a) { return Float<8>(_mm256_sqrt_ps(a.v)); }
+inline Float<8> floor(Float<8> a) {
+    return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+}
+inline Float<8> ceil(Float<8> a) {
+    return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC));
+}
+inline Float<8> round(Float<8> a) {
+    return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+}
+inline Float<8> fma(Float<8> a, Float<8> b, Float<8> c) {
+#ifdef __FMA__
+    return Float<8>(_mm256_fmadd_ps(a.v, b.v, c.v));
+#else
+    // Only reachable when built with -mavx2 but without -mfma: slow, but still one rounding.
+    alignas(32) float x[8], y[8], z[8];
+    a.store(x);
+    b.store(y);
+    c.store(z);
+    for (int i = 0; i < 8; ++i) x[i] = std::fma(x[i], y[i], z[i]);
+    return Float<8>::load(x);
+#endif
+}
+inline Float<8> select(Mask<8> m, Float<8> a, Float<8> b) {
+    return Float<8>(_mm256_blendv_ps(b.v, a.v, m.v));
+}
+inline Float<8> gather(const float* base, Int<8> index) {
+    return Float<8>(_mm256_i32gather_ps(base, index.v, 4));
+}
+inline void store_masked(float* p, Mask<8> m, Float<8> x) {
+    _mm256_maskstore_ps(p, _mm256_castps_si256(m.v), x.v);
+}
+// |a| < inf is false for both infinities and, being ordered, for NaN.
+inline Mask<8> is_finite(Float<8> a) {
+    return Mask<8>(_mm256_cmp_ps(abs(a).v, _mm256_set1_ps(INFINITY), _CMP_LT_OQ));
+}
+
+// cvt(t)ps2dq already return INT32_MIN for NaN and out-of-range lanes.
+inline Int<8> truncate_to_int(Float<8> a) { return Int<8>(_mm256_cvttps_epi32(a.v)); }
+inline Int<8> round_to_int(Float<8> a) { return Int<8>(_mm256_cvtps_epi32(a.v)); }
+inline Float<8> to_float(Int<8> a) { return Float<8>(_mm256_cvtepi32_ps(a.v)); }
+inline Int<8> bit_cast_to_int(Float<8> a) { return Int<8>(_mm256_castps_si256(a.v)); }
+inline Float<8> bit_cast_to_float(Int<8> a) { return Float<8>(_mm256_castsi256_ps(a.v)); }
+
+inline float reduce_min(Float<8> a) {
+    return reduce_min(
+        Float<4>(_mm_min_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1))));
+}
+inline float reduce_max(Float<8> a) {
+    return reduce_max(
+        Float<4>(_mm_max_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1))));
+}
+
+}  // namespace tessera::simd
