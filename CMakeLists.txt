@@ -52,6 +52,7 @@ target_include_directories(tessera PUBLIC
 target_compile_definitions(tessera PUBLIC TESSERA_SIMD_WIDTH=${TESSERA_SIMD_WIDTH})
 target_compile_options(tessera PUBLIC ${TESSERA_SIMD_FLAGS} -ffp-contract=off
   PRIVATE ${TESSERA_WARNINGS})
+target_compile_features(tessera PUBLIC cxx_std_20)
 target_link_libraries(tessera PUBLIC tessera_isa_guard)
 set_target_properties(tessera PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)

@@ -25,3 +25,31 @@ endif()
 if(TARGET tessera-render)
   tessera_test_module(tools tessera_io)
 endif()
+
+# find_package(tessera) from an installed copy, as another project would use it.
+if(TESSERA_HAVE_IO)
+  add_test(NAME install.find_package_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+  set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240)
+endif()
+
+# The start-up ISA check: a binary run on a CPU without its ISA explains and exits, under qemu
+# with a CPU model that lacks the ISA.
+if(TESSERA_SIMD_WIDTH GREATER 1)
+  add_executable(isa_guard_probe isa_guard/probe.cpp)
+  target_link_libraries(isa_guard_probe PRIVATE tessera)
+  if(TESSERA_SIMD_WIDTH EQUAL 4)
+    set(_cpu_model qemu64)
+    set(_isa_name "SSE4.1")
+  elseif(TESSERA_SIMD_WIDTH EQUAL 8)
+    set(_cpu_model Nehalem)
+    set(_isa_name "AVX2+FMA")
+  else()
+    set(_cpu_model Nehalem)
+    set(_isa_name "AVX-512F")
+  endif()
+  add_test(NAME isa_guard.refuses_cpu_without_the_build_isa
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa_guard/run_isa_guard_test.sh
+            $<TARGET_FILE:isa_guard_probe> ${_cpu_model} ${_isa_name})
+endif()

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -114,6 +115,54 @@ mode_t current_umask() {
     return 022;
 }
 
+uint32_t big_endian(const uint8_t* p, int bytes) {
+    uint32_t v = 0;
+    for (int i = 0; i < bytes; ++i) v = (v << 8) | p[i];
+    return v;
+}
+
+// The size a PNG or JPEG header claims, read here because stbi_info tries every format in turn
+// and so reports a PNG it refuses as too large as an "unknown image type". Returns false when
+// the data is neither or the header is not where it should be (stb then has its say).
+bool header_size(const uint8_t* p, size_t n, uint32_t& width, uint32_t& height,
+                 const char*& format) {
+    static const uint8_t png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (n >= 24 && std::memcmp(p, png_signature, 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0) {
+        format = "PNG";
+        width = big_endian(p + 16, 4);
+        height = big_endian(p + 20, 4);
+        return true;
+    }
+    if (n >= 4 && p[0] == 0xff && p[1] == 0xd8) {
+        format = "JPEG";
+        size_t i = 2;
+        while (i + 4 <= n) {
+            if (p[i] != 0xff) return false;
+            const uint8_t marker = p[i + 1];
+            if (marker == 0xff) {  // fill byte
+                ++i;
+                continue;
+            }
+            if (marker == 0x01 || (marker >= 0xd0 && marker <= 0xd7)) {  // no length
+                i += 2;
+                continue;
+            }
+            const size_t length = big_endian(p + i + 2, 2);
+            const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 &&
+                             marker != 0xc8 && marker != 0xcc;
+            if (sof) {
+                if (i + 9 > n) return false;
+                height = big_endian(p + i + 5, 2);
+                width = big_endian(p + i + 7, 2);
+                return true;
+            }
+            if (marker == 0xd9 || marker == 0xda || length < 2) return false;
+            i += 2 + length;
+        }
+    }
+    return false;
+}
+
 struct PngSink {
     std::vector<uint8_t>* bytes;
     bool failed = false;
@@ -145,17 +194,25 @@ Result<ColorImage> load_image_from_memory(const void* data, size_t size, const s
     }
     const auto* bytes = static_cast<const stbi_uc*>(data);
     const int length = int(size);
-    int width = 0, height = 0, channels = 0;
-    // The header alone first: an absurd size must be refused before the decoder allocates.
-    if (!stbi_info_from_memory(bytes, length, &width, &height, &channels)) {
-        return {ErrorCode::bad_format,
-                in_quotes(name) + " is not an image stb can read: " + stb_reason()};
-    }
-    if (width > kMaxImageSize || height > kMaxImageSize) {
-        return {ErrorCode::bad_format, in_quotes(name) + " is " + size_text(width, height) +
-                                           ", larger than " +
+    const auto too_large = [&](uint64_t w, uint64_t h) -> Status {
+        return {ErrorCode::bad_format, in_quotes(name) + " is " + std::to_string(w) + "x" +
+                                           std::to_string(h) + ", larger than " +
                                            size_text(kMaxImageSize, kMaxImageSize)};
+    };
+    // The header alone first: an absurd size must be refused before the decoder allocates.
+    uint32_t claimed_w = 0, claimed_h = 0;
+    const char* format = nullptr;
+    const bool known = header_size(bytes, size, claimed_w, claimed_h, format);
+    if (known && (claimed_w > uint32_t(kMaxImageSize) || claimed_h > uint32_t(kMaxImageSize))) {
+        return too_large(claimed_w, claimed_h);
     }
+    int width = 0, height = 0, channels = 0;
+    if (!stbi_info_from_memory(bytes, length, &width, &height, &channels)) {
+        std::string message = in_quotes(name) + " is not an image stb can read: " + stb_reason();
+        if (format) message += std::string(" (it starts like a ") + format + " file)";
+        return {ErrorCode::bad_format, message};
+    }
+    if (width > kMaxImageSize || height > kMaxImageSize) return too_large(width, height);
     if (width < 1 || height < 1) {
         return {ErrorCode::bad_format,
                 in_quotes(name) + " claims an empty size " + size_text(width, height)};

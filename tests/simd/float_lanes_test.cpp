@@ -192,8 +192,7 @@ TYPED_TEST(FloatLanes, RoundTiesToEven) {
 }
 
 TYPED_TEST(FloatLanes, FmaIsFused) {
-    EXPECT_LANES([](auto a, auto b, auto c) { return fma(a, b, c); }, floats(), floats(),
-                 floats());
+    EXPECT_LANES([](auto a, auto b, auto c) { return fma(a, b, c); }, floats(), floats(), floats());
     // Rows where c cancels the rounded product, so that only the exact product's low bits
     // remain: any double rounding shows here.
     std::mt19937 rng(__LINE__);
@@ -282,7 +281,9 @@ void check_reduction(Reduce reduce, Pick pick) {
         for (int i = 0; i < N; ++i) in << ' ' << show(lanes[i]);
         ASSERT_EQ(got, expected.v) << "lanes:" << in.str();
         ASSERT_TRUE(is_a_lane) << show(got) << " is none of the lanes:" << in.str();
-        if (expected.v != 0.0f) ASSERT_EQ(bits_of(got), bits_of(expected.v));
+        if (expected.v != 0.0f) {
+            ASSERT_EQ(bits_of(got), bits_of(expected.v));
+        }
     }
 }
 TYPED_TEST(FloatLanes, ReduceMin) {

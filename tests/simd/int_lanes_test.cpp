@@ -131,8 +131,8 @@ TYPED_TEST(IntLanes, ShiftRightArithmetic) {
 }
 TYPED_TEST(IntLanes, ShiftRightLogical) {
     for (int n = 0; n < 32; ++n)
-        EXPECT_TRUE(lanes_match<TypeParam::value>(
-            [n](auto a) { return shift_right_logical(a, n); }, make_cases(n, 512, ints())))
+        EXPECT_TRUE(lanes_match<TypeParam::value>([n](auto a) { return shift_right_logical(a, n); },
+                                                  make_cases(n, 512, ints())))
             << "count " << n;
 }
 TYPED_TEST(IntLanes, ShiftByConstants) {
@@ -187,8 +187,7 @@ TYPED_TEST(IntLanes, SelectEveryMaskPattern) {
 TYPED_TEST(IntLanes, ComparisonMasksCombineAndSelect) {
     EXPECT_LANES([](auto a, auto b) { return select((a < b) ^ (a == 0), a - b, a * b); }, ints(),
                  ints());
-    EXPECT_LANES([](auto a, auto b) { return and_not(a >= b, a != b) | (a > 5); }, ints(),
-                 ints());
+    EXPECT_LANES([](auto a, auto b) { return and_not(a >= b, a != b) | (a > 5); }, ints(), ints());
 }
 
 }  // namespace

@@ -45,10 +45,10 @@ struct Available<::testing::Types<Out...>> {
 };
 template <class... Out, class W, class... Rest>
 struct Available<::testing::Types<Out...>, W, Rest...> {
-    using type = typename Available<std::conditional_t<kWidthAvailable<W::value>,
-                                                       ::testing::Types<Out..., W>,
-                                                       ::testing::Types<Out...>>,
-                                    Rest...>::type;
+    using type = typename Available<
+        std::conditional_t<kWidthAvailable<W::value>, ::testing::Types<Out..., W>,
+                           ::testing::Types<Out...>>,
+        Rest...>::type;
 };
 }  // namespace detail
 
@@ -168,7 +168,8 @@ std::tuple<std::vector<Ts>...> make_cases(uint32_t seed, size_t random_rows,
     auto each = [&](auto&& f) {
         [&]<size_t... I>(std::index_sequence<I...>) {
             (f(std::get<I>(sources), std::get<I>(cols)), ...);
-        }(std::index_sequence_for<Ts...>{});
+        }
+        (std::index_sequence_for<Ts...>{});
     };
     auto pick_special = [&](const auto& s) { return s.specials[rng() % s.specials.size()]; };
 
@@ -255,15 +256,20 @@ inline std::vector<float> special_floats() {
 
 inline float random_float(std::mt19937& rng) {
     switch (rng() % 6) {
-        case 0: return float_of(uint32_t(rng()));  // anything, NaNs included
-        case 1: return uniform(rng, -1.0f, 1.0f);
-        case 2: return uniform(rng, -1e4f, 1e4f);
-        case 3: return float(int(rng() % 161) - 80) * 0.25f;  // repeats, ties, exact integers
-        case 4: {                                                // any finite normal
+        case 0:
+            return float_of(uint32_t(rng()));  // anything, NaNs included
+        case 1:
+            return uniform(rng, -1.0f, 1.0f);
+        case 2:
+            return uniform(rng, -1e4f, 1e4f);
+        case 3:
+            return float(int(rng() % 161) - 80) * 0.25f;  // repeats, ties, exact integers
+        case 4: {                                         // any finite normal
             const uint32_t exponent = 1 + rng() % 254;
             return float_of((uint32_t(rng()) & 0x807fffffu) | exponent << 23);
         }
-        default: return float_of(uint32_t(rng()) & 0x807fffffu);  // denormal or zero
+        default:
+            return float_of(uint32_t(rng()) & 0x807fffffu);  // denormal or zero
     }
 }
 
@@ -281,14 +287,18 @@ inline Source<float> conversion_floats() {
     specials.push_back(-1e20f);
     return {specials, [](std::mt19937& rng) {
                 switch (rng() % 5) {
-                    case 0: return uniform(rng, -4.3e9f, 4.3e9f);
-                    case 1: return float(int(rng() % (1u << 23)) - (1 << 22)) + 0.5f;  // a tie
+                    case 0:
+                        return uniform(rng, -4.3e9f, 4.3e9f);
+                    case 1:
+                        return float(int(rng() % (1u << 23)) - (1 << 22)) + 0.5f;  // a tie
                     case 2: {  // within a few steps of +-2^31
                         const float step = float(int(rng() % 21) - 10) * 128.0f;
                         return (rng() % 2 ? 2147483648.0f : -2147483648.0f) + step;
                     }
-                    case 3: return uniform(rng, -100.0f, 100.0f);
-                    default: return random_float(rng);
+                    case 3:
+                        return uniform(rng, -100.0f, 100.0f);
+                    default:
+                        return random_float(rng);
                 }
             }};
 }
@@ -324,8 +334,10 @@ inline std::vector<int32_t> special_ints() {
 inline int32_t random_int(std::mt19937& rng) {
     switch (rng() % 4) {
         case 0:
-        case 1: return int32_t(uint32_t(rng()));
-        case 2: return int32_t(rng() % 129) - 64;
+        case 1:
+            return int32_t(uint32_t(rng()));
+        case 2:
+            return int32_t(rng() % 129) - 64;
         default: {  // a power of two, nudged
             const int32_t p = int32_t(1u << (rng() % 31));
             const int32_t nudge = int32_t(rng() % 5) - 2;

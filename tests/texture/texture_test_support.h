@@ -127,7 +127,7 @@ inline Colour ref_sample(const RefTexture& t, const Sampler& s, double u, double
 
 inline std::vector<Rgba8> random_rgba8(std::mt19937& rng, int count) {
     std::uniform_int_distribution<int> byte(0, 255);
-    std::vector<Rgba8> texels(size_t(count));
+    std::vector<Rgba8> texels(static_cast<size_t>(count));
     for (Rgba8& t : texels) {
         t = {uint8_t(byte(rng)), uint8_t(byte(rng)), uint8_t(byte(rng)), uint8_t(byte(rng))};
     }
@@ -136,7 +136,7 @@ inline std::vector<Rgba8> random_rgba8(std::mt19937& rng, int count) {
 
 inline std::vector<float> random_r32f(std::mt19937& rng, int count, float lo, float hi) {
     std::uniform_real_distribution<float> value(lo, hi);
-    std::vector<float> texels(size_t(count));
+    std::vector<float> texels(static_cast<size_t>(count));
     for (float& t : texels) t = value(rng);
     return texels;
 }

@@ -51,7 +51,7 @@ Mesh make_torus_knot(const vec3& centre, float scale, const vec3& color, int p, 
     for (int i = 0; i < segments; ++i)
         for (int j = 0; j < sides; ++j) {
             const uint32_t a = i * (sides + 1) + j, b = a + sides + 1;
-            add_quad_indices(m, a, a + 1, b + 1, b);
+            add_quad_indices(m, a, b, b + 1, a + 1);
         }
     return m;
 }
@@ -115,6 +115,8 @@ Scene make_demo_scene() {
     scene.meshes.push_back(make_torus_knot({0, 1.35f, 0}, 1.0f, {0.85f, 0.55f, 0.3f}, 2, 3, 512, 24));
     scene.meshes.push_back(make_sphere({-2.6f, 0.8f, 1.2f}, 0.8f, {0.35f, 0.55f, 0.9f}, 48, 96));
     scene.meshes.push_back(make_box({2.5f, 0.6f, 1.4f}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.85f, 0.45f}));
+    scene.eye = {5.2f, 3.6f, 7.4f};
+    scene.target = {0.0f, 0.9f, 0.0f};
     scene.bounds_min = vec3(1e30f);
     scene.bounds_max = vec3(-1e30f);
     for (const Mesh& m : scene.meshes)

@@ -26,6 +26,7 @@ struct Scene {
     std::vector<Mesh> meshes;
     Texture floor_texture;
     vec3 bounds_min, bounds_max;
+    vec3 eye, target;  // the demo's camera (vertical field of view 45 degrees)
 };
 
 // A textured floor with a few lit objects standing on it.

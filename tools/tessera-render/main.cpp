@@ -140,12 +140,12 @@ int main(int argc, char** argv) {
         renderer.shadow = std::move(shadow.value());
     }
 
-    // The render contract's auto camera and light camera.
+    // The scene's camera with the render contract's near/far rule, and its light camera.
     const vec3 centre = (scene.bounds_min + scene.bounds_max) * 0.5f;
     const float radius = length(scene.bounds_max - scene.bounds_min) * 0.5f;
     const float fov = 45.0f * 3.14159265358979f / 180.0f;
-    const float dist = 1.1f * radius / std::sin(fov * 0.5f);
-    const vec3 eye = centre + normalize(vec3(0.4f, 0.3f, 1.0f)) * dist;
+    const vec3 eye = scene.eye;
+    const float dist = length(eye - centre);
     const float near_z = std::max(dist - 2 * radius, 0.01f * radius), far_z = dist + 2 * radius;
     const vec3 light_dir{-0.4f, -1.0f, -0.3f};
     const vec3 d = normalize(light_dir);
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
 
     renderer.lit.view_projection =
         mat4::perspective(fov, float(options.width) / float(options.height), near_z, far_z) *
-        mat4::look_at(eye, centre, vec3(0, 1, 0));
+        mat4::look_at(eye, scene.target, vec3(0, 1, 0));
     renderer.lit.light_view_projection = light_vp;
     renderer.lit.eye = eye;
     renderer.lit.light_dir = light_dir;

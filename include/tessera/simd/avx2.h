@@ -88,7 +88,7 @@ struct Int<8> {
     friend Mask<8> operator>(Int a, Int b) { return as_mask(_mm256_cmpgt_epi32(a.v, b.v)); }
     friend Mask<8> operator>=(Int a, Int b) { return ~(a < b); }
 
-private:
+  private:
     static Mask<8> as_mask(__m256i m) { return Mask<8>(_mm256_castsi256_ps(m)); }
 };
 
@@ -144,7 +144,7 @@ struct Float<8> {
     friend Mask<8> operator>(Float a, Float b) { return cmp<_CMP_GT_OS>(a, b); }
     friend Mask<8> operator>=(Float a, Float b) { return cmp<_CMP_GE_OS>(a, b); }
 
-private:
+  private:
     template <int predicate>
     static Mask<8> cmp(Float a, Float b) {
         return Mask<8>(_mm256_cmp_ps(a.v, b.v, predicate));
@@ -153,9 +153,7 @@ private:
 
 inline Float<8> min(Float<8> a, Float<8> b) { return Float<8>(_mm256_min_ps(a.v, b.v)); }
 inline Float<8> max(Float<8> a, Float<8> b) { return Float<8>(_mm256_max_ps(a.v, b.v)); }
-inline Float<8> abs(Float<8> a) {
-    return Float<8>(_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v));
-}
+inline Float<8> abs(Float<8> a) { return Float<8>(_mm256_andnot_ps(_mm256_set1_ps(-0.0f), a.v)); }
 inline Float<8> sqrt(Float<8> a) { return Float<8>(_mm256_sqrt_ps(a.v)); }
 inline Float<8> floor(Float<8> a) {
     return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));

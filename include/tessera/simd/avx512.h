@@ -22,11 +22,12 @@
 #include "tessera/simd/scalar.h"
 
 // GCC 12's _mm512_undefined_*(), used inside most AVX-512 intrinsics, trips a false
-// -Wuninitialized once inlined (GCC PR 105593, fixed in 13). GCC honours the pragma at any inlined
-// call site, so covering these wrappers silences it in user code too.
+// -W(maybe-)uninitialized once inlined (GCC PR 105593, fixed in 13). GCC honours the pragma at
+// any inlined call site, so covering these wrappers silences it in user code too.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
 namespace tessera::simd {
@@ -91,9 +92,7 @@ struct Int<16> {
     // when not optimizing. With a constant n the optimizer still emits the immediate form.
     friend Int operator<<(Int a, int n) { return Int(_mm512_sll_epi32(a.v, count(n))); }
     friend Int operator>>(Int a, int n) { return Int(_mm512_sra_epi32(a.v, count(n))); }
-    friend Int shift_right_logical(Int a, int n) {
-        return Int(_mm512_srl_epi32(a.v, count(n)));
-    }
+    friend Int shift_right_logical(Int a, int n) { return Int(_mm512_srl_epi32(a.v, count(n))); }
     Int& operator+=(Int o) { return *this = *this + o; }
     Int& operator-=(Int o) { return *this = *this - o; }
 
@@ -116,7 +115,7 @@ struct Int<16> {
         return Mask<16>::from_bits(_mm512_cmpge_epi32_mask(a.v, b.v));
     }
 
-private:
+  private:
     static __m128i count(int n) { return _mm_cvtsi32_si128(n); }
 };
 
@@ -177,7 +176,7 @@ struct Float<16> {
     friend Mask<16> operator>(Float a, Float b) { return cmp<_CMP_GT_OS>(a, b); }
     friend Mask<16> operator>=(Float a, Float b) { return cmp<_CMP_GE_OS>(a, b); }
 
-private:
+  private:
     template <int predicate>
     static Mask<16> cmp(Float a, Float b) {
         return Mask<16>::from_bits(_mm512_cmp_ps_mask(a.v, b.v, predicate));

@@ -90,14 +90,15 @@ struct Int<4> {
     friend Mask<4> operator>(Int a, Int b) { return as_mask(_mm_cmpgt_epi32(a.v, b.v)); }
     friend Mask<4> operator>=(Int a, Int b) { return ~(a < b); }
 
-private:
+  private:
     static Mask<4> as_mask(__m128i m) { return Mask<4>(_mm_castsi128_ps(m)); }
 };
 
 inline Int<4> min(Int<4> a, Int<4> b) { return Int<4>(_mm_min_epi32(a.v, b.v)); }
 inline Int<4> max(Int<4> a, Int<4> b) { return Int<4>(_mm_max_epi32(a.v, b.v)); }
 inline Int<4> select(Mask<4> m, Int<4> a, Int<4> b) {
-    return Int<4>(_mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(b.v), _mm_castsi128_ps(a.v), m.v)));
+    return Int<4>(
+        _mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(b.v), _mm_castsi128_ps(a.v), m.v)));
 }
 // SSE4.1 has no gather; four scalar loads are as fast as AVX2's 4-wide gather anyway.
 inline Int<4> gather(const int32_t* base, Int<4> index) {

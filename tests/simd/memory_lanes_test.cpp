@@ -1,0 +1,201 @@
+// The memory operations of the lane types: unaligned load/store, lane(), gathers and masked
+// stores, each against the width-1 operation applied lane by lane.
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "simd/lane_check.h"
+
+namespace tessera::simd::test {
+namespace {
+
+template <class W>
+class MemoryLanes : public ::testing::Test {};
+TYPED_TEST_SUITE(MemoryLanes, Widths, WidthName);
+
+// A recognisable value per slot, different from anything stored: NaNs with a payload.
+inline uint32_t sentinel(size_t i) { return 0x7fa00000u + uint32_t(i); }
+
+template <class T>
+T from_bits_as(uint32_t u) {
+    T t;
+    std::memcpy(&t, &u, 4);
+    return t;
+}
+template <class T>
+uint32_t bits_as(T t) {
+    uint32_t u;
+    std::memcpy(&u, &t, 4);
+    return u;
+}
+
+// Loads from and stores to every misalignment; the store must write exactly its N slots.
+template <class Lanes, class Scalar>
+void check_load_store(std::mt19937& rng, Scalar (*random)(std::mt19937&)) {
+    constexpr int N = Lanes::lanes;
+    for (int offset = 0; offset < 2 * N + 1; ++offset) {
+        std::vector<Scalar> in(3 * N + 1);
+        for (auto& x : in) x = random(rng);
+        const Lanes v = Lanes::load(in.data() + offset);
+        for (int i = 0; i < N; ++i)
+            ASSERT_EQ(bits_as(v.lane(i)), bits_as(in[offset + i])) << offset << ' ' << i;
+
+        std::vector<Scalar> out(3 * N + 1);
+        for (size_t i = 0; i < out.size(); ++i) out[i] = from_bits_as<Scalar>(sentinel(i));
+        v.store(out.data() + offset);
+        for (size_t i = 0; i < out.size(); ++i) {
+            const bool inside = int(i) >= offset && int(i) < offset + N;
+            ASSERT_EQ(bits_as(out[i]), inside ? bits_as(in[i]) : sentinel(i))
+                << "offset " << offset << " slot " << i;
+        }
+    }
+}
+
+TYPED_TEST(MemoryLanes, FloatLoadStoreUnaligned) {
+    std::mt19937 rng(__LINE__);
+    check_load_store<Float<TypeParam::value>, float>(rng, random_float);
+}
+TYPED_TEST(MemoryLanes, IntLoadStoreUnaligned) {
+    std::mt19937 rng(__LINE__);
+    check_load_store<Int<TypeParam::value>, int32_t>(rng, random_int);
+}
+
+// lane(i) agrees with store() for every lane, including NaN payloads.
+TYPED_TEST(MemoryLanes, LaneMatchesStore) {
+    constexpr int N = TypeParam::value;
+    const auto [f, k] = make_cases(__LINE__, kRandomRows, floats(), ints());
+    for (size_t r = 0; r + N <= f.size(); r += N) {
+        float fs[N];
+        int32_t ks[N];
+        const Float<N> fv = Float<N>::load(&f[r]);
+        const Int<N> kv = Int<N>::load(&k[r]);
+        fv.store(fs);
+        kv.store(ks);
+        for (int i = 0; i < N; ++i) {
+            ASSERT_EQ(bits_of(fv.lane(i)), bits_of(fs[i]));
+            ASSERT_EQ(bits_of(fv.lane(i)), bits_of(f[r + i]));
+            ASSERT_EQ(kv.lane(i), ks[i]);
+        }
+    }
+}
+
+// A table with every special value in it, read through random indices; the second pass reads
+// around the middle of the table with negative indices, which must be sign-extended.
+TYPED_TEST(MemoryLanes, GatherFloat) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    std::vector<float> table = special_floats();
+    while (table.size() < 1021) table.push_back(random_float(rng));
+    const int32_t size = int32_t(table.size());
+    const float* base = table.data();
+    EXPECT_TRUE(lanes_match<N>([base](auto i) { return gather(base, i); },
+                               make_cases(__LINE__, kRandomRows, indices(0, size))));
+    const float* middle = table.data() + size / 2;
+    EXPECT_TRUE(lanes_match<N>([middle](auto i) { return gather(middle, i); },
+                               make_cases(__LINE__, kRandomRows, indices(-size / 2, size / 2))));
+}
+TYPED_TEST(MemoryLanes, GatherInt) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    std::vector<int32_t> table = special_ints();
+    while (table.size() < 1021) table.push_back(random_int(rng));
+    const int32_t size = int32_t(table.size());
+    const int32_t* base = table.data();
+    EXPECT_TRUE(lanes_match<N>([base](auto i) { return gather(base, i); },
+                               make_cases(__LINE__, kRandomRows, indices(0, size))));
+    const int32_t* middle = table.data() + size / 2;
+    EXPECT_TRUE(lanes_match<N>([middle](auto i) { return gather(middle, i); },
+                               make_cases(__LINE__, kRandomRows, indices(-size / 2, size / 2))));
+}
+TYPED_TEST(MemoryLanes, GatherLanesIndependently) {
+    constexpr int N = TypeParam::value;
+    float table[N];
+    int32_t itable[N];
+    for (int i = 0; i < N; ++i) {
+        table[i] = float(100 + i);
+        itable[i] = 100 + i;
+    }
+    // Reversed iota reads each lane's own slot.
+    const Int<N> reversed = Int<N>(N - 1) - Int<N>::iota();
+    const Float<N> f = gather(table, reversed);
+    const Int<N> k = gather(itable, reversed);
+    for (int i = 0; i < N; ++i) {
+        EXPECT_EQ(f.lane(i), float(100 + N - 1 - i));
+        EXPECT_EQ(k.lane(i), 100 + N - 1 - i);
+    }
+}
+
+// Every mask pattern (random ones at 16) at every misalignment, into a buffer of sentinels: the
+// result must equal width-1 store_masked lane by lane, and inactive slots keep their sentinel.
+template <class Lanes, class Scalar>
+void check_store_masked(Scalar (*random)(std::mt19937&)) {
+    constexpr int N = Lanes::lanes;
+    using Scalar1 = std::conditional_t<std::is_same_v<Scalar, float>, Float<1>, Int<1>>;
+    std::mt19937 rng(N);
+    const auto patterns = mask_patterns<N>(N);
+    for (size_t k = 0; k < patterns.size(); ++k) {
+        const uint32_t p = patterns[k];
+        const int offset = int(k % (2 * N));
+        Scalar values[N];
+        for (auto& x : values) x = random(rng);
+        std::vector<Scalar> got(3 * N), want(3 * N);
+        for (size_t i = 0; i < got.size(); ++i)
+            got[i] = want[i] = from_bits_as<Scalar>(sentinel(i));
+        store_masked(got.data() + offset, Mask<N>::from_bits(p), Lanes::load(values));
+        for (int i = 0; i < N; ++i)
+            store_masked(want.data() + offset + i, Mask<1>::from_bits(p >> i), Scalar1(values[i]));
+        for (size_t i = 0; i < got.size(); ++i)
+            ASSERT_EQ(bits_as(got[i]), bits_as(want[i]))
+                << "pattern 0x" << std::hex << p << std::dec << " offset " << offset << " slot "
+                << i;
+    }
+}
+
+TYPED_TEST(MemoryLanes, StoreMaskedFloat) {
+    check_store_masked<Float<TypeParam::value>, float>(random_float);
+}
+TYPED_TEST(MemoryLanes, StoreMaskedInt) {
+    check_store_masked<Int<TypeParam::value>, int32_t>(random_int);
+}
+
+// A masked store whose inactive lanes fall on an inaccessible page must not fault: it may not
+// read or write those lanes at all (a read-modify-write of the whole vector would crash here).
+// The active lanes are the prefix before the page boundary, as at the right end of a span.
+template <class Lanes, class Scalar>
+void check_store_masked_at_page_end() {
+    constexpr int N = Lanes::lanes;
+    const size_t page = size_t(sysconf(_SC_PAGESIZE));
+    void* mem = mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    ASSERT_NE(mem, MAP_FAILED);
+    char* bytes = static_cast<char*>(mem);
+    ASSERT_EQ(mprotect(bytes + page, page, PROT_NONE), 0);
+    Scalar* end = reinterpret_cast<Scalar*>(bytes + page);
+    Scalar values[N];
+    for (int i = 0; i < N; ++i) values[i] = Scalar(i + 1);
+    for (int active = 0; active <= N; ++active) {
+        Scalar* p = end - active;
+        std::fill(end - N, end, Scalar(-1));
+        store_masked(p, Mask<N>::from_bits((1u << active) - 1), Lanes::load(values));
+        for (int i = 0; i < active; ++i) ASSERT_EQ(p[i], Scalar(i + 1)) << active;
+        for (Scalar* q = end - N; q < p; ++q) ASSERT_EQ(*q, Scalar(-1)) << active;
+    }
+    // The same with the inactive lanes before the start of an accessible page.
+    ASSERT_EQ(mprotect(bytes, page, PROT_NONE), 0);
+    ASSERT_EQ(mprotect(bytes + page, page, PROT_READ | PROT_WRITE), 0);
+    for (int inactive = 0; inactive <= N; ++inactive) {
+        Scalar* p = end - inactive;
+        std::fill(end, end + N, Scalar(-1));
+        const uint32_t full = (1u << N) - 1;
+        store_masked(p, Mask<N>::from_bits(full & ~((1u << inactive) - 1)), Lanes::load(values));
+        for (int i = inactive; i < N; ++i) ASSERT_EQ(p[i], Scalar(i + 1)) << inactive;
+        for (Scalar* q = p + N; q < end + N; ++q) ASSERT_EQ(*q, Scalar(-1)) << inactive;
+    }
+    munmap(mem, 2 * page);
+}
+
+TYPED_TEST(MemoryLanes, StoreMaskedNeverTouchesInactiveLanes) {
+    check_store_masked_at_page_end<Float<TypeParam::value>, float>();
+    check_store_masked_at_page_end<Int<TypeParam::value>, int32_t>();
+}
+
+}  // namespace
+}  // namespace tessera::simd::test

@@ -1,0 +1,279 @@
+// Every lane width against width 1, bit for bit, and hostile inputs against guarded memory.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cfloat>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tessera/texture.h"
+#include "texture/texture_test_support.h"
+
+namespace tessera {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// Coordinates and derivatives that have broken samplers before: non-finite, huge, at the edges
+// of the float-to-int conversion and of the 2^23 clamp, subnormal, signed zero, just below 1.
+const std::vector<float> kSpecials = {
+    kNaN,       kInf,        -kInf,       1e30f,        -1e30f,      FLT_MAX,   -FLT_MAX,
+    8388607.5f, 8388608.0f,  -8388609.0f, 16777216.0f,  3e9f,        -3e9f,     1e-45f,
+    -0.0f,      0.0f,        1.0f,        -1.0f,        0.99999994f, -1e-8f,    0.5f,
+    2.5e-8f,    -2147483648.0f};
+
+struct Inputs {
+    float u, v, dxu, dxv, dyu, dyv, lod;
+    int x, y, level;
+};
+
+std::vector<Inputs> random_inputs(std::mt19937& rng, int count, int width, int height) {
+    std::uniform_real_distribution<float> coord(-4.0f, 4.0f), lambda(-3.0f, 15.0f),
+        angle(0.0f, 6.2832f), unit(0.0f, 1.0f);
+    std::uniform_int_distribution<int> special(0, int(kSpecials.size()) - 1), texel(-20, 9000),
+        level(-2, 16);
+    std::vector<Inputs> inputs;
+    for (int i = 0; i < count; ++i) {
+        Inputs in;
+        in.u = coord(rng);
+        in.v = coord(rng);
+        // Each lane its own level of detail, so trilinear lanes read different levels.
+        const float rho = std::exp2(lambda(rng)), a = angle(rng);
+        in.dxu = rho * std::cos(a) / float(width);
+        in.dxv = rho * std::sin(a) / float(height);
+        in.dyu = -in.dxv * 0.7f;
+        in.dyv = in.dxu * 0.7f;
+        in.lod = lambda(rng);
+        in.x = texel(rng);
+        in.y = texel(rng);
+        in.level = level(rng);
+        // Now and then a hostile value in one of the float inputs.
+        float* fields[] = {&in.u, &in.v, &in.dxu, &in.dxv, &in.dyu, &in.dyv, &in.lod};
+        for (float* f : fields)
+            if (unit(rng) < 0.04f) *f = kSpecials[size_t(special(rng))];
+        inputs.push_back(in);
+    }
+    return inputs;
+}
+
+uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
+
+template <int N>
+struct Lanes {
+    simd::Float<N> u, v, dxu, dxv, dyu, dyv, lod;
+    simd::Int<N> x, y;
+};
+
+template <int N>
+Lanes<N> load_lanes(const Inputs* in) {
+    float f[7][N];
+    int32_t i[2][N];
+    for (int l = 0; l < N; ++l) {
+        f[0][l] = in[l].u;
+        f[1][l] = in[l].v;
+        f[2][l] = in[l].dxu;
+        f[3][l] = in[l].dxv;
+        f[4][l] = in[l].dyu;
+        f[5][l] = in[l].dyv;
+        f[6][l] = in[l].lod;
+        i[0][l] = in[l].x;
+        i[1][l] = in[l].y;
+    }
+    using F = simd::Float<N>;
+    using I = simd::Int<N>;
+    return {F::load(f[0]), F::load(f[1]), F::load(f[2]), F::load(f[3]), F::load(f[4]),
+            F::load(f[5]), F::load(f[6]), I::load(i[0]), I::load(i[1])};
+}
+
+template <int N>
+void expect_lane_equal(const Vec4<simd::Float<N>>& wide, int lane,
+                       const Vec4<simd::Float<1>>& narrow, const std::string& what) {
+    for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(bits(wide[c].lane(lane)), bits(narrow[c].v))
+            << what << " lane " << lane << " channel " << c << ": " << wide[c].lane(lane)
+            << " vs " << narrow[c].v;
+    }
+}
+
+template <int N>
+void compare_with_width1(const TextureView& view, const std::vector<Inputs>& inputs,
+                         const std::string& name) {
+    using F1 = simd::Float<1>;
+    using I1 = simd::Int<1>;
+    for (Filter f : test::kFilters) {
+        for (Wrap wu : test::kWraps) {
+            for (Wrap wv : test::kWraps) {
+                Sampler s;
+                s.filter = f;
+                s.wrap_u = wu;
+                s.wrap_v = wv;
+                const std::string what = name + " " + test::filter_name(f) + " " +
+                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
+                for (size_t base = 0; base + N <= inputs.size(); base += N) {
+                    const Lanes<N> in = load_lanes<N>(&inputs[base]);
+                    const Vec2<simd::Float<N>> uv(in.u, in.v), dx(in.dxu, in.dxv),
+                        dy(in.dyu, in.dyv);
+                    const Vec4<simd::Float<N>> a = sample(view, s, uv, dx, dy);
+                    const Vec4<simd::Float<N>> b = sample_lod(view, s, uv, in.lod);
+                    const simd::Float<N> lambda = level_of_detail(view, dx, dy);
+                    for (int l = 0; l < N; ++l) {
+                        const Inputs& one = inputs[base + size_t(l)];
+                        const Vec2<F1> uv1(one.u, one.v), dx1(one.dxu, one.dxv),
+                            dy1(one.dyu, one.dyv);
+                        expect_lane_equal<N>(a, l, sample(view, s, uv1, dx1, dy1),
+                                             what + " sample");
+                        expect_lane_equal<N>(b, l, sample_lod(view, s, uv1, F1(one.lod)),
+                                             what + " sample_lod");
+                        ASSERT_EQ(bits(lambda.lane(l)), bits(level_of_detail(view, dx1, dy1).v))
+                            << what << " level_of_detail lane " << l;
+                    }
+                }
+            }
+        }
+    }
+    for (size_t base = 0; base + N <= inputs.size(); base += N) {
+        const Lanes<N> in = load_lanes<N>(&inputs[base]);
+        const int level = inputs[base].level;
+        const Vec4<simd::Float<N>> t = fetch(view, level, in.x, in.y);
+        for (int l = 0; l < N; ++l) {
+            const Inputs& one = inputs[base + size_t(l)];
+            expect_lane_equal<N>(t, l, fetch(view, level, I1(one.x), I1(one.y)), name + " fetch");
+        }
+    }
+}
+
+template <int N>
+void check_width() {
+    if constexpr (!simd::kWidthAvailable<N>) {
+        GTEST_SKIP() << "width " << N << " is not available in this build (TESSERA_SIMD_WIDTH "
+                     << simd::kWidth << ")";
+    } else {
+        std::mt19937 rng(N);
+        const std::pair<int, int> sizes[] = {{1, 1}, {5, 3}, {16, 16}, {37, 1}, {1, 64}, {61, 29}};
+        for (auto [w, h] : sizes) {
+            for (TextureFormat format : {TextureFormat::rgba8, TextureFormat::r32f}) {
+                const std::vector<Rgba8> rgba = test::random_rgba8(rng, w * h);
+                const std::vector<float> depth = test::random_r32f(rng, w * h, -2.0f, 2.0f);
+                const void* texels = format == TextureFormat::rgba8
+                                         ? static_cast<const void*>(rgba.data())
+                                         : depth.data();
+                Result<Texture> t = Texture::create(format, w, h, texels, true);
+                ASSERT_TRUE(t.ok());
+                const std::vector<Inputs> inputs = random_inputs(rng, 16 * 24, w, h);
+                compare_with_width1<N>(t->view(), inputs,
+                                       std::to_string(w) + "x" + std::to_string(h) +
+                                           (format == TextureFormat::rgba8 ? " rgba8" : " r32f"));
+                if (::testing::Test::HasFatalFailure()) return;
+            }
+        }
+        // An empty view at this width too.
+        compare_with_width1<N>(TextureView{}, random_inputs(rng, 32, 1, 1), "empty");
+    }
+}
+
+TEST(SamplingLanes, Width4MatchesWidth1) { check_width<4>(); }
+TEST(SamplingLanes, Width8MatchesWidth1) { check_width<8>(); }
+TEST(SamplingLanes, Width16MatchesWidth1) { check_width<16>(); }
+
+// Hostile inputs against texture levels that end (or start) right at an inaccessible page: a
+// single texel read outside a level crashes the test. The results must also stay finite and
+// within the texel range.
+template <int N>
+void hostile_inputs(const TextureView& view, float lo, float hi, const std::string& name) {
+    using F = simd::Float<N>;
+    std::vector<Inputs> inputs;
+    for (float u : kSpecials) {
+        for (float v : kSpecials) {
+            Inputs in{};
+            in.u = u;
+            in.v = v;
+            inputs.push_back(in);
+        }
+    }
+    const auto check = [&](const Vec4<F>& r, const std::string& what) {
+        for (int c = 0; c < 4; ++c) {
+            for (int l = 0; l < N; ++l) {
+                const float x = r[c].lane(l);
+                ASSERT_TRUE(std::isfinite(x)) << what << " channel " << c;
+                ASSERT_GE(x, c == 0 ? lo : 0.0f) << what << " channel " << c;
+                ASSERT_LE(x, c == 0 ? hi : 1.0f) << what << " channel " << c;
+            }
+        }
+    };
+    for (Filter f : test::kFilters) {
+        for (Wrap wu : test::kWraps) {
+            for (Wrap wv : test::kWraps) {
+                Sampler s;
+                s.filter = f;
+                s.wrap_u = wu;
+                s.wrap_v = wv;
+                const std::string what = name + " " + test::filter_name(f) + " " +
+                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
+                const size_t derivatives = f == Filter::trilinear ? kSpecials.size() : 1;
+                for (size_t d = 0; d < derivatives; ++d) {
+                    const float g = kSpecials[d];
+                    for (size_t base = 0; base + N <= inputs.size(); base += N) {
+                        Lanes<N> in = load_lanes<N>(&inputs[base]);
+                        const Vec2<F> uv(in.u, in.v);
+                        check(sample(view, s, uv, Vec2<F>(F(g), F(0.0f)), Vec2<F>(F(0.0f), F(g))),
+                              what + " sample");
+                        check(sample_lod(view, s, uv, F(g)), what + " sample_lod");
+                        if (::testing::Test::HasFatalFailure()) return;
+                    }
+                }
+            }
+        }
+    }
+    const int32_t ints[] = {INT32_MIN, -1, 0, 1, 8191, 8192, INT32_MAX};
+    for (int level : {-1000, -1, 0, 1, 13, 14, 1000})
+        for (int32_t x : ints)
+            for (int32_t y : ints)
+                check(fetch(view, level, simd::Int<N>(x), simd::Int<N>(y)), name + " fetch");
+}
+
+template <int N>
+void hostile_inputs_all_textures() {
+    std::mt19937 rng(77);
+    struct Case {
+        TextureFormat format;
+        int w, h;
+    };
+    const Case cases[] = {{TextureFormat::rgba8, 1, 1},    {TextureFormat::rgba8, 3, 1},
+                          {TextureFormat::rgba8, 1, 5},    {TextureFormat::rgba8, 7, 5},
+                          {TextureFormat::rgba8, 8192, 1}, {TextureFormat::r32f, 5, 3},
+                          {TextureFormat::r32f, 1, 8192}};
+    for (const Case& c : cases) {
+        const std::vector<Rgba8> rgba = test::random_rgba8(rng, c.w * c.h);
+        const std::vector<float> depth = test::random_r32f(rng, c.w * c.h, -4.0f, 4.0f);
+        const void* texels = c.format == TextureFormat::rgba8
+                                 ? static_cast<const void*>(rgba.data())
+                                 : depth.data();
+        Result<Texture> t = Texture::create(c.format, c.w, c.h, texels, true);
+        ASSERT_TRUE(t.ok());
+        const float lo = c.format == TextureFormat::rgba8 ? 0.0f : -4.0f;
+        const float hi = c.format == TextureFormat::rgba8 ? 1.0f : 4.0f;
+        for (bool at_end : {true, false}) {
+            const test::GuardedTexture guarded(t->view(), at_end);
+            hostile_inputs<N>(guarded.view(), lo, hi,
+                              std::to_string(c.w) + "x" + std::to_string(c.h) +
+                                  (at_end ? " guard after" : " guard before"));
+            if (::testing::Test::HasFatalFailure()) return;
+        }
+    }
+}
+
+TEST(SamplingRobustness, HostileInputsStayInsideTheTextureAtWidth1) {
+    hostile_inputs_all_textures<1>();
+}
+
+TEST(SamplingRobustness, HostileInputsStayInsideTheTextureAtTheBuildWidth) {
+    if (simd::kWidth == 1) GTEST_SKIP() << "the build width is 1";
+    hostile_inputs_all_textures<simd::kWidth>();
+}
+
+}  // namespace
+}  // namespace tessera
