@@ -62,14 +62,17 @@ public:
     TextureView view() const;
     TextureFormat format() const { return format_; }
     int level_count() const { return int(levels_.size()); }
-    int width(int level = 0) const { return levels_[level].width; }
-    int height(int level = 0) const { return levels_[level].height; }
+    // 0 for a level the texture does not have.
+    int width(int level = 0) const { return has_level(level) ? levels_[level].width : 0; }
+    int height(int level = 0) const { return has_level(level) ? levels_[level].height : 0; }
+    bool empty() const { return levels_.empty(); }
 
     // Rebuilds levels 1.. from level 0 by box filtering (each level halves, rounding down,
     // to 1x1); odd sizes weight every source texel so none is skipped.
     void build_mips();
 
 private:
+    bool has_level(int level) const { return level >= 0 && level < int(levels_.size()); }
     struct Level {
         int width, height;
         std::vector<uint32_t> texels;  // Rgba8 or float bits

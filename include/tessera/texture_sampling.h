@@ -18,10 +18,11 @@
 // Robustness: whatever the coordinates and derivatives (NaN, infinities, 1e30), no texel outside
 // the level is ever read: texel-space coordinates are clamped to +-2^23 in float (NaN becomes
 // -2^23) before they are converted to integers, and the wrap arithmetic is exact in that range.
-// Beyond 2^23 a float has no fraction left, so the clamp loses nothing that was there. The
-// results are then finite for finite texels. A view with no levels, or whose level 0 is not
-// usable (null texels, a size outside 1 .. kMaxImageSize), samples as (0, 0, 0, 1) and reads no
-// memory; trilinear filtering uses only the leading run of usable levels.
+// A coordinate that large has no fraction left and a uv that produced it cannot tell adjacent
+// texels apart, so the clamp loses nothing that was there. Results are finite for finite texels. A
+// view with no levels, or whose level 0 is not usable (null texels, a size outside 1 ..
+// kMaxImageSize), samples as (0, 0, 0, 1) and reads no memory; trilinear filtering uses only the
+// leading run of usable levels.
 //
 // Every lane's result depends only on that lane's inputs, through IEEE-exact lane operations, so
 // all widths give the same bits as Float<1>. Branches depend on the Sampler and the view (once
@@ -171,10 +172,10 @@ inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
     if constexpr (kFormat == TextureFormat::rgba8) {
         const I t = gather(static_cast<const int32_t*>(level.texels), index);
         return {to_float(t & I(0xff)), to_float(shift_right_logical(t, 8) & I(0xff)),
-                to_float(shift_right_logical(t, 16) & I(0xff)), to_float(shift_right_logical(t, 24))};
+                to_float(shift_right_logical(t, 16) & I(0xff)),
+                to_float(shift_right_logical(t, 24))};
     } else {
-        return {gather(static_cast<const float*>(level.texels), index), F(0.0f), F(0.0f),
-                F(1.0f)};
+        return {gather(static_cast<const float*>(level.texels), index), F(0.0f), F(0.0f), F(1.0f)};
     }
 }
 
@@ -192,12 +193,12 @@ inline Vec4<Float<N>> finish(const Vec4<Float<N>>& raw) {
 template <int N, TextureFormat kFormat>
 inline Vec4<Float<N>> nearest_raw(const TextureLevel& level, const Sampler& s,
                                   const Vec2<Float<N>>& uv) {
-    const Int<N> x = wrap_index(
-        truncate_to_int(floor(clamp_coord(uv.x * Float<N>(float(level.width))))), s.wrap_u,
-        level.width);
-    const Int<N> y = wrap_index(
-        truncate_to_int(floor(clamp_coord(uv.y * Float<N>(float(level.height))))), s.wrap_v,
-        level.height);
+    const Int<N> x =
+        wrap_index(truncate_to_int(floor(clamp_coord(uv.x * Float<N>(float(level.width))))),
+                   s.wrap_u, level.width);
+    const Int<N> y =
+        wrap_index(truncate_to_int(floor(clamp_coord(uv.y * Float<N>(float(level.height))))),
+                   s.wrap_v, level.height);
     return load_raw<N, kFormat>(level, y * Int<N>(level.width) + x);
 }
 
@@ -285,11 +286,11 @@ inline Float<N> level_of_detail(const TextureView& t, const Vec2<Float<N>>& duv_
     return F(0.5f) * simd::log2(max(xu * xu + xv * xv, yu * yu + yv * yv));
 }
 
-// Samples with an explicit level of detail: only Filter::trilinear uses `lod` (as lambda);
-// nearest and bilinear always read level 0.
+// Samples with an explicit level of detail: only Filter::trilinear uses `lod` (as lambda; NaN
+// reads as 0, +inf as the last level); nearest and bilinear always read level 0.
 template <int N>
-inline Vec4<Float<N>> sample_lod(const TextureView& t, const Sampler& s,
-                                 const Vec2<Float<N>>& uv, Float<N> lod) {
+inline Vec4<Float<N>> sample_lod(const TextureView& t, const Sampler& s, const Vec2<Float<N>>& uv,
+                                 Float<N> lod) {
     using namespace texture_detail;
     const int levels =
         s.filter == Filter::trilinear ? usable_levels(t) : (base_level_usable(t) ? 1 : 0);

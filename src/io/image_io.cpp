@@ -29,13 +29,18 @@ std::string size_text(int width, int height) {
     return std::to_string(width) + "x" + std::to_string(height);
 }
 
+// stb's reasons are terse codes, and one of them can even be empty (an unknown PNG chunk whose
+// type starts with a zero byte, as at the end of a truncated file).
 std::string stb_reason() {
     const char* reason = stbi_failure_reason();
-    return reason ? reason : "unknown error";
+    if (reason == nullptr || *reason == '\0') return "corrupt or truncated data";
+    const std::string r = reason;
+    if (r == "outofdata") return "outofdata (the data ends too early)";
+    return r;
 }
 
 class FileDescriptor {
-public:
+  public:
     explicit FileDescriptor(int fd) : fd_(fd) {}
     ~FileDescriptor() {
         if (fd_ >= 0) ::close(fd_);
@@ -50,7 +55,7 @@ public:
         return r;
     }
 
-private:
+  private:
     int fd_;
 };
 
@@ -82,7 +87,8 @@ Status read_file(const std::string& path, std::vector<uint8_t>& bytes) {
             if (n < 0) {
                 const int err = errno;
                 if (err == EINTR) continue;
-                return {ErrorCode::io_error, "cannot read " + in_quotes(path) + ": " + errno_text(err)};
+                return {ErrorCode::io_error,
+                        "cannot read " + in_quotes(path) + ": " + errno_text(err)};
             }
             if (n == 0) break;
             used += size_t(n);
@@ -127,13 +133,14 @@ uint32_t big_endian(const uint8_t* p, int bytes) {
 bool header_size(const uint8_t* p, size_t n, uint32_t& width, uint32_t& height,
                  const char*& format) {
     static const uint8_t png_signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (n >= 24 && std::memcmp(p, png_signature, 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0) {
+    if (n >= 8 && std::memcmp(p, png_signature, 8) == 0) {
         format = "PNG";
+        if (n < 24 || std::memcmp(p + 12, "IHDR", 4) != 0) return false;
         width = big_endian(p + 16, 4);
         height = big_endian(p + 20, 4);
         return true;
     }
-    if (n >= 4 && p[0] == 0xff && p[1] == 0xd8) {
+    if (n >= 3 && p[0] == 0xff && p[1] == 0xd8 && p[2] == 0xff) {
         format = "JPEG";
         size_t i = 2;
         while (i + 4 <= n) {
@@ -148,8 +155,8 @@ bool header_size(const uint8_t* p, size_t n, uint32_t& width, uint32_t& height,
                 continue;
             }
             const size_t length = big_endian(p + i + 2, 2);
-            const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 &&
-                             marker != 0xc8 && marker != 0xcc;
+            const bool sof = marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 &&
+                             marker != 0xcc;
             if (sof) {
                 if (i + 9 > n) return false;
                 height = big_endian(p + i + 5, 2);
@@ -185,12 +192,13 @@ void append_png(void* context, void* data, int size) {
 Result<ColorImage> load_image_from_memory(const void* data, size_t size, const std::string& name) {
     if (size == 0) return {ErrorCode::bad_format, in_quotes(name) + " is empty"};
     if (data == nullptr) {
-        return {ErrorCode::invalid_argument,
-                "the data of " + in_quotes(name) + " is a null pointer (" + std::to_string(size) +
-                    " bytes)"};
+        return {ErrorCode::invalid_argument, "the data of " + in_quotes(name) +
+                                                 " is a null pointer (" + std::to_string(size) +
+                                                 " bytes)"};
     }
     if (size > size_t(INT_MAX)) {
-        return {ErrorCode::bad_format, in_quotes(name) + " is larger than 2 GiB, too large to decode"};
+        return {ErrorCode::bad_format,
+                in_quotes(name) + " is larger than 2 GiB, too large to decode"};
     }
     const auto* bytes = static_cast<const stbi_uc*>(data);
     const int length = int(size);
@@ -221,9 +229,9 @@ Result<ColorImage> load_image_from_memory(const void* data, size_t size, const s
     stbi_uc* pixels = stbi_load_from_memory(bytes, length, &w, &h, &channels, 4);
     if (pixels == nullptr) {
         const std::string reason = stb_reason();
-        return {reason == "outofmem" ? ErrorCode::out_of_memory : ErrorCode::bad_format,
-                "cannot decode " + in_quotes(name) + " (" + size_text(width, height) +
-                    "): " + reason};
+        return {
+            reason == "outofmem" ? ErrorCode::out_of_memory : ErrorCode::bad_format,
+            "cannot decode " + in_quotes(name) + " (" + size_text(width, height) + "): " + reason};
     }
     struct Free {
         stbi_uc* p;
@@ -231,8 +239,7 @@ Result<ColorImage> load_image_from_memory(const void* data, size_t size, const s
     } free_pixels{pixels};
     if (w != width || h != height) {
         return {ErrorCode::bad_format, in_quotes(name) + " decoded as " + size_text(w, h) +
-                                           " although its header says " +
-                                           size_text(width, height)};
+                                           " although its header says " + size_text(width, height)};
     }
     Result<ColorImage> image = ColorImage::create(w, h);
     if (!image.ok()) return image.status();
@@ -253,9 +260,9 @@ Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
     const int ok = stbi_write_png_to_func(append_png, &sink, image.width(), image.height(), 4,
                                           image.pixels().data(), image.width() * 4);
     if (!ok || sink.failed || png.empty()) {
-        return {ErrorCode::out_of_memory,
-                "cannot encode a " + size_text(image.width(), image.height()) +
-                    " image as PNG: out of memory"};
+        return {ErrorCode::out_of_memory, "cannot encode a " +
+                                              size_text(image.width(), image.height()) +
+                                              " image as PNG: out of memory"};
     }
     return png;
 }
@@ -269,8 +276,9 @@ Status save_png(const ColorImage& image, const std::string& path) {
         return {ErrorCode::invalid_argument, in_quotes(path) + " does not name a file"};
     }
     Result<std::vector<uint8_t>> png = encode_png(image);
-    if (!png.ok()) return {png.status().code(), "cannot save " + in_quotes(path) + ": " +
-                                                    png.status().message()};
+    if (!png.ok())
+        return {png.status().code(),
+                "cannot save " + in_quotes(path) + ": " + png.status().message()};
 
     // Same directory as the target, so that the rename is atomic (same file system).
     std::string temp = (target.parent_path() / ("." + file_name + ".tmp.XXXXXX")).string();

@@ -37,9 +37,8 @@ AxisFilter make_axis_filter(int src, int dst) {
         const int k = src / 2;
         f.denominator = uint32_t(src);
         for (int i = 0; i < dst; ++i) {
-            f.taps[i] = {3,
-                         {2 * i, 2 * i + 1, 2 * i + 2},
-                         {uint32_t(k - i), uint32_t(k), uint32_t(i + 1)}};
+            f.taps[i] = {
+                3, {2 * i, 2 * i + 1, 2 * i + 2}, {uint32_t(k - i), uint32_t(k), uint32_t(i + 1)}};
         }
     }
     return f;
@@ -51,8 +50,31 @@ uint32_t pack_rgba8(const std::array<uint64_t, 4>& channels) {
     return texel;
 }
 
+// The common case, both sizes even and RGBA8: each channel is (a + b + c + d + 2) / 4, the same
+// as the general path gives, computed two channels at a time in 16-bit halves of a word.
+void halve_rgba8(int src_w, const uint32_t* src, int dst_w, int dst_h, uint32_t* dst) {
+    constexpr uint32_t kLow = 0x00ff00ffu, kRound = 0x00020002u;
+    for (int y = 0; y < dst_h; ++y) {
+        const uint32_t* row0 = src + size_t(2 * y) * size_t(src_w);
+        const uint32_t* row1 = row0 + src_w;
+        uint32_t* out = dst + size_t(y) * size_t(dst_w);
+        for (int x = 0; x < dst_w; ++x) {
+            const uint32_t a = row0[2 * x], b = row0[2 * x + 1], c = row1[2 * x],
+                           d = row1[2 * x + 1];
+            const uint32_t even = (a & kLow) + (b & kLow) + (c & kLow) + (d & kLow) + kRound;
+            const uint32_t odd = ((a >> 8) & kLow) + ((b >> 8) & kLow) + ((c >> 8) & kLow) +
+                                 ((d >> 8) & kLow) + kRound;
+            out[x] = ((even >> 2) & kLow) | (((odd >> 2) & kLow) << 8);
+        }
+    }
+}
+
 void downsample(TextureFormat format, int src_w, int src_h, const uint32_t* src, int dst_w,
                 int dst_h, uint32_t* dst) {
+    if (format == TextureFormat::rgba8 && src_w % 2 == 0 && src_h % 2 == 0) {
+        halve_rgba8(src_w, src, dst_w, dst_h, dst);
+        return;
+    }
     const AxisFilter fx = make_axis_filter(src_w, dst_w);
     const AxisFilter fy = make_axis_filter(src_h, dst_h);
     const uint64_t denominator = uint64_t(fx.denominator) * fy.denominator;

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,8 +27,8 @@ namespace fs = std::filesystem;
 // A fresh directory per test, so tests can run in parallel and can list what they leave.
 fs::path scratch_dir() {
     const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir =
-        fs::path(TESSERA_TEST_TMPDIR) / "io" / (std::string(info->test_suite_name()) + "." + info->name());
+    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "io" /
+                         (std::string(info->test_suite_name()) + "." + info->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -162,8 +161,8 @@ TEST(ImageIo, LoadsJpeg) {
         for (int x = 0; x < w; ++x) {
             const Rgba8 p = image->at(x, y);
             const uint8_t* q = &rgb[(size_t(y) * w + x) * 3];
-            worst = std::max({worst, std::abs(p.r - q[0]), std::abs(p.g - q[1]),
-                              std::abs(p.b - q[2])});
+            worst =
+                std::max({worst, std::abs(p.r - q[0]), std::abs(p.g - q[1]), std::abs(p.b - q[2])});
             ASSERT_EQ(p.a, 255);
         }
     }
@@ -223,7 +222,6 @@ TEST(ImageIo, TruncatedFiles) {
         Result<ColorImage> image = io::load_image(path.string());
         if (keep == png->size() - 12 && image.ok()) continue;  // stb may not need IEND
         ASSERT_FALSE(image.ok()) << keep << " bytes";
-        std::printf("%s\n", image.status().message().c_str());
         EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
         expect_message_has(image.status(), "'" + path.string() + "'");
     }
@@ -250,10 +248,9 @@ TEST(ImageIo, HugeHeaderIsRefusedBeforeDecoding) {
 
 TEST(ImageIo, HugeJpegHeaderIsRefusedBeforeDecoding) {
     // SOI, an APP0 segment to skip, then a baseline SOF claiming 20000 x 30000.
-    const std::vector<uint8_t> jpeg = {0xff, 0xd8, 0xff, 0xe0, 0x00, 0x04, 0x00, 0x00,
-                                       0xff, 0xc0, 0x00, 0x11, 0x08, 0x75, 0x30, 0x4e,
-                                       0x20, 0x03, 0x01, 0x22, 0x00, 0x02, 0x11, 0x01,
-                                       0x03, 0x11, 0x01};
+    const std::vector<uint8_t> jpeg = {0xff, 0xd8, 0xff, 0xe0, 0x00, 0x04, 0x00, 0x00, 0xff,
+                                       0xc0, 0x00, 0x11, 0x08, 0x75, 0x30, 0x4e, 0x20, 0x03,
+                                       0x01, 0x22, 0x00, 0x02, 0x11, 0x01, 0x03, 0x11, 0x01};
     Result<ColorImage> image = io::load_image_from_memory(jpeg.data(), jpeg.size(), "big.jpg");
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.status().code(), ErrorCode::bad_format);

@@ -21,10 +21,9 @@ const float kNaN = std::numeric_limits<float>::quiet_NaN();
 // Coordinates and derivatives that have broken samplers before: non-finite, huge, at the edges
 // of the float-to-int conversion and of the 2^23 clamp, subnormal, signed zero, just below 1.
 const std::vector<float> kSpecials = {
-    kNaN,       kInf,        -kInf,       1e30f,        -1e30f,      FLT_MAX,   -FLT_MAX,
-    8388607.5f, 8388608.0f,  -8388609.0f, 16777216.0f,  3e9f,        -3e9f,     1e-45f,
-    -0.0f,      0.0f,        1.0f,        -1.0f,        0.99999994f, -1e-8f,    0.5f,
-    2.5e-8f,    -2147483648.0f};
+    kNaN,       kInf,        -kInf,       1e30f,  -1e30f, FLT_MAX, -FLT_MAX,      8388607.5f,
+    8388608.0f, -8388609.0f, 16777216.0f, 3e9f,   -3e9f,  1e-45f,  -0.0f,         0.0f,
+    1.0f,       -1.0f,       0.99999994f, -1e-8f, 0.5f,   2.5e-8f, -2147483648.0f};
 
 struct Inputs {
     float u, v, dxu, dxv, dyu, dyv, lod;
@@ -94,8 +93,8 @@ void expect_lane_equal(const Vec4<simd::Float<N>>& wide, int lane,
                        const Vec4<simd::Float<1>>& narrow, const std::string& what) {
     for (int c = 0; c < 4; ++c) {
         ASSERT_EQ(bits(wide[c].lane(lane)), bits(narrow[c].v))
-            << what << " lane " << lane << " channel " << c << ": " << wide[c].lane(lane)
-            << " vs " << narrow[c].v;
+            << what << " lane " << lane << " channel " << c << ": " << wide[c].lane(lane) << " vs "
+            << narrow[c].v;
     }
 }
 
@@ -249,9 +248,8 @@ void hostile_inputs_all_textures() {
     for (const Case& c : cases) {
         const std::vector<Rgba8> rgba = test::random_rgba8(rng, c.w * c.h);
         const std::vector<float> depth = test::random_r32f(rng, c.w * c.h, -4.0f, 4.0f);
-        const void* texels = c.format == TextureFormat::rgba8
-                                 ? static_cast<const void*>(rgba.data())
-                                 : depth.data();
+        const void* texels =
+            c.format == TextureFormat::rgba8 ? static_cast<const void*>(rgba.data()) : depth.data();
         Result<Texture> t = Texture::create(c.format, c.w, c.h, texels, true);
         ASSERT_TRUE(t.ok());
         const float lo = c.format == TextureFormat::rgba8 ? 0.0f : -4.0f;

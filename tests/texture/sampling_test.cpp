@@ -45,7 +45,8 @@ void expect_exact(const vec4& got, const vec4& want, const std::string& what = "
     EXPECT_EQ(got.w, want.w) << what;
 }
 
-void expect_near(const vec4& got, const vec4& want, double tolerance, const std::string& what = "") {
+void expect_near(const vec4& got, const vec4& want, double tolerance,
+                 const std::string& what = "") {
     EXPECT_NEAR(got.x, want.x, tolerance) << what;
     EXPECT_NEAR(got.y, want.y, tolerance) << what;
     EXPECT_NEAR(got.z, want.z, tolerance) << what;
@@ -75,7 +76,7 @@ Sampler make_sampler(Filter f, Wrap u, Wrap v) {
 const Rgba8 A{10, 20, 30, 40}, B{50, 60, 70, 80}, C{90, 100, 110, 120}, D{130, 140, 150, 160};
 
 class TwoByTwo : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         Result<ColorImage> i = ColorImage::create(2, 2);
         ASSERT_TRUE(i.ok());
@@ -111,8 +112,8 @@ TEST_F(TwoByTwo, BilinearMidpoints) {
         expect_near(sample1(view, s, 0.5f, 0.75f), mean({C, D}), 1e-7);
         expect_near(sample1(view, s, 0.25f, 0.5f), mean({A, C}), 1e-7);
         // A quarter of the way from A's centre to B's.
-        expect_near(sample1(view, s, 0.375f, 0.25f),
-                    (to_vec4(A) * 3.0f + to_vec4(B)) * 0.25f, 1e-6);
+        expect_near(sample1(view, s, 0.375f, 0.25f), (to_vec4(A) * 3.0f + to_vec4(B)) * 0.25f,
+                    1e-6);
     }
 }
 
@@ -147,8 +148,8 @@ TEST_F(TwoByTwo, BilinearAtTheEdgesFollowsTheWrap) {
 // A 4x1 and a 1x4 texture of distinct texels T0..T3: which texel do u (or v) = -0.25, 1.25 and
 // 2.75 (texel space -1, 5 and 11) pick?
 TEST(SamplingWrap, NearestAtOutsideCoordinates) {
-    const std::vector<Rgba8> texels = {{0, 0, 0, 255}, {1, 0, 0, 255}, {2, 0, 0, 255},
-                                       {3, 0, 0, 255}};
+    const std::vector<Rgba8> texels = {
+        {0, 0, 0, 255}, {1, 0, 0, 255}, {2, 0, 0, 255}, {3, 0, 0, 255}};
     Result<Texture> row = Texture::create(TextureFormat::rgba8, 4, 1, texels.data(), false);
     Result<Texture> column = Texture::create(TextureFormat::rgba8, 1, 4, texels.data(), false);
     ASSERT_TRUE(row.ok() && column.ok());
@@ -166,8 +167,8 @@ TEST(SamplingWrap, NearestAtOutsideCoordinates) {
         {Wrap::repeat, -1.1f, 3},           {Wrap::mirrored_repeat, 1.6f, 1},
     };
     for (const Case& c : cases) {
-        const std::string what = std::string(test::wrap_name(c.wrap)) + " at " +
-                                 std::to_string(c.coord);
+        const std::string what =
+            std::string(test::wrap_name(c.wrap)) + " at " + std::to_string(c.coord);
         const vec4 want = to_vec4(texels[c.texel]);
         // The other axis uses a different wrap mode on purpose: it must not matter.
         expect_exact(
@@ -181,13 +182,12 @@ TEST(SamplingWrap, NearestAtOutsideCoordinates) {
 }
 
 TEST(SamplingWrap, BilinearAtOutsideCoordinates) {
-    const std::vector<Rgba8> texels = {{0, 0, 0, 255}, {40, 0, 0, 255}, {80, 0, 0, 255},
-                                       {120, 0, 0, 255}};
+    const std::vector<Rgba8> texels = {
+        {0, 0, 0, 255}, {40, 0, 0, 255}, {80, 0, 0, 255}, {120, 0, 0, 255}};
     Result<Texture> row = Texture::create(TextureFormat::rgba8, 4, 1, texels.data(), false);
     ASSERT_TRUE(row.ok());
     const auto red = [&](Wrap w, float u) {
-        return sample1(row->view(), make_sampler(Filter::bilinear, w, Wrap::clamp_to_edge), u,
-                       0.5f)
+        return sample1(row->view(), make_sampler(Filter::bilinear, w, Wrap::clamp_to_edge), u, 0.5f)
                    .x *
                255.0f;
     };
@@ -196,13 +196,13 @@ TEST(SamplingWrap, BilinearAtOutsideCoordinates) {
     EXPECT_NEAR(red(Wrap::clamp_to_edge, -0.25f), 0.0f, 1e-4);     // T0, T0
     EXPECT_NEAR(red(Wrap::mirrored_repeat, -0.25f), 20.0f, 1e-4);  // T1, T0
     // u = 1.25 is 4.5: texels 4 and 5.
-    EXPECT_NEAR(red(Wrap::repeat, 1.25f), 20.0f, 1e-4);             // T0, T1
-    EXPECT_NEAR(red(Wrap::clamp_to_edge, 1.25f), 120.0f, 1e-4);     // T3, T3
-    EXPECT_NEAR(red(Wrap::mirrored_repeat, 1.25f), 100.0f, 1e-4);   // T3, T2
+    EXPECT_NEAR(red(Wrap::repeat, 1.25f), 20.0f, 1e-4);            // T0, T1
+    EXPECT_NEAR(red(Wrap::clamp_to_edge, 1.25f), 120.0f, 1e-4);    // T3, T3
+    EXPECT_NEAR(red(Wrap::mirrored_repeat, 1.25f), 100.0f, 1e-4);  // T3, T2
     // u = 2.75 is 10.5: texels 10 and 11.
-    EXPECT_NEAR(red(Wrap::repeat, 2.75f), 100.0f, 1e-4);            // T2, T3
-    EXPECT_NEAR(red(Wrap::clamp_to_edge, 2.75f), 120.0f, 1e-4);     // T3, T3
-    EXPECT_NEAR(red(Wrap::mirrored_repeat, 2.75f), 100.0f, 1e-4);   // T2, T3
+    EXPECT_NEAR(red(Wrap::repeat, 2.75f), 100.0f, 1e-4);           // T2, T3
+    EXPECT_NEAR(red(Wrap::clamp_to_edge, 2.75f), 120.0f, 1e-4);    // T3, T3
+    EXPECT_NEAR(red(Wrap::mirrored_repeat, 2.75f), 100.0f, 1e-4);  // T2, T3
 }
 
 TEST(SamplingWrap, MirroredRepeatIsSymmetric) {
@@ -262,7 +262,7 @@ TEST(SamplingLod, MatchesReferenceOnRandomDerivatives) {
 // Three constant levels, red, green and blue, built by hand (a mip chain built by the library
 // would be constant too).
 class ConstantLevels : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         red.assign(16, Rgba8{255, 0, 0, 255});
         green.assign(4, Rgba8{0, 255, 0, 255});
@@ -284,10 +284,10 @@ TEST_F(ConstantLevels, TrilinearBlendsTheTwoLevels) {
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 1.5f), {0.0f, 0.5f, 0.5f, 1.0f});
     expect_near(sample_lod1(view, s, 0.3f, 0.6f, 1.25f), {0.0f, 0.75f, 0.25f, 1.0f}, 1e-6);
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 0.0f), {1, 0, 0, 1});
-    expect_exact(sample_lod1(view, s, 0.3f, 0.6f, -3.0f), {1, 0, 0, 1});   // magnification
+    expect_exact(sample_lod1(view, s, 0.3f, 0.6f, -3.0f), {1, 0, 0, 1});  // magnification
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 1.0f), {0, 1, 0, 1});
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 2.0f), {0, 0, 1, 1});
-    expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 7.0f), {0, 0, 1, 1});    // past the last
+    expect_exact(sample_lod1(view, s, 0.3f, 0.6f, 7.0f), {0, 0, 1, 1});  // past the last
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, inf), {0, 0, 1, 1});
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, -inf), {1, 0, 0, 1});
     expect_exact(sample_lod1(view, s, 0.3f, 0.6f, std::nanf("")), {1, 0, 0, 1});
@@ -404,16 +404,17 @@ TEST(Sampling, ImageViewsSampleLikeTextures) {
 // of awkward sizes, RGBA8 and R32F.
 TEST(Sampling, MatchesReferenceModel) {
     std::mt19937 rng(2024);
-    const std::pair<int, int> sizes[] = {{1, 1}, {2, 2}, {3, 5}, {7, 4}, {16, 16}, {13, 1},
-                                         {1, 9}, {33, 17}};
+    const std::pair<int, int> sizes[] = {{1, 1},   {2, 2},  {3, 5}, {7, 4},
+                                         {16, 16}, {13, 1}, {1, 9}, {33, 17}};
     std::uniform_real_distribution<float> coord(-3.0f, 3.0f), lod(-2.0f, 7.0f), angle(0, 6.2832f);
     int compared = 0;
     for (auto [w, h] : sizes) {
         for (TextureFormat format : {TextureFormat::rgba8, TextureFormat::r32f}) {
             const std::vector<Rgba8> rgba = test::random_rgba8(rng, w * h);
             const std::vector<float> depth = test::random_r32f(rng, w * h, -4.0f, 4.0f);
-            const void* texels = format == TextureFormat::rgba8 ? static_cast<const void*>(rgba.data())
-                                                                : depth.data();
+            const void* texels = format == TextureFormat::rgba8
+                                     ? static_cast<const void*>(rgba.data())
+                                     : depth.data();
             Result<Texture> t = Texture::create(format, w, h, texels, true);
             ASSERT_TRUE(t.ok());
             const TextureView view = t->view();
@@ -443,10 +444,10 @@ TEST(Sampling, MatchesReferenceModel) {
                                 test::filter_name(f) + " " + test::wrap_name(wu) + "/" +
                                 test::wrap_name(wv) + " uv " + std::to_string(u) + "," +
                                 std::to_string(v) + " lambda " + std::to_string(lambda);
-                            expect_near(got,
-                                        {float(want[0]), float(want[1]), float(want[2]),
-                                         float(want[3])},
-                                        2e-5 * scale, what);
+                            expect_near(
+                                got,
+                                {float(want[0]), float(want[1]), float(want[2]), float(want[3])},
+                                2e-5 * scale, what);
                             ++compared;
                         }
                     }

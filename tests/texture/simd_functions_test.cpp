@@ -33,8 +33,8 @@ std::vector<float> positive_floats() {
         }
     }
     // Close to 1, where log2 is close to 0 and its relative error is the hardest to keep.
-    for (int i = -300; i <= 300; ++i) xs.push_back(std::nextafter(1.0f, i < 0 ? 0.0f : 2.0f) +
-                                                   float(i) * 1e-7f);
+    for (int i = -300; i <= 300; ++i)
+        xs.push_back(std::nextafter(1.0f, i < 0 ? 0.0f : 2.0f) + float(i) * 1e-7f);
     return xs;
 }
 
@@ -55,7 +55,7 @@ TEST(SimdFunctions, Log2Accuracy) {
             ASSERT_LE(std::fabs(got - want) / std::fabs(want), 1e-6) << x;
         }
     }
-    EXPECT_LE(worst, 2e-7) << "at x = " << worst_x;
+    EXPECT_LE(worst, 1.5e-7) << "at x = " << worst_x;
     std::printf("log2: worst error %.3g (relative, or absolute below 1) at %g\n", worst,
                 double(worst_x));
 }
@@ -89,7 +89,7 @@ TEST(SimdFunctions, Exp2Accuracy) {
             worst_x = v;
         }
     }
-    EXPECT_LE(worst, 3e-7) << "at x = " << worst_x;
+    EXPECT_LE(worst, 1.5e-7) << "at x = " << worst_x;
     std::printf("exp2: worst relative error %.3g at %g\n", worst, double(worst_x));
 }
 
@@ -131,8 +131,8 @@ TEST(SimdFunctions, PowAccuracy) {
         if (magnitude <= 2) worst_near_one = std::max(worst_near_one, error);
         worst_scaled = std::max(worst_scaled, error / (1 + magnitude));
     }
-    EXPECT_LE(worst_near_one, 1.2e-6);  // results between 1/4 and 4
-    EXPECT_LE(worst_scaled, 4e-7);
+    EXPECT_LE(worst_near_one, 5e-7);  // results between 1/4 and 4
+    EXPECT_LE(worst_scaled, 2.5e-7);
     std::printf("pow: worst relative error %.3g for results in [1/4, 4], %.3g * (1 + |y log2 x|)\n",
                 worst_near_one, worst_scaled);
 }
@@ -156,9 +156,9 @@ void check_width() {
         GTEST_SKIP() << "width " << N << " is not available in this build";
     } else {
         std::vector<float> xs = positive_floats();
-        const float specials[] = {0.0f,  -0.0f,   kInf,  -kInf,          std::nanf(""),
-                                  -1.0f, 1e-45f, 200.0f, -200.0f,        127.9f,
-                                  -150.0f, FLT_MAX, -FLT_MAX, 0.5f, 1.0f};
+        const float specials[] = {0.0f,    -0.0f,   kInf,     -kInf,   std::nanf(""),
+                                  -1.0f,   1e-45f,  200.0f,   -200.0f, 127.9f,
+                                  -150.0f, FLT_MAX, -FLT_MAX, 0.5f,    1.0f};
         for (float s : specials) xs.push_back(s);
         // Exponents for exp2 and pow: the same values, scaled into range.
         std::vector<float> ys;

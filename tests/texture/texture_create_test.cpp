@@ -23,16 +23,18 @@ std::vector<std::pair<int, int>> level_sizes(const Texture& t) {
 
 Rgba8 texel_rgba8(const TextureView& v, int level, int x, int y) {
     Rgba8 t;
-    std::memcpy(&t, static_cast<const char*>(v.levels[level].texels) +
-                        4 * (size_t(y) * v.levels[level].width + x),
+    std::memcpy(&t,
+                static_cast<const char*>(v.levels[level].texels) +
+                    4 * (size_t(y) * v.levels[level].width + x),
                 4);
     return t;
 }
 
 float texel_r32f(const TextureView& v, int level, int x, int y) {
     float f;
-    std::memcpy(&f, static_cast<const char*>(v.levels[level].texels) +
-                        4 * (size_t(y) * v.levels[level].width + x),
+    std::memcpy(&f,
+                static_cast<const char*>(v.levels[level].texels) +
+                    4 * (size_t(y) * v.levels[level].width + x),
                 4);
     return f;
 }
@@ -60,8 +62,7 @@ TEST(TextureCreate, RejectsBadSizes) {
         Result<Texture> t = Texture::create(TextureFormat::rgba8, w, h, texels.data(), true);
         ASSERT_FALSE(t.ok()) << w << "x" << h;
         EXPECT_EQ(t.status().code(), ErrorCode::invalid_argument);
-        EXPECT_NE(t.status().message().find("texture"), std::string::npos)
-            << t.status().message();
+        EXPECT_NE(t.status().message().find("texture"), std::string::npos) << t.status().message();
     }
 }
 
@@ -138,10 +139,20 @@ TEST(TextureMips, ChainSizes) {
     const std::vector<ChainCase> cases = {
         {1, 1, {{1, 1}}},
         {8, 8, {{8, 8}, {4, 4}, {2, 2}, {1, 1}}},
-        {1, 1000,
-         {{1, 1000}, {1, 500}, {1, 250}, {1, 125}, {1, 62}, {1, 31}, {1, 15}, {1, 7}, {1, 3},
+        {1,
+         1000,
+         {{1, 1000},
+          {1, 500},
+          {1, 250},
+          {1, 125},
+          {1, 62},
+          {1, 31},
+          {1, 15},
+          {1, 7},
+          {1, 3},
           {1, 1}}},
-        {1921, 1081,
+        {1921,
+         1081,
          {{1921, 1081},
           {960, 540},
           {480, 270},
@@ -157,8 +168,8 @@ TEST(TextureMips, ChainSizes) {
     };
     for (const ChainCase& c : cases) {
         const std::vector<uint32_t> texels(size_t(c.width) * c.height, 0x80808080u);
-        Result<Texture> t = Texture::create(TextureFormat::rgba8, c.width, c.height,
-                                            texels.data(), true);
+        Result<Texture> t =
+            Texture::create(TextureFormat::rgba8, c.width, c.height, texels.data(), true);
         ASSERT_TRUE(t.ok()) << t.status().message();
         EXPECT_EQ(level_sizes(*t), c.sizes) << c.width << "x" << c.height;
         const TextureView v = t->view();
@@ -211,8 +222,8 @@ TEST(TextureMips, CheckerboardAveragesToGrey) {
 TEST(TextureMips, RoundsEachChannelToNearest) {
     // One 2x2 block per channel case: sums 0+0+0+1 (0.25 -> 0), 0+0+1+1 (0.5 -> 1),
     // 0+1+1+1 (0.75 -> 1), 254+255+255+255 (254.75 -> 255).
-    const std::vector<Rgba8> texels = {{0, 0, 0, 254}, {0, 0, 1, 255}, {0, 1, 1, 255},
-                                       {1, 1, 1, 255}};
+    const std::vector<Rgba8> texels = {
+        {0, 0, 0, 254}, {0, 0, 1, 255}, {0, 1, 1, 255}, {1, 1, 1, 255}};
     Result<Texture> t = Texture::create(TextureFormat::rgba8, 2, 2, texels.data(), true);
     ASSERT_TRUE(t.ok());
     EXPECT_EQ(texel_rgba8(t->view(), 1, 0, 0), (Rgba8{0, 1, 1, 255}));
@@ -271,8 +282,16 @@ float average_r32f(const std::vector<std::pair<long long, float>>& weighted,
 
 TEST(TextureMips, MatchExactAreaAverage) {
     std::mt19937 rng(1234);
-    for (auto [w, h] : std::vector<std::pair<int, int>>{
-             {7, 5}, {13, 1}, {1, 9}, {6, 11}, {31, 17}, {64, 3}, {2, 15}}) {
+    for (auto [w, h] : std::vector<std::pair<int, int>>{{7, 5},
+                                                        {13, 1},
+                                                        {1, 9},
+                                                        {6, 11},
+                                                        {31, 17},
+                                                        {64, 3},
+                                                        {2, 15},
+                                                        {2, 2},
+                                                        {16, 8},
+                                                        {24, 40}}) {
         std::vector<Rgba8> rgba = random_rgba8(rng, w * h);
         std::vector<float> depth = random_r32f(rng, w * h, -1.0f, 1.0f);
         Result<Texture> t = Texture::create(TextureFormat::rgba8, w, h, rgba.data(), true);

@@ -88,7 +88,8 @@ inline Colour ref_bilinear(const RefLevel& l, const Sampler& s, double u, double
     const double x = u * l.width - 0.5, y = v * l.height - 0.5;
     const long long i0 = (long long)std::floor(x), j0 = (long long)std::floor(y);
     const double a = x - double(i0), b = y - double(j0);
-    const long long xi0 = ref_wrap(i0, l.width, s.wrap_u), xi1 = ref_wrap(i0 + 1, l.width, s.wrap_u);
+    const long long xi0 = ref_wrap(i0, l.width, s.wrap_u),
+                    xi1 = ref_wrap(i0 + 1, l.width, s.wrap_u);
     const long long yj0 = ref_wrap(j0, l.height, s.wrap_v),
                     yj1 = ref_wrap(j0 + 1, l.height, s.wrap_v);
     return (1 - a) * (1 - b) * l.at(xi0, yj0) + a * (1 - b) * l.at(xi1, yj0) +
@@ -96,8 +97,8 @@ inline Colour ref_bilinear(const RefLevel& l, const Sampler& s, double u, double
 }
 
 inline double ref_lod(int width, int height, double dxu, double dxv, double dyu, double dyv) {
-    const double rho = std::max(std::hypot(dxu * width, dxv * height),
-                                std::hypot(dyu * width, dyv * height));
+    const double rho =
+        std::max(std::hypot(dxu * width, dxv * height), std::hypot(dyu * width, dyv * height));
     return std::log2(rho);
 }
 
@@ -112,8 +113,7 @@ inline Colour ref_trilinear(const RefTexture& t, const Sampler& s, double u, dou
     return (1 - f) * ref_bilinear(t.levels[l0], s, u, v) + f * ref_bilinear(t.levels[l1], s, u, v);
 }
 
-inline Colour ref_sample(const RefTexture& t, const Sampler& s, double u, double v,
-                         double lambda) {
+inline Colour ref_sample(const RefTexture& t, const Sampler& s, double u, double v, double lambda) {
     switch (s.filter) {
         case Filter::nearest:
             return ref_nearest(t.levels[0], s, u, v);
@@ -170,7 +170,7 @@ inline const char* filter_name(Filter f) {
 // `bytes` of memory with an inaccessible page right after them (at_end) or right before them,
 // so that reading one byte past either end of a texture level faults.
 class GuardedBuffer {
-public:
+  public:
     GuardedBuffer(size_t bytes, bool at_end) {
         page_ = size_t(sysconf(_SC_PAGESIZE));
         const size_t body = (bytes + page_ - 1) / page_ * page_;
@@ -187,7 +187,7 @@ public:
     GuardedBuffer& operator=(const GuardedBuffer&) = delete;
     void* data() { return data_; }
 
-private:
+  private:
     size_t page_, size_;
     unsigned char* base_;
     unsigned char* data_;
@@ -195,7 +195,7 @@ private:
 
 // A copy of a texture's levels, each in guarded memory.
 class GuardedTexture {
-public:
+  public:
     GuardedTexture(const TextureView& source, bool at_end) : view_(source) {
         for (int l = 0; l < source.level_count; ++l) {
             const TextureLevel& level = source.levels[l];
@@ -207,7 +207,7 @@ public:
     }
     const TextureView& view() const { return view_; }
 
-private:
+  private:
     TextureView view_;
     std::vector<std::unique_ptr<GuardedBuffer>> buffers_;
 };

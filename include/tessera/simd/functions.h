@@ -4,17 +4,18 @@
 // is IEEE-exact at every width, so log2(x) gives the same bits for a float as for any lane of a
 // Float<N> holding x. That is what lets the reference pipeline and the SIMD pipeline agree.
 //
-// Accuracy (measured by tests/texture/simd_functions_test.cpp against the double-precision
-// std:: functions over the whole float range):
-//   log2(x):   |error| <= 2e-7 * max(1, |log2 x|) (about 3 ulp); exact for powers of two.
-//              log2(+0 or -0) = -inf, log2(+inf) = +inf, log2(x < 0 or NaN) = NaN; subnormal
-//              inputs are handled.
-//   exp2(x):   relative error <= 3e-7; exact for integer x. exp2(x) overflows to +inf from
-//              x = 128, gives subnormals below -126 and 0 below about -150; exp2(NaN) = NaN.
+// Accuracy (checked by tests/texture/simd_functions_test.cpp against the double-precision std::
+// functions over the whole float range; the worst errors seen there in brackets):
+//   log2(x):   |error| <= 1.5e-7 * max(1, |log2 x|) [7.5e-8], and relative error <= 1e-6 near
+//              x = 1 where the result is small; exact for powers of two (subnormals included).
+//              log2(+0 or -0) = -inf, log2(+inf) = +inf, log2(x < 0 or NaN) = NaN.
+//   exp2(x):   relative error <= 1.5e-7 [8.9e-8]; exact for integer x. exp2(x) overflows to
+//              +inf from x = 128, gives subnormals below -126 and 0 below about -150;
+//              exp2(NaN) = NaN.
 //   pow(x, y): exp2(y * log2(x)) for x > 0, so its relative error grows with the size of the
-//              result's exponent: <= 4e-7 * (1 + |y * log2 x|), about 1e-6 for results between
-//              1/4 and 4, about 1e-5 at the ends of the float range. pow(x, 0) = 1 for every x;
-//              pow(0, y > 0) = 0; x < 0 gives NaN.
+//              result's exponent: <= 2.5e-7 * (1 + |y * log2 x|) [1.5e-7 * (...)], i.e.
+//              <= 5e-7 for results between 1/4 and 4 [2.1e-7] and about 3e-5 at the ends of the
+//              float range. pow(x, 0) = 1 for every x; pow(0, y > 0) = 0; x < 0 gives NaN.
 #pragma once
 
 #include <cstdint>
@@ -45,9 +46,8 @@ inline Float<N> log2(Float<N> x) {
     // relatively accurate near x = 1.
     const F s = f / (F(2.0f) + f);
     const F s2 = s * s;
-    const F p = (((F(1.0f / 9.0f) * s2 + F(1.0f / 7.0f)) * s2 + F(1.0f / 5.0f)) * s2 +
-                 F(1.0f / 3.0f)) *
-                s2;
+    const F p =
+        (((F(1.0f / 9.0f) * s2 + F(1.0f / 7.0f)) * s2 + F(1.0f / 5.0f)) * s2 + F(1.0f / 3.0f)) * s2;
     const F two_log2e = F(2.88539008f);  // 2 / ln 2
     const F log2m = s * two_log2e + (s * two_log2e) * p;
     F r = to_float(e) + log2m;
