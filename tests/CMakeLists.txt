@@ -53,3 +53,8 @@ if(TESSERA_SIMD_WIDTH GREATER 1)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa_guard/run_isa_guard_test.sh
             $<TARGET_FILE:isa_guard_probe> ${_cpu_model} ${_isa_name})
 endif()
+
+if(TARGET test_tools)
+  target_compile_definitions(test_tools PRIVATE TESSERA_RENDER_PATH="$<TARGET_FILE:tessera-render>")
+  add_dependencies(test_tools tessera-render)
+endif()

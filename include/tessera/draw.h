@@ -24,7 +24,7 @@ enum class IndexType { u16, u32 };
 
 // A triangle list: three indices per triangle, u16 or u32.
 class Indices {
-public:
+  public:
     Indices(std::span<const uint16_t> indices)
         : data_(indices.data()), count_(indices.size()), type_(IndexType::u16) {}
     Indices(std::span<const uint32_t> indices)
@@ -37,7 +37,7 @@ public:
                                        : static_cast<const uint32_t*>(data_)[i];
     }
 
-private:
+  private:
     const void* data_;
     size_t count_;
     IndexType type_;
@@ -45,10 +45,10 @@ private:
 
 // Counters of one draw.
 struct DrawStats {
-    uint64_t triangles_in = 0;       // index count / 3
-    uint64_t triangles_invalid = 0;  // a vertex position was NaN or infinite
-    uint64_t triangles_culled = 0;   // back/front-face culled, outside the frustum, or zero area
-    uint64_t triangles_clipped = 0;  // crossed a clip plane and were cut
+    uint64_t triangles_in = 0;          // index count / 3
+    uint64_t triangles_invalid = 0;     // a vertex position was NaN or infinite
+    uint64_t triangles_culled = 0;      // back/front-face culled, outside the frustum, or zero area
+    uint64_t triangles_clipped = 0;     // crossed a clip plane and were cut
     uint64_t triangles_rasterized = 0;  // after clipping (a clipped triangle may give several)
     uint64_t fragments_shaded = 0;      // covered pixels that passed the depth test
     uint64_t fragments_discarded = 0;

@@ -28,7 +28,7 @@ struct TextureView;
 Status check_image_size(int width, int height, const char* what);
 
 class ColorImage {
-public:
+  public:
     ColorImage() = default;
     static Result<ColorImage> create(int width, int height);
 
@@ -50,13 +50,13 @@ public:
     // and is not resized.
     TextureView as_texture() const;
 
-private:
+  private:
     int width_ = 0, height_ = 0;
     std::vector<Rgba8> pixels_;
 };
 
 class DepthImage {
-public:
+  public:
     DepthImage() = default;
     static Result<DepthImage> create(int width, int height);
 
@@ -77,7 +77,7 @@ public:
     // sampled by a later draw.
     TextureView as_texture() const;
 
-private:
+  private:
     int width_ = 0, height_ = 0;
     std::vector<float> depths_;
 };

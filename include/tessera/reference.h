@@ -22,14 +22,22 @@ namespace tessera {
 
 inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
     switch (f) {
-        case DepthFunc::never: return false;
-        case DepthFunc::less: return fragment < stored;
-        case DepthFunc::lequal: return fragment <= stored;
-        case DepthFunc::equal: return fragment == stored;
-        case DepthFunc::greater: return fragment > stored;
-        case DepthFunc::gequal: return fragment >= stored;
-        case DepthFunc::notequal: return fragment != stored;
-        case DepthFunc::always: return true;
+        case DepthFunc::never:
+            return false;
+        case DepthFunc::less:
+            return fragment < stored;
+        case DepthFunc::lequal:
+            return fragment <= stored;
+        case DepthFunc::equal:
+            return fragment == stored;
+        case DepthFunc::greater:
+            return fragment > stored;
+        case DepthFunc::gequal:
+            return fragment >= stored;
+        case DepthFunc::notequal:
+            return fragment != stored;
+        case DepthFunc::always:
+            return true;
     }
     return false;
 }
@@ -84,8 +92,7 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
 
             double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
             const float depth = float(z < 0.0 ? 0.0 : z > 1.0 ? 1.0 : z);
-            if (use_depth &&
-                !depth_test_passes(state.depth_func, depth, target.depth->at(px, py)))
+            if (use_depth && !depth_test_passes(state.depth_func, depth, target.depth->at(px, py)))
                 continue;
 
             const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
@@ -156,8 +163,11 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
         int count = 3;
         const ClipVertex* poly[kMaxClippedVertices] = {&corner[0], &corner[1], &corner[2]};
         switch (clip_triangle(corner[0], corner[1], corner[2], K, space, polygon, count)) {
-            case ClipResult::outside: ++stats.triangles_culled; continue;
-            case ClipResult::inside: break;
+            case ClipResult::outside:
+                ++stats.triangles_culled;
+                continue;
+            case ClipResult::inside:
+                break;
             case ClipResult::clipped:
                 ++stats.triangles_clipped;
                 for (int i = 0; i < count; ++i) poly[i] = &polygon[i];

@@ -77,8 +77,7 @@ struct FragmentOutput {
 
 template <class S>
 concept Shader = requires(const S& shader, const typename S::Vertex& vertex,
-                          const FragmentInput<1, S::varying_count>& in,
-                          FragmentOutput<1>& out) {
+                          const FragmentInput<1, S::varying_count>& in, FragmentOutput<1>& out) {
     requires S::varying_count >= 0 && S::varying_count <= kMaxVaryings;
     { shader.vertex(vertex) } -> std::same_as<VertexOutput<S::varying_count>>;
     shader.template fragment<1>(in, out);

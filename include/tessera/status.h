@@ -25,7 +25,7 @@ enum class ErrorCode {
 const char* error_code_name(ErrorCode code);
 
 class [[nodiscard]] Status {
-public:
+  public:
     Status() = default;
     Status(ErrorCode code, std::string message) : code_(code), message_(std::move(message)) {}
 
@@ -36,7 +36,7 @@ public:
     ErrorCode code() const { return code_; }
     const std::string& message() const { return message_; }
 
-private:
+  private:
     ErrorCode code_ = ErrorCode::ok;
     std::string message_;
 };
@@ -44,7 +44,7 @@ private:
 // A value or the Status that explains why there is none.
 template <class T>
 class [[nodiscard]] Result {
-public:
+  public:
     Result(T value) : value_(std::move(value)) {}
     Result(Status status) : status_(std::move(status)) {}
     Result(ErrorCode code, std::string message) : status_(code, std::move(message)) {}
@@ -62,7 +62,7 @@ public:
     T& operator*() & { return *value_; }
     const T& operator*() const& { return *value_; }
 
-private:
+  private:
     Status status_;
     std::optional<T> value_;
 };

@@ -51,7 +51,7 @@ struct TextureView {
 
 // A texture that owns its texels and mip chain.
 class Texture {
-public:
+  public:
     Texture() = default;
     // Copies `width * height` texels (Rgba8 for rgba8, float for r32f) from `texels`.
     static Result<Texture> create(TextureFormat format, int width, int height, const void* texels,
@@ -71,7 +71,7 @@ public:
     // to 1x1); odd sizes weight every source texel so none is skipped.
     void build_mips();
 
-private:
+  private:
     bool has_level(int level) const { return level >= 0 && level < int(levels_.size()); }
     struct Level {
         int width, height;

@@ -14,12 +14,18 @@ constexpr int kPlaneCount = 6;
 double plane_distance(int plane, const vec4& p, const ClipSpace& s) {
     const double x = p.x, y = p.y, z = p.z, w = p.w;
     switch (plane) {
-        case 0: return x + double(s.guard_x) * w;
-        case 1: return double(s.guard_x) * w - x;
-        case 2: return y + double(s.guard_y) * w;
-        case 3: return double(s.guard_y) * w - y;
-        case 4: return z + w;
-        default: return w - z;
+        case 0:
+            return x + double(s.guard_x) * w;
+        case 1:
+            return double(s.guard_x) * w - x;
+        case 2:
+            return y + double(s.guard_y) * w;
+        case 3:
+            return double(s.guard_y) * w - y;
+        case 4:
+            return z + w;
+        default:
+            return w - z;
     }
 }
 

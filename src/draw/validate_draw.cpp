@@ -8,7 +8,8 @@ namespace tessera::detail {
 Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
                      int& width, int& height) {
     if (!target.color && !target.depth)
-        return {ErrorCode::invalid_argument, "draw: the framebuffer has neither a colour nor a depth target"};
+        return {ErrorCode::invalid_argument,
+                "draw: the framebuffer has neither a colour nor a depth target"};
     if (target.color && target.color->empty())
         return {ErrorCode::invalid_argument, "draw: the colour target is an empty image"};
     if (target.depth && target.depth->empty())

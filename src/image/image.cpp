@@ -24,8 +24,7 @@ Status allocate(std::vector<Pixel>& storage, int width, int height, const char* 
         storage.assign(size_t(width) * size_t(height), Pixel{});
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, std::string("cannot allocate ") + what + " of " +
-                                              std::to_string(width) + "x" +
-                                              std::to_string(height)};
+                                              std::to_string(width) + "x" + std::to_string(height)};
     }
     return Status::success();
 }
@@ -42,8 +41,8 @@ Status check_image_size(int width, int height, const char* what) {
     if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize) {
         return {ErrorCode::invalid_argument,
                 std::string(what) + " size " + std::to_string(width) + "x" +
-                    std::to_string(height) + " is outside 1x1 .. " +
-                    std::to_string(kMaxImageSize) + "x" + std::to_string(kMaxImageSize)};
+                    std::to_string(height) + " is outside 1x1 .. " + std::to_string(kMaxImageSize) +
+                    "x" + std::to_string(kMaxImageSize)};
     }
     return Status::success();
 }

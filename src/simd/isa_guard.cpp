@@ -25,10 +25,14 @@ Isa build_isa() {
 
 const char* isa_name(Isa isa) {
     switch (isa) {
-        case Isa::scalar: return "scalar";
-        case Isa::sse4: return "SSE4.1";
-        case Isa::avx2: return "AVX2+FMA";
-        case Isa::avx512: return "AVX-512F";
+        case Isa::scalar:
+            return "scalar";
+        case Isa::sse4:
+            return "SSE4.1";
+        case Isa::avx2:
+            return "AVX2+FMA";
+        case Isa::avx512:
+            return "AVX-512F";
     }
     return "unknown";
 }
@@ -37,9 +41,12 @@ bool cpu_supports(Isa isa) {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
     switch (isa) {
-        case Isa::scalar: return true;
-        case Isa::sse4: return __builtin_cpu_supports("sse4.1");
-        case Isa::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+        case Isa::scalar:
+            return true;
+        case Isa::sse4:
+            return __builtin_cpu_supports("sse4.1");
+        case Isa::avx2:
+            return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
         case Isa::avx512:
             return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2") &&
                    __builtin_cpu_supports("fma");

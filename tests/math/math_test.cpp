@@ -80,7 +80,8 @@ TEST(Mat4, InverseTimesMatrixIsTheIdentity) {
         expect_mat_near(inverse(m) * m, mat4::identity(), 2e-4f);
         expect_mat_near(m * inverse(m), mat4::identity(), 2e-4f);
     }
-    const mat4 vp = mat4::perspective(1, 1.5f, 0.1f, 100) * mat4::look_at({1, 2, 3}, {0, 0, 0}, {0, 1, 0});
+    const mat4 vp =
+        mat4::perspective(1, 1.5f, 0.1f, 100) * mat4::look_at({1, 2, 3}, {0, 0, 0}, {0, 1, 0});
     expect_mat_near(inverse(vp) * vp, mat4::identity(), 1e-4f);
 }
 
@@ -123,8 +124,8 @@ void check_lanes_match_scalar() {
     using F = Float<N>;
     std::mt19937 rng(N);
     std::uniform_real_distribution<float> d(-4, 4);
-    const mat4 m = mat4::perspective(1.1f, 1.3f, 0.2f, 40) *
-                   mat4::look_at({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
+    const mat4 m =
+        mat4::perspective(1.1f, 1.3f, 0.2f, 40) * mat4::look_at({1, 2, 5}, {0, 0, 0}, {0, 1, 0});
     float px[N], py[N], pz[N];
     for (int i = 0; i < N; ++i) px[i] = d(rng), py[i] = d(rng), pz[i] = d(rng);
     const Vec3<F> p{F::load(px), F::load(py), F::load(pz)};

@@ -61,8 +61,8 @@ TEST(Coverage, RandomTrianglesMatchTheIndependentRule) {
             for (int x = 0; x < size; ++x)
                 ASSERT_EQ(run.at(x, y), oracle_covers(p[0], p[1], p[2], x, y) ? 1 : 0)
                     << "trial " << trial << " pixel " << x << "," << y << " triangle (" << p[0].x
-                    << "," << p[0].y << ") (" << p[1].x << "," << p[1].y << ") (" << p[2].x
-                    << "," << p[2].y << ")";
+                    << "," << p[0].y << ") (" << p[1].x << "," << p[1].y << ") (" << p[2].x << ","
+                    << p[2].y << ")";
     }
 }
 
@@ -174,10 +174,8 @@ TEST_P(FullScreenQuad, CoversEveryPixelOnce) {
     CoverageRun run(w, h);
     // Clip-space corners exactly on the target's border: pixel centres are never on an edge
     // except the diagonal's.
-    std::vector<ClipSpaceVertex> v{{{-1, -1, 0, 1}, {}},
-                                   {{1, -1, 0, 1}, {}},
-                                   {{1, 1, 0, 1}, {}},
-                                   {{-1, 1, 0, 1}, {}}};
+    std::vector<ClipSpaceVertex> v{
+        {{-1, -1, 0, 1}, {}}, {{1, -1, 0, 1}, {}}, {{1, 1, 0, 1}, {}}, {{-1, 1, 0, 1}, {}}};
     const DrawStats stats = run.draw(v, {0, 1, 2, 0, 2, 3}, CullMode::back);
     EXPECT_EQ(stats.triangles_rasterized, 2u);
     int wrong = 0;
@@ -187,9 +185,8 @@ TEST_P(FullScreenQuad, CoversEveryPixelOnce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TargetSizes, FullScreenQuad,
-                         ::testing::Values(std::pair{1, 1}, std::pair{1, 1000},
-                                           std::pair{1000, 1}, std::pair{1921, 1081},
-                                           std::pair{7, 3}));
+                         ::testing::Values(std::pair{1, 1}, std::pair{1, 1000}, std::pair{1000, 1},
+                                           std::pair{1921, 1081}, std::pair{7, 3}));
 
 TEST(Coverage, HalfScreenTriangleOnOddTargets) {
     // The triangle (-1,-1), (1,-1), (-1,1) in NDC is the lower-left half of the picture; its

@@ -53,21 +53,15 @@ TEST_P(DepthFunctions, SecondDrawPassesExactlyWhenTheFunctionSays) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllFunctions, DepthFunctions,
-    ::testing::Values(DepthCase{DepthFunc::never, -0.5f, false},
-                      DepthCase{DepthFunc::less, -0.5f, true},
-                      DepthCase{DepthFunc::less, 0.0f, false},
-                      DepthCase{DepthFunc::less, 0.5f, false},
-                      DepthCase{DepthFunc::lequal, 0.0f, true},
-                      DepthCase{DepthFunc::lequal, 0.5f, false},
-                      DepthCase{DepthFunc::equal, 0.0f, true},
-                      DepthCase{DepthFunc::equal, -0.5f, false},
-                      DepthCase{DepthFunc::greater, 0.5f, true},
-                      DepthCase{DepthFunc::greater, 0.0f, false},
-                      DepthCase{DepthFunc::gequal, 0.0f, true},
-                      DepthCase{DepthFunc::gequal, -0.5f, false},
-                      DepthCase{DepthFunc::notequal, 0.5f, true},
-                      DepthCase{DepthFunc::notequal, 0.0f, false},
-                      DepthCase{DepthFunc::always, 0.5f, true}));
+    ::testing::Values(
+        DepthCase{DepthFunc::never, -0.5f, false}, DepthCase{DepthFunc::less, -0.5f, true},
+        DepthCase{DepthFunc::less, 0.0f, false}, DepthCase{DepthFunc::less, 0.5f, false},
+        DepthCase{DepthFunc::lequal, 0.0f, true}, DepthCase{DepthFunc::lequal, 0.5f, false},
+        DepthCase{DepthFunc::equal, 0.0f, true}, DepthCase{DepthFunc::equal, -0.5f, false},
+        DepthCase{DepthFunc::greater, 0.5f, true}, DepthCase{DepthFunc::greater, 0.0f, false},
+        DepthCase{DepthFunc::gequal, 0.0f, true}, DepthCase{DepthFunc::gequal, -0.5f, false},
+        DepthCase{DepthFunc::notequal, 0.5f, true}, DepthCase{DepthFunc::notequal, 0.0f, false},
+        DepthCase{DepthFunc::always, 0.5f, true}));
 
 TEST(DepthWrite, OffKeepsTheStoredDepthButWritesColour) {
     Targets t(4, 4);
@@ -147,16 +141,16 @@ TEST(Indices, U16AndU32GiveTheSamePicture) {
     ASSERT_TRUE(reference::draw(shader, std::span<const ClipSpaceVertex>(v),
                                 std::span<const uint32_t>(i32), DrawState{}, b.framebuffer())
                     .ok());
-    EXPECT_TRUE(std::equal(a.color.pixels().begin(), a.color.pixels().end(),
-                           b.color.pixels().begin()));
+    EXPECT_TRUE(
+        std::equal(a.color.pixels().begin(), a.color.pixels().end(), b.color.pixels().begin()));
     EXPECT_NE(a.color.at(8, 8), (Rgba8{0, 0, 0, 0}));
 }
 
 TEST(BadInput, NonFiniteVertexDropsOnlyItsTriangle) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
-    for (vec4 bad : {vec4(nan, 0, 0, 1), vec4(0, inf, 0, 1), vec4(0, 0, 0, nan),
-                     vec4(0, 0, -inf, 1)}) {
+    for (vec4 bad :
+         {vec4(nan, 0, 0, 1), vec4(0, inf, 0, 1), vec4(0, 0, 0, nan), vec4(0, 0, -inf, 1)}) {
         Targets t(8, 8);
         auto v = full_screen(0.0f, {1, 1, 1, 1});
         v.push_back({bad, {}});

@@ -39,15 +39,9 @@ struct RecordingShader {
             if (!in.active.lane(l)) continue;
             const int x = int(in.position.x.lane(l)), y = int(in.position.y.lane(l));
             Sample& s = (*samples)[size_t(y) * width + x];
-            s = {true,
-                 in[0].lane(l),
-                 in[1].lane(l),
-                 in[2].lane(l),
-                 in[3].lane(l),
-                 in[4].lane(l),
-                 in.depth.lane(l),
-                 in.ddx(0).lane(l),
-                 in.ddy(1).lane(l)};
+            s = {
+                true,          in[0].lane(l),    in[1].lane(l),     in[2].lane(l),    in[3].lane(l),
+                in[4].lane(l), in.depth.lane(l), in.ddx(0).lane(l), in.ddy(1).lane(l)};
         }
         out.color = Vec4<Float<N>>(Float<N>(1.0f));
     }
@@ -71,9 +65,9 @@ void check_against_ray_caster(const Scene& scene, const Camera& cam, int w, int 
     Targets targets(w, h);
     DrawState state;
     state.cull = CullMode::none;
-    auto stats = reference::draw(shader, std::span<const WorldVertex>(scene.vertices),
-                                 std::span<const uint32_t>(scene.indices), state,
-                                 targets.framebuffer());
+    auto stats =
+        reference::draw(shader, std::span<const WorldVertex>(scene.vertices),
+                        std::span<const uint32_t>(scene.indices), state, targets.framebuffer());
     ASSERT_TRUE(stats.ok()) << stats.status().message();
 
     int covered = 0, checked = 0;
@@ -131,10 +125,10 @@ void check_against_ray_caster(const Scene& scene, const Camera& cam, int w, int 
             const double got[5] = {s.u, s.v, s.x, s.z, s.depth};
             const char* names[5] = {"u", "v", "x", "z", "depth"};
             for (int k = 0; k < 5; ++k) {
-                const double gradient = 2 * (std::fabs(right[k] - expected[k]) +
-                                             std::fabs(down[k] - expected[k]));
-                const double tolerance = (k == 4 ? 1e-6 : 1e-4 * (1 + std::fabs(expected[k]))) +
-                                         gradient * 4.0 / 256;
+                const double gradient =
+                    2 * (std::fabs(right[k] - expected[k]) + std::fabs(down[k] - expected[k]));
+                const double tolerance =
+                    (k == 4 ? 1e-6 : 1e-4 * (1 + std::fabs(expected[k]))) + gradient * 4.0 / 256;
                 EXPECT_NEAR(got[k], expected[k], tolerance)
                     << names[k] << " at pixel " << px << "," << py;
             }
@@ -145,7 +139,8 @@ void check_against_ray_caster(const Scene& scene, const Camera& cam, int w, int 
                                      bv[2]->position);
                 return hit->b0 * bv[0]->uv.x + hit->b1 * bv[1]->uv.x + hit->b2 * bv[2]->uv.x;
             };
-            const double du_dx = (u_at(px + 0.5 + 1e-3, py + 0.5) - u_at(px + 0.5 - 1e-3, py + 0.5)) / 2e-3;
+            const double du_dx =
+                (u_at(px + 0.5 + 1e-3, py + 0.5) - u_at(px + 0.5 - 1e-3, py + 0.5)) / 2e-3;
             EXPECT_NEAR(s.du_dx, du_dx, 1e-3 * std::max(1.0, std::fabs(du_dx))) << px << "," << py;
         }
     }
@@ -215,9 +210,9 @@ TEST(Perspective, TriangleEntirelyBehindTheEyeDrawsNothing) {
     Targets targets(32, 32);
     DrawState state;
     state.cull = CullMode::none;
-    auto stats = reference::draw(shader, std::span<const WorldVertex>(behind.vertices),
-                                 std::span<const uint32_t>(behind.indices), state,
-                                 targets.framebuffer());
+    auto stats =
+        reference::draw(shader, std::span<const WorldVertex>(behind.vertices),
+                        std::span<const uint32_t>(behind.indices), state, targets.framebuffer());
     ASSERT_TRUE(stats.ok());
     EXPECT_EQ(stats->triangles_culled, 1u);
     EXPECT_EQ(stats->fragments_shaded, 0u);

@@ -67,7 +67,8 @@ TEST(Texturing, RecedingCheckerboardIsPerspectiveCorrect) {
     for (int py = 0; py < h; ++py) {
         for (int px = 0; px < w; ++px) {
             // Where the pixel centre's ray meets the floor plane y = 0, in texels.
-            auto texel_coords = [&](double x, double y) -> std::optional<std::pair<double, double>> {
+            auto texel_coords = [&](double x,
+                                    double y) -> std::optional<std::pair<double, double>> {
                 const Ray ray = pixel_ray(cam, w, h, x, y);
                 if (ray.direction.y >= -1e-9) return std::nullopt;
                 const double s = -ray.origin.y / ray.direction.y;
@@ -80,10 +81,11 @@ TEST(Texturing, RecedingCheckerboardIsPerspectiveCorrect) {
             const auto cx = texel_coords(px + 1.0, py + 0.5), cy = texel_coords(px + 0.5, py + 1.0);
             if (!c || !cx || !cy) continue;
             // Skip pixels whose texel coordinate is within snapping reach of a texel boundary.
-            const double reach = 4.0 / 256 * 2 *
-                                     (std::fabs(cx->first - c->first) + std::fabs(cy->first - c->first) +
-                                      std::fabs(cx->second - c->second) + std::fabs(cy->second - c->second)) +
-                                 1e-4;
+            const double reach =
+                4.0 / 256 * 2 *
+                    (std::fabs(cx->first - c->first) + std::fabs(cy->first - c->first) +
+                     std::fabs(cx->second - c->second) + std::fabs(cy->second - c->second)) +
+                1e-4;
             auto near_boundary = [&](double s) { return std::fabs(s - std::round(s)) < reach; };
             if (near_boundary(c->first) || near_boundary(c->second)) continue;
             const int tx = ((int(std::floor(c->first)) % 8) + 8) % 8;

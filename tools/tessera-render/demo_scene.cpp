@@ -27,8 +27,8 @@ Mesh make_floor(float half, float tiles, const Texture* texture) {
 }
 
 // A torus knot tube: a sculpted-looking shape that shows shadows and specular highlights.
-Mesh make_torus_knot(const vec3& centre, float scale, const vec3& color, int p, int q,
-                     int segments, int sides) {
+Mesh make_torus_knot(const vec3& centre, float scale, const vec3& color, int p, int q, int segments,
+                     int sides) {
     Mesh m;
     auto curve = [&](float t) {
         const float r = 2.0f + std::cos(q * t);
@@ -44,8 +44,10 @@ Mesh make_torus_knot(const vec3& centre, float scale, const vec3& color, int p, 
         for (int j = 0; j <= sides; ++j) {
             const float a = 2 * kPi * j / sides;
             const vec3 n = side * std::cos(a) + up * std::sin(a);
-            append(m, {centre + (c + n * 0.22f) * scale, n,
-                       {float(i) / segments, float(j) / sides}, color});
+            append(m, {centre + (c + n * 0.22f) * scale,
+                       n,
+                       {float(i) / segments, float(j) / sides},
+                       color});
         }
     }
     for (int i = 0; i < segments; ++i)
@@ -103,7 +105,8 @@ Texture make_floor_texture() {
             const uint8_t v = grout ? 60 : dark ? 95 : 225;
             texels[y * size + x] = {uint8_t(v), uint8_t(v * 0.95f), uint8_t(v * 0.85f), 255};
         }
-    return std::move(Texture::create(TextureFormat::rgba8, size, size, texels.data(), true).value());
+    return std::move(
+        Texture::create(TextureFormat::rgba8, size, size, texels.data(), true).value());
 }
 
 }  // namespace
@@ -112,7 +115,8 @@ Scene make_demo_scene() {
     Scene scene;
     scene.floor_texture = make_floor_texture();
     scene.meshes.push_back(make_floor(8, 4, &scene.floor_texture));
-    scene.meshes.push_back(make_torus_knot({0, 1.35f, 0}, 1.0f, {0.85f, 0.55f, 0.3f}, 2, 3, 512, 24));
+    scene.meshes.push_back(
+        make_torus_knot({0, 1.35f, 0}, 1.0f, {0.85f, 0.55f, 0.3f}, 2, 3, 512, 24));
     scene.meshes.push_back(make_sphere({-2.6f, 0.8f, 1.2f}, 0.8f, {0.35f, 0.55f, 0.9f}, 48, 96));
     scene.meshes.push_back(make_box({2.5f, 0.6f, 1.4f}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.85f, 0.45f}));
     scene.eye = {5.2f, 3.6f, 7.4f};

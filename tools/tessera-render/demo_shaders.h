@@ -28,7 +28,7 @@ struct LitShader {
     mat4 view_projection;
     mat4 light_view_projection;
     vec3 eye;
-    vec3 light_dir;  // the direction light travels
+    vec3 light_dir;            // the direction light travels
     TextureView base_texture;  // empty: white
     Sampler base_sampler{Filter::trilinear, Wrap::repeat, Wrap::repeat};
     TextureView shadow_map;  // empty: no shadows
@@ -46,8 +46,8 @@ struct LitShader {
         const Vec3<F> n = normalize(in.vec3_at(3));
         Vec3<F> base = in.vec3_at(8);
         if (!base_texture.empty()) {
-            const Vec4<F> t = sample<N>(base_texture, base_sampler, in.vec2_at(6), in.ddx2(6),
-                                        in.ddy2(6));
+            const Vec4<F> t =
+                sample<N>(base_texture, base_sampler, in.vec2_at(6), in.ddx2(6), in.ddy2(6));
             base = base * t.xyz();
         }
         const Vec3<F> l = splat<F>(-normalize(light_dir));

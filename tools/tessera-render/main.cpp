@@ -107,9 +107,9 @@ struct Renderer {
         depth.clear(1.0f);
         for (const demo::Mesh& m : scene.meshes) {
             lit.base_texture = m.texture ? m.texture->view() : TextureView{};
-            auto r = reference::draw(lit, std::span(m.vertices),
-                                     std::span<const uint32_t>(m.indices), DrawState{},
-                                     Framebuffer{&color, &depth});
+            auto r =
+                reference::draw(lit, std::span(m.vertices), std::span<const uint32_t>(m.indices),
+                                DrawState{}, Framebuffer{&color, &depth});
             if (!r.ok()) return r.status();
         }
         return Status::success();
@@ -150,9 +150,8 @@ int main(int argc, char** argv) {
     const vec3 light_dir{-0.4f, -1.0f, -0.3f};
     const vec3 d = normalize(light_dir);
     const vec3 light_up = std::fabs(d.y) > 0.99f ? vec3(1, 0, 0) : vec3(0, 1, 0);
-    const mat4 light_vp =
-        mat4::orthographic(-radius, radius, -radius, radius, radius, 3 * radius) *
-        mat4::look_at(centre - d * (2 * radius), centre, light_up);
+    const mat4 light_vp = mat4::orthographic(-radius, radius, -radius, radius, radius, 3 * radius) *
+                          mat4::look_at(centre - d * (2 * radius), centre, light_up);
 
     renderer.lit.view_projection =
         mat4::perspective(fov, float(options.width) / float(options.height), near_z, far_z) *

@@ -41,10 +41,10 @@ struct EdgeFunction {
 };
 
 struct TriangleSetup {
-    WindowVertex v[3];  // in an order that makes the area positive
-    int order[3];       // which input vertex each v[i] is
-    bool front_facing;  // counter-clockwise as seen in the picture
-    int64_t area;       // twice the triangle's area in fixed-point units squared, > 0
+    WindowVertex v[3];     // in an order that makes the area positive
+    int order[3];          // which input vertex each v[i] is
+    bool front_facing;     // counter-clockwise as seen in the picture
+    int64_t area;          // twice the triangle's area in fixed-point units squared, > 0
     EdgeFunction edge[3];  // edge[i] is opposite v[i]: edge[i].at(v[i]) == area
     // Pixels whose centres lie in the triangle's bounding box, clamped to the target.
     int min_x, min_y, max_x, max_y;

@@ -155,6 +155,8 @@ inline Float<1> bit_cast_to_float(Int<1> a) {
     return r;
 }
 
+// The smallest / largest lane. Undefined if a lane is NaN; when the result is zero and the lanes
+// hold both +0 and -0, either zero may come back (the wider types reduce in a tree).
 inline float reduce_min(Float<1> a) { return a.v; }
 inline float reduce_max(Float<1> a) { return a.v; }
 
