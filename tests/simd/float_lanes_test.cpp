@@ -1,4 +1,5 @@
 // Float<N> against Float<1>, lane by lane, for every operation of the lane interface.
+#include <cfenv>
 #include <type_traits>
 
 #include "simd/lane_check.h"
@@ -189,6 +190,32 @@ TYPED_TEST(FloatLanes, Ceil) {
 }
 TYPED_TEST(FloatLanes, RoundTiesToEven) {
     EXPECT_LANES([](auto a) { return round(a); }, conversion_floats());
+}
+
+// The width-1 operations round in the current mode (nearbyint, float(int), IEEE arithmetic), so
+// the wider ones must follow MXCSR too rather than hard-code nearest-even.
+TYPED_TEST(FloatLanes, RoundingFollowsTheCurrentMode) {
+    constexpr int N = TypeParam::value;
+    const auto one = make_cases(__LINE__, kRandomRows, conversion_floats());
+    const auto two = make_cases(__LINE__, kRandomRows, floats(), floats());
+    const auto three = make_cases(__LINE__, kRandomRows, floats(), floats(), floats());
+    const auto integers = make_cases(__LINE__, kRandomRows, ints());
+    for (int mode : {FE_DOWNWARD, FE_UPWARD, FE_TOWARDZERO, FE_TONEAREST}) {
+        ASSERT_EQ(std::fesetround(mode), 0);
+        const ::testing::AssertionResult results[] = {
+            lanes_match<N>([](auto a) { return round(a); }, one),
+            lanes_match<N>([](auto a) { return round_to_int(a); }, one),
+            lanes_match<N>([](auto a) { return floor(a) + ceil(a); }, one),
+            lanes_match<N>([](auto a) { return truncate_to_int(a); }, one),
+            lanes_match<N>([](auto a) { return to_float(a); }, integers),
+            lanes_match<N>([](auto a) { return sqrt(a); }, one),
+            lanes_match<N>([](auto a, auto b) { return a + b; }, two),
+            lanes_match<N>([](auto a, auto b) { return a / b; }, two),
+            lanes_match<N>([](auto a, auto b, auto c) { return fma(a, b, c); }, three),
+        };
+        std::fesetround(FE_TONEAREST);
+        for (const auto& r : results) EXPECT_TRUE(r) << "rounding mode " << mode;
+    }
 }
 
 TYPED_TEST(FloatLanes, FmaIsFused) {

@@ -161,8 +161,9 @@ inline Float<8> floor(Float<8> a) {
 inline Float<8> ceil(Float<8> a) {
     return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC));
 }
+// In the current rounding mode, as nearbyint() at width 1: ties to even under the default MXCSR.
 inline Float<8> round(Float<8> a) {
-    return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+    return Float<8>(_mm256_round_ps(a.v, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
 }
 inline Float<8> fma(Float<8> a, Float<8> b, Float<8> c) {
 #ifdef __FMA__

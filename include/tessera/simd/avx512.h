@@ -197,8 +197,9 @@ inline Float<16> floor(Float<16> a) {
 inline Float<16> ceil(Float<16> a) {
     return Float<16>(_mm512_roundscale_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC));
 }
+// In the current rounding mode, as nearbyint() at width 1: ties to even under the default MXCSR.
 inline Float<16> round(Float<16> a) {
-    return Float<16>(_mm512_roundscale_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+    return Float<16>(_mm512_roundscale_ps(a.v, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
 }
 inline Float<16> fma(Float<16> a, Float<16> b, Float<16> c) {
     return Float<16>(_mm512_fmadd_ps(a.v, b.v, c.v));

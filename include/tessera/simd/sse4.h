@@ -100,7 +100,7 @@ inline Int<4> select(Mask<4> m, Int<4> a, Int<4> b) {
     return Int<4>(
         _mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(b.v), _mm_castsi128_ps(a.v), m.v)));
 }
-// SSE4.1 has no gather; four scalar loads are as fast as AVX2's 4-wide gather anyway.
+// SSE4.1 has no gather, and four scalar loads are no slower than a 4-wide hardware gather.
 inline Int<4> gather(const int32_t* base, Int<4> index) {
     alignas(16) int32_t i[4];
     index.store(i);
@@ -168,8 +168,9 @@ inline Float<4> floor(Float<4> a) {
 inline Float<4> ceil(Float<4> a) {
     return Float<4>(_mm_round_ps(a.v, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC));
 }
+// In the current rounding mode, as nearbyint() at width 1: ties to even under the default MXCSR.
 inline Float<4> round(Float<4> a) {
-    return Float<4>(_mm_round_ps(a.v, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+    return Float<4>(_mm_round_ps(a.v, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
 }
 inline Float<4> fma(Float<4> a, Float<4> b, Float<4> c) {
 #ifdef __FMA__
