@@ -84,7 +84,14 @@ struct Int<1> {
 inline Int<1> min(Int<1> a, Int<1> b) { return a.v < b.v ? a : b; }
 inline Int<1> max(Int<1> a, Int<1> b) { return a.v > b.v ? a : b; }
 inline Int<1> select(Mask<1> m, Int<1> a, Int<1> b) { return m.v ? a : b; }
-inline Int<1> gather(const int32_t* base, Int<1> index) { return base[index.v]; }
+// Loads through memcpy: gathers also read texels stored as other types (Rgba8), which a plain
+// int32_t access would not be allowed to alias.
+inline int32_t load_unaliased(const int32_t* base, int32_t index) {
+    int32_t r;
+    std::memcpy(&r, base + index, 4);
+    return r;
+}
+inline Int<1> gather(const int32_t* base, Int<1> index) { return load_unaliased(base, index.v); }
 inline void store_masked(int32_t* p, Mask<1> m, Int<1> x) {
     if (m.v) p[0] = x.v;
 }

@@ -104,7 +104,8 @@ inline Int<4> select(Mask<4> m, Int<4> a, Int<4> b) {
 inline Int<4> gather(const int32_t* base, Int<4> index) {
     alignas(16) int32_t i[4];
     index.store(i);
-    return Int<4>(_mm_setr_epi32(base[i[0]], base[i[1]], base[i[2]], base[i[3]]));
+    return Int<4>(_mm_setr_epi32(load_unaliased(base, i[0]), load_unaliased(base, i[1]),
+                                 load_unaliased(base, i[2]), load_unaliased(base, i[3])));
 }
 inline void store_masked(int32_t* p, Mask<4> m, Int<4> x) {
 #ifdef __AVX2__
