@@ -40,6 +40,11 @@ add_library(tessera STATIC
   src/clip/clip.cpp
   src/raster/triangle_setup.cpp
   src/draw/validate_draw.cpp
+  src/threads/thread_pool.cpp
+  src/bin/binner.cpp
+  src/raster/rasterizer.cpp
+  src/pipeline/pipeline_context.cpp
+  src/pipeline/fast_draw.cpp
 )
 add_library(tessera::tessera ALIAS tessera)
 target_include_directories(tessera PUBLIC

@@ -11,8 +11,8 @@
 #include <span>
 #include <string>
 
-#include "tessera/detail/clip.h"
-#include "tessera/detail/triangle_setup.h"
+#include "tessera/detail/primitive_setup.h"
+#include "tessera/detail/validate_draw.h"
 #include "tessera/draw.h"
 #include "tessera/image.h"
 #include "tessera/shader.h"
@@ -43,11 +43,6 @@ inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
 }
 
 namespace detail {
-
-// Checks what every pipeline requires of a draw's arguments; on success `width`/`height` are
-// the target's size.
-Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
-                     int& width, int& height);
 
 template <Shader S>
 void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVertex* const v[3],
@@ -141,64 +136,22 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
     if (Status s = validate_draw(vertices.size(), indices, target, width, height); !s.ok())
         return s;
 
-    const ClipSpace space = ClipSpace::for_target(width, height);
+    const TargetShape shape{width, height, ClipSpace::for_target(width, height)};
     DrawStats stats;
     stats.triangles_in = indices.size() / 3;
     std::array<ClipVertex, kMaxClippedVertices> polygon;
 
     for (size_t t = 0; t < indices.size(); t += 3) {
         ClipVertex corner[3];
-        bool finite = true;
         for (int i = 0; i < 3; ++i) {
             const VertexOutput<K> out = shader.vertex(vertices[indices[t + i]]);
             corner[i].position = out.position;
             for (int j = 0; j < K; ++j) corner[i].varyings[j] = out.varyings[j];
-            for (int c = 0; c < 4; ++c) finite = finite && std::isfinite(out.position[c]);
         }
-        if (!finite) {
-            ++stats.triangles_invalid;
-            continue;
-        }
-
-        int count = 3;
-        const ClipVertex* poly[kMaxClippedVertices] = {&corner[0], &corner[1], &corner[2]};
-        switch (clip_triangle(corner[0], corner[1], corner[2], K, space, polygon, count)) {
-            case ClipResult::outside:
-                ++stats.triangles_culled;
-                continue;
-            case ClipResult::inside:
-                break;
-            case ClipResult::clipped:
-                ++stats.triangles_clipped;
-                for (int i = 0; i < count; ++i) poly[i] = &polygon[i];
-                break;
-        }
-
-        WindowVertex window[kMaxClippedVertices];
-        bool usable = true;
-        for (int i = 0; i < count; ++i) {
-            // After clipping w >= 0; w == 0 only for the degenerate clip-space origin.
-            usable = usable && poly[i]->position.w > 0.0f;
-            window[i] = to_window(poly[i]->position, width, height);
-        }
-        if (!usable) {
-            ++stats.triangles_culled;
-            continue;
-        }
-        bool any_drawn = false;
-        for (int i = 1; i + 1 < count; ++i) {
-            TriangleSetup setup;
-            const int fan[3] = {0, i, i + 1};
-            if (setup_triangle(window[0], window[i], window[i + 1], state.cull, width, height,
-                               setup) != SetupResult::ok)
-                continue;
-            const ClipVertex* v[3];
-            for (int k = 0; k < 3; ++k) v[k] = poly[fan[setup.order[k]]];
-            ++stats.triangles_rasterized;
-            any_drawn = true;
-            reference_rasterize(shader, setup, v, state, target, stats);
-        }
-        if (!any_drawn) ++stats.triangles_culled;
+        setup_primitive(corner, K, state.cull, shape, polygon, stats,
+                        [&](const TriangleSetup& setup, const ClipVertex* const v[3]) {
+                            reference_rasterize(shader, setup, v, state, target, stats);
+                        });
     }
     return stats;
 }

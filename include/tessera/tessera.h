@@ -5,6 +5,7 @@
 #include "tessera/image.h"
 #include "tessera/math/mat4.h"
 #include "tessera/math/vec.h"
+#include "tessera/pipeline.h"
 #include "tessera/reference.h"
 #include "tessera/shader.h"
 #include "tessera/simd/lanes.h"

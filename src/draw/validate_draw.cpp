@@ -1,7 +1,6 @@
-// The argument checks every pipeline makes before it draws anything.
 #include <string>
 
-#include "tessera/reference.h"
+#include "tessera/detail/validate_draw.h"
 
 namespace tessera::detail {
 

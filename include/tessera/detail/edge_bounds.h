@@ -1,0 +1,19 @@
+// The smallest and largest value an edge function takes over the pixel centres of a rectangle
+// of pixels: an affine function is extreme at corners, chosen by the signs of its slopes.
+#pragma once
+
+#include "tessera/detail/triangle_setup.h"
+
+namespace tessera::detail {
+
+inline int64_t centre(int pixel) { return int64_t(pixel) * kSubPixelScale + kPixelCentre; }
+
+// Biased values: the pixel is covered by this edge when the value is >= 0.
+inline int64_t edge_min(const EdgeFunction& e, int x0, int y0, int x1, int y1) {
+    return e.at(centre(e.a >= 0 ? x0 : x1), centre(e.b >= 0 ? y0 : y1)) + e.bias;
+}
+inline int64_t edge_max(const EdgeFunction& e, int x0, int y0, int x1, int y1) {
+    return e.at(centre(e.a >= 0 ? x1 : x0), centre(e.b >= 0 ? y1 : y0)) + e.bias;
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,67 @@
+// What the fragment stage needs of a face: plane equations, in screen space, of depth, of
+// q = 1/w and of every varying times q (seed section 3.1, "interpolation deltas computed as a
+// gradient vector for each varying attribute using the plane equation").
+#pragma once
+
+#include <array>
+
+#include "tessera/detail/clip.h"
+#include "tessera/detail/triangle_setup.h"
+#include "tessera/shader.h"
+
+namespace tessera::detail {
+
+template <int K>
+struct FaceShading {
+    // Planes are written relative to a reference point: the centre of the first pixel of the
+    // face's bounding box, which depends on the triangle alone (not on tiles or threads), so
+    // every configuration interpolates bit-identically. Values at that point:
+    float x0, y0;
+    float z0, z_dx, z_dy;
+    float q0;
+    std::array<float, K> p0;        // varying * q
+    VaryingGradients<K> gradients;  // d(varying * q) and dq per pixel in x and y
+    bool front_facing;
+};
+
+// Plane equations from the set-up triangle, in double from the exact edge coefficients (the
+// barycentric gradients), like the reference pipeline's interpolation.
+template <int K>
+FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const v[3], int min_x,
+                                 int min_y) {
+    FaceShading<K> f;
+    const double inv_area = 1.0 / double(t.area);
+    const double rx = double(min_x) + 0.5, ry = double(min_y) + 0.5;
+    double l[3], dl_dx[3], dl_dy[3];
+    for (int i = 0; i < 3; ++i) {
+        dl_dx[i] = double(t.edge[i].a) * kSubPixelScale * inv_area;
+        dl_dy[i] = double(t.edge[i].b) * kSubPixelScale * inv_area;
+        l[i] = double(t.edge[i].at(int64_t(min_x) * kSubPixelScale + kPixelCentre,
+                                   int64_t(min_y) * kSubPixelScale + kPixelCentre)) *
+               inv_area;
+    }
+    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy) {
+        double r = 0, gx = 0, gy = 0;
+        for (int i = 0; i < 3; ++i) {
+            r += l[i] * value[i];
+            gx += dl_dx[i] * value[i];
+            gy += dl_dy[i] * value[i];
+        }
+        at_ref = float(r), d_dx = float(gx), d_dy = float(gy);
+    };
+    f.x0 = float(rx);
+    f.y0 = float(ry);
+    const double z[3] = {t.v[0].z, t.v[1].z, t.v[2].z};
+    plane(z, f.z0, f.z_dx, f.z_dy);
+    const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
+    plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
+    for (int j = 0; j < K; ++j) {
+        const double p[3] = {q[0] * v[0]->varyings[j], q[1] * v[1]->varyings[j],
+                             q[2] * v[2]->varyings[j]};
+        plane(p, f.p0[j], f.gradients.dx[j], f.gradients.dy[j]);
+    }
+    f.front_facing = t.front_facing;
+    return f;
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,198 @@
+// One draw through the fast pipeline: batches, and per batch the three phases with a barrier
+// between them (vertex stage + binning, rasterization, fragment stage).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <new>
+#include <span>
+
+#include "tessera/detail/face_shading.h"
+#include "tessera/detail/fast_context.h"
+#include "tessera/detail/fast_fragment.h"
+#include "tessera/detail/primitive_setup.h"
+#include "tessera/detail/validate_draw.h"
+#include "tessera/draw.h"
+#include "tessera/image.h"
+#include "tessera/shader.h"
+#include "tessera/status.h"
+
+namespace tessera::detail {
+
+inline constexpr uint32_t kVertexCacheSize = 256;  // entries, a power of two
+inline constexpr uint32_t kNoVertex = ~0u;
+
+// Triangles per batch when the configuration leaves it open: enough that each worker's share
+// of faces, bins and vertex cache fills about its L2 cache (seed Figure 4.1).
+size_t default_batch_triangles(int workers, size_t bytes_per_triangle);
+
+// Grows the grid and the workers' per-tile bins to the target and resets the vertex caches.
+void prepare_draw(PipelineContext& context, int width, int height, int varying_count,
+                  size_t shading_stride);
+
+// Adds a batch's per-worker counters to the pipeline's and the draw's.
+void collect_batch_counters(PipelineContext& context, DrawStats& stats, double raster_ms,
+                            double fragment_ms);
+
+inline double elapsed_ms(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+        .count();
+}
+
+// The vertex stage and binning of one worker's slice [begin, end) of the batch's triangles.
+template <Shader S>
+void vertex_and_bin(const S& shader, std::span<const typename S::Vertex> vertices,
+                    const Indices& indices, size_t begin, size_t end, const DrawState& state,
+                    const TargetShape& shape, WorkerState& worker, TileGrid& grid,
+                    DrawStats& stats) {
+    constexpr int K = S::varying_count;
+    constexpr size_t kEntry = 4 + K;  // floats per cached vertex
+    const auto start = std::chrono::steady_clock::now();
+    std::array<ClipVertex, kMaxClippedVertices> polygon;
+
+    for (size_t t = begin; t < end; ++t) {
+        ClipVertex corner[3];
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t index = indices[3 * t + size_t(i)];
+            const uint32_t slot = index & (kVertexCacheSize - 1);
+            float* entry = worker.cache_data.data() + slot * kEntry;
+            ++worker.cache_lookups;
+            if (worker.cache_tags[slot] == index) {
+                ++worker.cache_hits;
+            } else {
+                const VertexOutput<K> out = shader.vertex(vertices[index]);
+                for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
+                for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
+                worker.cache_tags[slot] = index;
+            }
+            corner[i].position = {entry[0], entry[1], entry[2], entry[3]};
+            for (int j = 0; j < K; ++j) corner[i].varyings[j] = entry[4 + j];
+        }
+        setup_primitive(corner, K, state.cull, shape, polygon, stats,
+                        [&](const TriangleSetup& setup, const ClipVertex* const v[3]) {
+                            RasterFace face;
+                            for (int e = 0; e < 3; ++e) face.edge[e] = setup.edge[e];
+                            face.min_x = setup.min_x, face.min_y = setup.min_y;
+                            face.max_x = setup.max_x, face.max_y = setup.max_y;
+                            worker.faces.push_back(face);
+                            const size_t offset = worker.shading.size();
+                            worker.shading.resize(offset + worker.shading_stride);
+                            new (worker.shading.data() + offset) FaceShading<K>(
+                                make_face_shading<K>(setup, v, setup.min_x, setup.min_y));
+                        });
+    }
+    const auto binning_start = std::chrono::steady_clock::now();
+    worker.vertex_ms = std::chrono::duration<double, std::milli>(binning_start - start).count();
+
+    for (size_t i = 0; i < worker.faces.size(); ++i)
+        bin_face(worker.faces[i], uint32_t(i), worker, grid);
+    worker.binning_ms = elapsed_ms(binning_start);
+}
+
+// Calls f.template operator()<Func, DepthWrite, ColorWrite>() with the draw's state as template
+// arguments, so that the fragment loop is compiled once per state.
+template <class F>
+void dispatch_fragment_state(const DrawState& state, const Framebuffer& target, F&& f) {
+    const bool has_depth = target.depth != nullptr;
+    const bool color = target.color != nullptr && state.color_write;
+    const DepthFunc func = has_depth ? state.depth_func : DepthFunc::always;
+    const bool depth_write = has_depth && state.depth_write;
+    auto with_func = [&]<bool DW, bool CW>() {
+        switch (func) {
+            case DepthFunc::never:
+                return f.template operator()<DepthFunc::never, DW, CW>();
+            case DepthFunc::less:
+                return f.template operator()<DepthFunc::less, DW, CW>();
+            case DepthFunc::lequal:
+                return f.template operator()<DepthFunc::lequal, DW, CW>();
+            case DepthFunc::equal:
+                return f.template operator()<DepthFunc::equal, DW, CW>();
+            case DepthFunc::greater:
+                return f.template operator()<DepthFunc::greater, DW, CW>();
+            case DepthFunc::gequal:
+                return f.template operator()<DepthFunc::gequal, DW, CW>();
+            case DepthFunc::notequal:
+                return f.template operator()<DepthFunc::notequal, DW, CW>();
+            case DepthFunc::always:
+                return f.template operator()<DepthFunc::always, DW, CW>();
+        }
+    };
+    if (depth_write && color) return with_func.template operator()<true, true>();
+    if (depth_write) return with_func.template operator()<true, false>();
+    if (color) return with_func.template operator()<false, true>();
+    return with_func.template operator()<false, false>();
+}
+
+template <Shader S>
+Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
+                            std::span<const typename S::Vertex> vertices, const Indices& indices,
+                            const DrawState& state, const Framebuffer& target) {
+    constexpr int K = S::varying_count;
+    int width = 0, height = 0;
+    if (Status s = validate_draw(vertices.size(), indices, target, width, height); !s.ok())
+        return s;
+    DrawStats stats;
+    stats.triangles_in = indices.size() / 3;
+    ++context.counters.draws;
+    if (indices.size() == 0) return stats;
+
+    const size_t stride = (sizeof(FaceShading<K>) + 15) / 16 * 16;
+    try {
+        prepare_draw(context, width, height, K, stride);
+    } catch (const std::bad_alloc&) {
+        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers");
+    }
+    const TargetShape shape{width, height, ClipSpace::for_target(width, height)};
+    const int workers = context.pool.size();
+    const size_t triangles = indices.size() / 3;
+    const size_t batch =
+        context.config.batch_triangles > 0
+            ? size_t(context.config.batch_triangles)
+            : default_batch_triangles(workers, sizeof(RasterFace) + stride + 3 * 4 * (4 + K));
+    std::vector<DrawStats> worker_stats(static_cast<size_t>(workers));
+
+    for (size_t first = 0; first < triangles; first += batch) {
+        begin_batch(context);
+        const size_t count = std::min(batch, triangles - first);
+        context.pool.run([&](int w) {
+            const size_t begin = first + count * size_t(w) / size_t(workers);
+            const size_t end = first + count * size_t(w + 1) / size_t(workers);
+            vertex_and_bin(shader, vertices, indices, begin, end, state, shape,
+                           context.workers[size_t(w)], context.grid, worker_stats[size_t(w)]);
+        });
+
+        TileGrid& grid = context.grid;
+        const uint32_t active = grid.queue_size.load();
+        auto start = std::chrono::steady_clock::now();
+        context.pool.run([&](int w) {
+            for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                rasterize_tile(grid.queue[i], context, context.workers[size_t(w)]);
+        });
+        const double raster_ms = elapsed_ms(start);
+
+        start = std::chrono::steady_clock::now();
+        grid.next_tile.store(0);
+        dispatch_fragment_state(state, target, [&]<DepthFunc Func, bool DW, bool CW>() {
+            context.pool.run([&](int w) {
+                TileShader<S, Func, DW, CW> tile_shader(shader, context, target);
+                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                    tile_shader.shade(grid.queue[i], context.workers[size_t(w)]);
+            });
+        });
+        collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
+    }
+    for (const DrawStats& s : worker_stats) {
+        stats.triangles_invalid += s.triangles_invalid;
+        stats.triangles_culled += s.triangles_culled;
+        stats.triangles_clipped += s.triangles_clipped;
+        stats.triangles_rasterized += s.triangles_rasterized;
+    }
+    PipelineCounters& c = context.counters;
+    c.triangles_in += stats.triangles_in;
+    c.triangles_invalid += stats.triangles_invalid;
+    c.triangles_culled += stats.triangles_culled;
+    c.triangles_clipped += stats.triangles_clipped;
+    return stats;
+}
+
+}  // namespace tessera::detail

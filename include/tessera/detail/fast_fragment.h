@@ -1,0 +1,145 @@
+// The fragment stage (seed section 3.4): after rasterization, each tile's coverage masks in
+// order; for every pixel group with covered pixels, the early depth test, interpolation with
+// one perspective divide per lane, the user's shader on a full lane, and masked writes.
+// Depth function and write masks are template parameters: the loop carries no branch on them.
+#pragma once
+
+#include "tessera/detail/face_shading.h"
+#include "tessera/detail/fast_context.h"
+#include "tessera/image.h"
+#include "tessera/shader.h"
+#include "tessera/simd/pixel_group.h"
+
+namespace tessera::detail {
+
+template <DepthFunc Func, int N>
+inline Mask<N> depth_passes(Float<N> fragment, Float<N> stored) {
+    if constexpr (Func == DepthFunc::never) return Mask<N>(false);
+    if constexpr (Func == DepthFunc::less) return fragment < stored;
+    if constexpr (Func == DepthFunc::lequal) return fragment <= stored;
+    if constexpr (Func == DepthFunc::equal) return fragment == stored;
+    if constexpr (Func == DepthFunc::greater) return fragment > stored;
+    if constexpr (Func == DepthFunc::gequal) return fragment >= stored;
+    if constexpr (Func == DepthFunc::notequal) return fragment != stored;
+    if constexpr (Func == DepthFunc::always) return Mask<N>(true);
+}
+
+// RGBA8 packed as one int per pixel: round(clamp(c, 0, 1) * 255) per channel, NaN as 0, the
+// same arithmetic as to_rgba8.
+template <int N>
+inline Int<N> pack_rgba8(const Vec4<Float<N>>& c) {
+    Int<N> packed(0);
+    for (int i = 0; i < 4; ++i) {
+        const Float<N> unit = min(max(c[i], Float<N>(0.0f)), Float<N>(1.0f));
+        packed = packed | (round_to_int(unit * Float<N>(255.0f)) << (8 * i));
+    }
+    return packed;
+}
+
+template <int N>
+struct LaneOffsets {
+    Float<N> x, y;  // each lane's pixel position within its group
+    LaneOffsets() {
+        alignas(64) float ox[N], oy[N];
+        for (int l = 0; l < N; ++l) {
+            ox[l] = float(l % simd::PixelGroup<N>::width);
+            oy[l] = float(l / simd::PixelGroup<N>::width);
+        }
+        x = Float<N>::load(ox);
+        y = Float<N>::load(oy);
+    }
+};
+
+template <Shader S, DepthFunc Func, bool DepthWrite, bool ColorWrite>
+class TileShader {
+  public:
+    static constexpr int N = simd::kWidth;
+    static constexpr int K = S::varying_count;
+    using F = Float<N>;
+    using G = simd::PixelGroup<N>;
+    static constexpr bool kReadsDepth = Func != DepthFunc::always || DepthWrite;
+
+    TileShader(const S& shader, const PipelineContext& context, const Framebuffer& target)
+        : shader_(shader), context_(context), target_(target) {}
+
+    void shade(uint32_t tile, WorkerState& counters) {
+        const TileGrid& grid = context_.grid;
+        for (const CoverageBuffer::Span& span : grid.masks[tile]) {
+            for (uint32_t i = 0; i < span.count; ++i) {
+                const CoverageMask& m = span.masks[i];
+                const WorkerState& owner = context_.workers[m.face >> kFaceIndexBits];
+                const size_t index = m.face & (kMaxFacesPerWorker - 1);
+                const auto& face = *reinterpret_cast<const FaceShading<K>*>(
+                    owner.shading.data() + index * owner.shading_stride);
+                if (m.kind == MaskKind::tile) {
+                    // Whole tiles are walked block by block, to stay in the L1 cache.
+                    for (int by = 0; by < grid.tile_size; by += kBlockSize)
+                        for (int bx = 0; bx < grid.tile_size; bx += kBlockSize)
+                            shade_block(face, m.block_x + bx, m.block_y + by, ~0ull, counters);
+                } else {
+                    shade_block(face, m.block_x, m.block_y, m.bits, counters);
+                }
+            }
+        }
+    }
+
+  private:
+    void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
+                     WorkerState& counters) {
+        constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
+        for (int gy = 0; gy < kBlockSize; gy += G::height) {
+            for (int gx = 0; gx < kBlockSize; gx += G::width) {
+                const uint64_t group = (bits >> (gy * kBlockSize + gx)) & kGroupBits;
+                if (group) shade_group(face, bx + gx, by + gy, uint32_t(group), counters);
+            }
+        }
+    }
+
+    void shade_group(const FaceShading<K>& face, int x, int y, uint32_t group_bits,
+                     WorkerState& counters) {
+        const Mask<N> covered = Mask<N>::from_bits(group_bits);
+        const F px = F(float(x) + 0.5f) + lanes_.x, py = F(float(y) + 0.5f) + lanes_.y;
+        const F dx = px - F(face.x0), dy = py - F(face.y0);
+        const F z = min(max(F(face.z0) + F(face.z_dx) * dx + F(face.z_dy) * dy, F(0.0f)), F(1.0f));
+
+        Mask<N> pass = covered;
+        float* depth_row = nullptr;
+        const ptrdiff_t stride = target_.depth ? target_.depth->width() : 0;
+        if constexpr (kReadsDepth) {
+            depth_row = target_.depth->row(y) + x;
+            pass = pass & depth_passes<Func, N>(z, simd::load_group<N>(depth_row, stride, covered));
+            if (none(pass)) return;
+        }
+
+        const VaryingGradients<K>& g = face.gradients;
+        const F q = F(face.q0) + F(g.dq_dx) * dx + F(g.dq_dy) * dy;
+        FragmentInput<N, K> in;
+        in.position = {px, py};
+        in.depth = z;
+        in.w = F(1.0f) / q;
+        for (int j = 0; j < K; ++j)
+            in.varyings[j] = (F(face.p0[j]) + F(g.dx[j]) * dx + F(g.dy[j]) * dy) * in.w;
+        in.gradients = &g;
+        in.front_facing = face.front_facing;
+        in.active = pass;
+
+        FragmentOutput<N> out;
+        shader_.template fragment<N>(in, out);
+        const Mask<N> write = and_not(out.discarded, pass);
+        counters.fragments += uint64_t(popcount(pass));
+        counters.discarded += uint64_t(popcount(pass & out.discarded));
+
+        if constexpr (DepthWrite) simd::store_group<N>(depth_row, stride, write, z);
+        if constexpr (ColorWrite) {
+            int32_t* color_row = reinterpret_cast<int32_t*>(target_.color->row(y) + x);
+            simd::store_group<N>(color_row, target_.color->width(), write, pack_rgba8(out.color));
+        }
+    }
+
+    const S& shader_;
+    const PipelineContext& context_;
+    const Framebuffer& target_;
+    LaneOffsets<N> lanes_;
+};
+
+}  // namespace tessera::detail

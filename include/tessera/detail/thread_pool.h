@@ -1,0 +1,39 @@
+// A pool of worker threads created once. run(fn) calls fn(worker) for every worker index in
+// [0, size()) at once and returns when all have finished; the calling thread is worker 0.
+// Workers spin briefly before sleeping, so back-to-back phases of a batch start quickly.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace tessera::detail {
+
+class ThreadPool {
+  public:
+    explicit ThreadPool(int workers);  // workers >= 1, the caller included
+    ~ThreadPool();
+    ThreadPool(const ThreadPool&) = delete;
+    ThreadPool& operator=(const ThreadPool&) = delete;
+
+    int size() const { return workers_; }
+    void run(const std::function<void(int worker)>& fn);
+
+  private:
+    void worker_loop(int worker);
+
+    int workers_;
+    std::vector<std::thread> threads_;
+    const std::function<void(int)>* job_ = nullptr;
+    std::atomic<uint64_t> generation_{0};
+    std::atomic<int> remaining_{0};
+    std::atomic<bool> stopping_{false};
+    std::mutex mutex_;
+    std::condition_variable wake_, done_;
+};
+
+}  // namespace tessera::detail

@@ -1,0 +1,58 @@
+// The fast pipeline: the seed paper's multithreaded, sort-middle, tile-based rasterizer.
+//
+//   draw -> batches of triangles (sized for the L2 cache)
+//        -> vertex stage, per worker thread: vertex cache, shader, clip, setup, face buffer
+//        -> binning, per worker: tiles trivially rejected / accepted / partial, own bins
+//        == barrier ==
+//        -> rasterization, per tile (atomic queue): bins in worker order, 8x8 blocks, lanes,
+//           coverage masks
+//        == barrier ==
+//        -> fragment stage, per tile: masks in order, early depth test, interpolation,
+//           the shader on full lanes, masked writes
+//
+// It covers exactly the pixels the reference pipeline covers (the same clipping and
+// fixed-point setup) and gives the same picture for every thread count and tile size.
+// The calling thread works as worker 0 during a draw, so `threads = 2` uses the caller plus
+// one pool thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "tessera/detail/fast_draw.h"
+#include "tessera/draw.h"
+#include "tessera/image.h"
+#include "tessera/pipeline_config.h"
+#include "tessera/shader.h"
+#include "tessera/status.h"
+
+namespace tessera {
+
+class Pipeline {
+  public:
+    // Errors: threads < 0 or > 256, tile size not a power of two in [16, 256], negative batch.
+    static Result<Pipeline> create(const PipelineConfig& config = {});
+    Pipeline(Pipeline&&) noexcept;
+    Pipeline& operator=(Pipeline&&) noexcept;
+    ~Pipeline();
+
+    // Same contract as reference::draw (errors, dropped triangles, DrawStats).
+    template <Shader S>
+    Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
+                           Indices indices, const DrawState& state, const Framebuffer& target) {
+        return detail::fast_draw(*context_, shader, vertices, indices, state, target);
+    }
+
+    int thread_count() const;
+    int tile_size() const;
+    int batch_triangles() const;
+    const PipelineCounters& counters() const;
+    void reset_counters();
+
+  private:
+    explicit Pipeline(std::unique_ptr<detail::PipelineContext> context);
+    std::unique_ptr<detail::PipelineContext> context_;
+};
+
+}  // namespace tessera

@@ -1,0 +1,33 @@
+// How a Pipeline is set up, and what it counts.
+#pragma once
+
+#include <cstdint>
+
+namespace tessera {
+
+struct PipelineConfig {
+    int threads = 0;          // worker threads including the caller; 0 = hardware threads
+    int tile_size = 64;       // pixels, a power of two from 16 to 256
+    int batch_triangles = 0;  // triangles per batch; 0 = sized so a batch fits the L2 cache
+};
+
+// Counters accumulated over the draws since the last reset_counters().
+struct PipelineCounters {
+    // Wall-clock time of each stage, milliseconds.
+    double vertex_ms = 0, binning_ms = 0, raster_ms = 0, fragment_ms = 0;
+    uint64_t draws = 0, batches = 0;
+    uint64_t triangles_in = 0, triangles_invalid = 0, triangles_culled = 0, triangles_clipped = 0;
+    uint64_t triangles_binned = 0;  // post-clip triangles that reached at least one tile
+    uint64_t bin_entries = 0;       // (triangle, tile) pairs
+    uint64_t tiles_active = 0;      // summed over batches
+    uint64_t masks_tile = 0, masks_block = 0, masks_partial = 0;  // coverage masks by kind
+    uint64_t fragments_shaded = 0, fragments_discarded = 0;
+    uint64_t vertex_cache_lookups = 0, vertex_cache_hits = 0;
+
+    double vertex_cache_hit_rate() const {
+        return vertex_cache_lookups ? double(vertex_cache_hits) / double(vertex_cache_lookups)
+                                    : 0.0;
+    }
+};
+
+}  // namespace tessera

@@ -1,0 +1,41 @@
+// Binning (seed section 3.2): a face goes into this worker's bin of every tile in its bounding
+// box that the three half-spaces do not reject.
+#include <algorithm>
+
+#include "tessera/detail/edge_bounds.h"
+#include "tessera/detail/fast_context.h"
+
+namespace tessera::detail {
+
+void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileGrid& grid) {
+    const int shift = grid.tile_shift, size = grid.tile_size;
+    const int tx0 = face.min_x >> shift, tx1 = face.max_x >> shift;
+    const int ty0 = face.min_y >> shift, ty1 = face.max_y >> shift;
+    bool any = false;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+        const int py0 = ty << shift, py1 = std::min(py0 + size, grid.height) - 1;
+        for (int tx = tx0; tx <= tx1; ++tx) {
+            const int px0 = tx << shift, px1 = std::min(px0 + size, grid.width) - 1;
+            bool rejected = false, accepted = true;
+            for (const EdgeFunction& e : face.edge) {
+                if (edge_max(e, px0, py0, px1, py1) < 0) rejected = true;
+                if (edge_min(e, px0, py0, px1, py1) < 0) accepted = false;
+            }
+            if (rejected) continue;
+            // A tile cut by the target's border is never "whole": its blocks are tested.
+            accepted = accepted && px1 - px0 + 1 == size && py1 - py0 + 1 == size;
+
+            const uint32_t tile = uint32_t(ty * grid.columns + tx);
+            std::vector<uint32_t>& bin = worker.bins[tile];
+            if (bin.empty()) worker.binned_tiles.push_back(tile);
+            bin.push_back(index | (accepted ? kBinAccepted : 0u));
+            ++worker.bin_entries;
+            any = true;
+            if (grid.queued[tile].exchange(1, std::memory_order_relaxed) == 0)
+                grid.queue[grid.queue_size.fetch_add(1, std::memory_order_relaxed)] = tile;
+        }
+    }
+    if (any) ++worker.binned;
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,87 @@
+// The fast pipeline's long-lived state and the Pipeline class around it.
+#include <algorithm>
+#include <string>
+#include <thread>
+
+#include "tessera/pipeline.h"
+
+namespace tessera {
+namespace detail {
+
+void TileGrid::resize(int target_width, int target_height) {
+    width = target_width;
+    height = target_height;
+    columns = (width + tile_size - 1) >> tile_shift;
+    rows = (height + tile_size - 1) >> tile_shift;
+    const int n = tile_count();
+    queued = std::make_unique<std::atomic<uint8_t>[]>(size_t(n));
+    for (int i = 0; i < n; ++i) queued[i].store(0, std::memory_order_relaxed);
+    masks.assign(size_t(n), {});
+    queue.assign(size_t(n), 0);
+    queue_size.store(0);
+    next_tile.store(0);
+}
+
+PipelineContext::PipelineContext(const PipelineConfig& c)
+    : config(c), pool(c.threads), workers(size_t(c.threads)) {
+    grid.tile_size = c.tile_size;
+    grid.tile_shift = 0;
+    while ((1 << grid.tile_shift) < c.tile_size) ++grid.tile_shift;
+}
+
+void begin_batch(PipelineContext& context) {
+    for (WorkerState& w : context.workers) {
+        for (uint32_t tile : w.binned_tiles) w.bins[tile].clear();
+        w.binned_tiles.clear();
+        w.faces.clear();
+        w.shading.clear();
+        w.coverage.clear();
+    }
+    TileGrid& grid = context.grid;
+    const uint32_t active = grid.queue_size.load();
+    for (uint32_t i = 0; i < active; ++i) {
+        const uint32_t tile = grid.queue[i];
+        grid.queued[tile].store(0, std::memory_order_relaxed);
+        grid.masks[tile].clear();
+    }
+    grid.queue_size.store(0);
+    grid.next_tile.store(0);
+}
+
+}  // namespace detail
+
+Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
+    PipelineConfig config = requested;
+    if (config.threads < 0 || config.threads > 256)
+        return {ErrorCode::invalid_argument,
+                "pipeline: threads must be 0 (all hardware threads) to 256, got " +
+                    std::to_string(config.threads)};
+    const int t = config.tile_size;
+    if (t < 16 || t > 256 || (t & (t - 1)) != 0)
+        return {
+            ErrorCode::invalid_argument,
+            "pipeline: tile size must be a power of two from 16 to 256, got " + std::to_string(t)};
+    if (config.batch_triangles < 0)
+        return {ErrorCode::invalid_argument, "pipeline: batch size must be >= 0 (0 = automatic)"};
+    if (config.threads == 0)
+        config.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    try {
+        return Pipeline(std::make_unique<detail::PipelineContext>(config));
+    } catch (const std::exception& e) {
+        return {ErrorCode::out_of_memory, std::string("pipeline: cannot start: ") + e.what()};
+    }
+}
+
+Pipeline::Pipeline(std::unique_ptr<detail::PipelineContext> context)
+    : context_(std::move(context)) {}
+Pipeline::Pipeline(Pipeline&&) noexcept = default;
+Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
+Pipeline::~Pipeline() = default;
+
+int Pipeline::thread_count() const { return context_->config.threads; }
+int Pipeline::tile_size() const { return context_->config.tile_size; }
+int Pipeline::batch_triangles() const { return context_->config.batch_triangles; }
+const PipelineCounters& Pipeline::counters() const { return context_->counters; }
+void Pipeline::reset_counters() { context_->counters = {}; }
+
+}  // namespace tessera

@@ -1,0 +1,146 @@
+// Rasterization (seed section 3.3): per tile, the faces of every worker's bin in worker order;
+// 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
+// pixels at a time. Output: coverage masks for the fragment stage.
+#include <algorithm>
+
+#include "tessera/detail/edge_bounds.h"
+#include "tessera/detail/fast_context.h"
+#include "tessera/simd/pixel_group.h"
+
+namespace tessera::detail {
+
+namespace {
+
+using simd::PixelGroup;
+
+// Pixels of the block at (bx, by) that lie inside the target.
+uint64_t target_mask(int bx, int by, int width, int height) {
+    const int w = std::min(kBlockSize, width - bx), h = std::min(kBlockSize, height - by);
+    const uint64_t row = w >= 8 ? 0xFFull : (1ull << w) - 1;
+    uint64_t m = 0;
+    for (int y = 0; y < h; ++y) m |= row << (y * 8);
+    return m;
+}
+
+// An edge that crosses a block takes values there within its range over the block, 7 (|A| +
+// |B|) with A, B the per-pixel steps; below 2^17 fixed-point units per coefficient that range is
+// under 2^28 and every value fits 32-bit lanes. Steeper edges (over 512 pixels long along an
+// axis) are tested in 64-bit scalar code.
+bool fits_32bit_lanes(const EdgeFunction& e) {
+    constexpr int64_t kLimit = int64_t(1) << 17;
+    return e.a < kLimit && e.a > -kLimit && e.b < kLimit && e.b > -kLimit;
+}
+
+// Pixels of the block covered by edge e, N lanes at a time in 32-bit lanes.
+template <int N>
+uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by) {
+    using G = PixelGroup<N>;
+    const int64_t step_x = e.a * kSubPixelScale, step_y = e.b * kSubPixelScale;
+    const int64_t origin = e.at(centre(bx), centre(by)) + e.bias;
+    Int<N> lane_offset;
+    {
+        alignas(64) int32_t offsets[N];
+        for (int l = 0; l < N; ++l)
+            offsets[l] = int32_t(step_x * (l % G::width) + step_y * (l / G::width));
+        lane_offset = Int<N>::load(offsets);
+    }
+    uint64_t bits = 0;
+    for (int gy = 0; gy < kBlockSize; gy += G::height) {
+        for (int gx = 0; gx < kBlockSize; gx += G::width) {
+            const Int<N> value = Int<N>(int32_t(origin + step_x * gx + step_y * gy)) + lane_offset;
+            const uint64_t group = (value >= Int<N>(0)).bits();
+            bits |= group << (gy * kBlockSize + gx);
+        }
+    }
+    return bits;
+}
+
+// The same in 64-bit scalar code, for faces whose edges are too steep for 32-bit lanes.
+uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by) {
+    uint64_t bits = 0;
+    for (int y = 0; y < kBlockSize; ++y)
+        for (int x = 0; x < kBlockSize; ++x)
+            if (e.covers(centre(bx + x), centre(by + y))) bits |= 1ull << (y * kBlockSize + x);
+    return bits;
+}
+
+// Collects one tile's masks as spans of the worker's segmented buffer.
+class MaskWriter {
+  public:
+    MaskWriter(CoverageBuffer& buffer, std::vector<CoverageBuffer::Span>& spans)
+        : buffer_(buffer), spans_(spans) {}
+    void emit(uint64_t bits, uint32_t face, int x, int y, MaskKind kind) {
+        CoverageMask& m = buffer_.append();
+        m = {bits, face, uint16_t(x), uint16_t(y), kind};
+        if (spans_.empty() || spans_.back().masks + spans_.back().count != &m)
+            spans_.push_back({&m, 0});
+        ++spans_.back().count;
+    }
+
+  private:
+    CoverageBuffer& buffer_;
+    std::vector<CoverageBuffer::Span>& spans_;
+};
+
+}  // namespace
+
+void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
+    TileGrid& grid = context.grid;
+    const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
+    const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
+    const int px1 = std::min(px0 + grid.tile_size, grid.width) - 1;
+    const int py1 = std::min(py0 + grid.tile_size, grid.height) - 1;
+    MaskWriter writer(out.coverage, grid.masks[tile]);
+
+    for (size_t w = 0; w < context.workers.size(); ++w) {
+        const WorkerState& worker = context.workers[w];
+        for (const uint32_t entry : worker.bins[tile]) {
+            const uint32_t index = entry & ~kBinAccepted;
+            const uint32_t face_id = uint32_t(w) << kFaceIndexBits | index;
+            if (entry & kBinAccepted) {
+                writer.emit(~0ull, face_id, px0, py0, MaskKind::tile);
+                ++out.masks_tile;
+                continue;
+            }
+            const RasterFace& face = worker.faces[index];
+            const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
+            const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
+            const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
+            for (int by = y0; by <= y1; by += kBlockSize) {
+                for (int bx = x0; bx <= x1; bx += kBlockSize) {
+                    const int bx1 = std::min(bx + kBlockSize, grid.width) - 1;
+                    const int by1 = std::min(by + kBlockSize, grid.height) - 1;
+                    bool rejected = false;
+                    unsigned crossing = 0;  // edges that cut the block
+                    for (int i = 0; i < 3; ++i) {
+                        const EdgeFunction& e = face.edge[i];
+                        if (edge_max(e, bx, by, bx1, by1) < 0) {
+                            rejected = true;
+                            break;
+                        }
+                        if (edge_min(e, bx, by, bx1, by1) < 0) crossing |= 1u << i;
+                    }
+                    if (rejected) continue;
+                    const uint64_t inside = target_mask(bx, by, grid.width, grid.height);
+                    if (crossing == 0 && inside == ~0ull) {
+                        writer.emit(~0ull, face_id, bx, by, MaskKind::block);
+                        ++out.masks_block;
+                        continue;
+                    }
+                    uint64_t bits = inside;
+                    for (int i = 0; i < 3 && bits; ++i) {
+                        if (!(crossing & (1u << i))) continue;
+                        const EdgeFunction& e = face.edge[i];
+                        bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<simd::kWidth>(e, bx, by)
+                                                    : edge_block_mask_scalar(e, bx, by);
+                    }
+                    if (bits == 0) continue;  // never emit a mask of invisible pixels
+                    writer.emit(bits, face_id, bx, by, MaskKind::partial);
+                    ++out.masks_partial;
+                }
+            }
+        }
+    }
+}
+
+}  // namespace tessera::detail
