@@ -109,3 +109,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+
+option(TESSERA_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" OFF)
+if(TESSERA_BUILD_BENCHMARKS AND TARGET tessera_demo)
+  add_subdirectory(bench)
+endif()

@@ -16,7 +16,7 @@ function(tessera_test_module module)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240)
 endfunction()
 
-foreach(module simd math image texture clip raster reference)
+foreach(module simd math image texture clip raster reference pipeline)
   tessera_test_module(${module})
 endforeach()
 if(TESSERA_HAVE_IO)

@@ -46,9 +46,12 @@ class Pipeline {
 
     int thread_count() const;
     int tile_size() const;
-    int batch_triangles() const;
+    int batch_triangles() const;  // the configured size, or the last draw's automatic one
     const PipelineCounters& counters() const;
     void reset_counters();
+    // Bytes held by the pipeline's internal buffers (faces, bins, coverage masks, caches). They
+    // grow with the batch size, not with the draw: a draw of any length fits in the same bytes.
+    size_t internal_memory_bytes() const;
 
   private:
     explicit Pipeline(std::unique_ptr<detail::PipelineContext> context);

@@ -31,7 +31,11 @@ void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileG
             bin.push_back(index | (accepted ? kBinAccepted : 0u));
             ++worker.bin_entries;
             any = true;
-            if (grid.queued[tile].exchange(1, std::memory_order_relaxed) == 0)
+            // Read before the exchange: after its first face a tile is already queued, and a
+            // plain load keeps the workers from fighting over the flag's cache line.
+            std::atomic<uint8_t>& queued = grid.queued[tile];
+            if (queued.load(std::memory_order_relaxed) == 0 &&
+                queued.exchange(1, std::memory_order_relaxed) == 0)
                 grid.queue[grid.queue_size.fetch_add(1, std::memory_order_relaxed)] = tile;
         }
     }

@@ -80,8 +80,27 @@ Pipeline::~Pipeline() = default;
 
 int Pipeline::thread_count() const { return context_->config.threads; }
 int Pipeline::tile_size() const { return context_->config.tile_size; }
-int Pipeline::batch_triangles() const { return context_->config.batch_triangles; }
+int Pipeline::batch_triangles() const {
+    return context_->config.batch_triangles > 0 ? context_->config.batch_triangles
+                                                : int(context_->last_batch_triangles);
+}
 const PipelineCounters& Pipeline::counters() const { return context_->counters; }
 void Pipeline::reset_counters() { context_->counters = {}; }
+
+size_t Pipeline::internal_memory_bytes() const {
+    using namespace detail;
+    size_t bytes = 0;
+    for (const WorkerState& w : context_->workers) {
+        bytes += w.faces.capacity() * sizeof(RasterFace) + w.shading.capacity();
+        bytes += w.bins.capacity() * sizeof(w.bins[0]) + w.binned_tiles.capacity() * 4;
+        for (const auto& bin : w.bins) bytes += bin.capacity() * sizeof(uint32_t);
+        bytes += w.coverage.segment_count() * CoverageBuffer::kSegmentMasks * sizeof(CoverageMask);
+        bytes += w.cache_tags.capacity() * 4 + w.cache_data.capacity() * 4;
+    }
+    const TileGrid& grid = context_->grid;
+    bytes += grid.queue.capacity() * 4 + size_t(grid.tile_count()) * sizeof(grid.queued[0]);
+    for (const auto& spans : grid.masks) bytes += spans.capacity() * sizeof(spans[0]);
+    return bytes;
+}
 
 }  // namespace tessera

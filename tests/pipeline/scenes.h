@@ -121,7 +121,8 @@ inline float log_uniform(std::mt19937& rng, float lo, float hi) {
 // target, centres around and beyond the target, random winding, depths that poke through the
 // near and far planes. With `flat_layers`, each triangle has one depth of its own, all distinct
 // and well apart, so depth-tested draws never tie.
-inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = false) {
+inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = false,
+                    uint32_t first_id = 1) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> cx(-0.25f * w, 1.25f * w), cy(-0.25f * h, 1.25f * h);
     std::uniform_real_distribution<float> angle(0.0f, float(2 * M_PI)), spread(0.3f, 1.0f);
@@ -142,7 +143,7 @@ inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = f
             q = {2.0f * x / float(w) - 1.0f, 1.0f - 2.0f * y / float(h),
                  flat_layers ? layer_z : depth(rng), 1.0f};
         }
-        m.add_triangle(p[0], p[1], p[2], uint32_t(t + 1), rng);
+        m.add_triangle(p[0], p[1], p[2], first_id + uint32_t(t), rng);
     }
     return m;
 }
@@ -282,9 +283,12 @@ inline Mesh jittered_grid(uint32_t seed, int w, int h, int columns, int rows) {
             Fixed2 p{x0 + sx * i, y0 + sy * j};
             if (i == columns) p.x = x1;
             if (j == rows) p.y = y1;
-            if (!border) p = {p.x + jx(rng), p.y + jy(rng)};
-            // Some vertices exactly on pixel centres, where the fill rule decides.
-            if (!border && (i + j) % 7 == 0) p = {(p.x / 256) * 256 + 128, (p.y / 256) * 256 + 128};
+            // Some vertices exactly on pixel centres, where the fill rule decides; the others
+            // jittered by under a third of a cell, so every quad stays convex.
+            if (!border && (i + j) % 7 == 0 && sx > 512 && sy > 512)
+                p = {(p.x / 256) * 256 + 128, (p.y / 256) * 256 + 128};
+            else if (!border)
+                p = {p.x + jx(rng), p.y + jy(rng)};
             m.vertices.push_back(fixed_vertex(p, w, h));
             m.vertices.back().attr[1] = float(i) / float(columns);
             m.vertices.back().attr[2] = float(j) / float(rows);

@@ -1,8 +1,8 @@
 // tessera-render: renders the built-in demo scene to a PNG.
 //
-// This first version renders with the reference pipeline and takes --out, --size, --frames and
-// --shadow-map; scene files and the rest of ../shared/render-contract.md come with the
-// render-command work.
+// This first version renders the demo scene with the fast pipeline (or the reference one) and
+// takes --out, --size, --frames, --shadow-map, --threads and --pipeline; scene files and the
+// rest of ../shared/render-contract.md come with the render-command work.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "demo_scene.h"
-#include "demo_shaders.h"
+#include "demo_frame.h"
 #include "tessera/io/image_io.h"
+#include "tessera/pipeline.h"
 #include "tessera/reference.h"
 
 namespace {
@@ -26,6 +26,8 @@ struct Options {
     int width = 1920, height = 1080;
     int frames = 1;
     int shadow_map_size = 1024;
+    int threads = 0;
+    bool reference = false;
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -41,6 +43,8 @@ void print_help() {
         "  --size WxH         image size (default 1920x1080)\n"
         "  --frames N         render N times and report the median and minimum (default 1)\n"
         "  --shadow-map N     shadow map size, 0 = no shadows (default 1024)\n"
+        "  --threads N        worker threads (default: all hardware threads)\n"
+        "  --pipeline NAME    fast (default) or reference (the single-threaded oracle)\n"
         "  --help             this text\n");
 }
 
@@ -76,6 +80,13 @@ Options parse(int argc, char** argv) {
             o.frames = parse_int(value(), "--frames", 1, 100000);
         } else if (arg == "--shadow-map") {
             o.shadow_map_size = parse_int(value(), "--shadow-map", 0, kMaxImageSize);
+        } else if (arg == "--threads") {
+            o.threads = parse_int(value(), "--threads", 1, 256);
+        } else if (arg == "--pipeline") {
+            const std::string v = value();
+            if (v != "fast" && v != "reference")
+                usage_error("--pipeline wants fast or reference, got '" + v + "'");
+            o.reference = v == "reference";
         } else {
             usage_error("unknown option '" + arg + "'");
         }
@@ -83,90 +94,29 @@ Options parse(int argc, char** argv) {
     return o;
 }
 
-struct Renderer {
-    const demo::Scene& scene;
-    Options options;
-    ColorImage color;
-    DepthImage depth, shadow;
-    demo::LitShader lit;
-    demo::ShadowShader shadow_shader;
-
-    Status render_frame() {
-        if (options.shadow_map_size > 0) {
-            shadow.clear(1.0f);
-            DrawState state;
-            state.cull = CullMode::none;
-            for (const demo::Mesh& m : scene.meshes) {
-                auto r = reference::draw(shadow_shader, std::span(m.vertices),
-                                         std::span<const uint32_t>(m.indices), state,
-                                         Framebuffer{nullptr, &shadow});
-                if (!r.ok()) return r.status();
-            }
-        }
-        color.clear(vec4(0.1f, 0.1f, 0.12f, 1.0f));
-        depth.clear(1.0f);
-        for (const demo::Mesh& m : scene.meshes) {
-            lit.base_texture = m.texture ? m.texture->view() : TextureView{};
-            auto r =
-                reference::draw(lit, std::span(m.vertices), std::span<const uint32_t>(m.indices),
-                                DrawState{}, Framebuffer{&color, &depth});
-            if (!r.ok()) return r.status();
-        }
-        return Status::success();
-    }
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
     const Options options = parse(argc, argv);
     const demo::Scene scene = demo::make_demo_scene();
 
-    Renderer renderer{scene, options, {}, {}, {}, {}, {}};
-    auto color = ColorImage::create(options.width, options.height);
-    auto depth = DepthImage::create(options.width, options.height);
-    if (!color.ok() || !depth.ok()) {
-        std::fprintf(stderr, "tessera-render: %s\n", color.status().message().c_str());
+    auto pipeline = Pipeline::create({options.threads, 64, 0});
+    if (!pipeline.ok()) {
+        std::fprintf(stderr, "tessera-render: %s\n", pipeline.status().message().c_str());
         return 1;
     }
-    renderer.color = std::move(color.value());
-    renderer.depth = std::move(depth.value());
-    if (options.shadow_map_size > 0) {
-        auto shadow = DepthImage::create(options.shadow_map_size, options.shadow_map_size);
-        if (!shadow.ok()) {
-            std::fprintf(stderr, "tessera-render: %s\n", shadow.status().message().c_str());
-            return 1;
-        }
-        renderer.shadow = std::move(shadow.value());
+    auto frame =
+        demo::DemoFrame::create(scene, {options.width, options.height, options.shadow_map_size});
+    if (!frame.ok()) {
+        std::fprintf(stderr, "tessera-render: %s\n", frame.status().message().c_str());
+        return 1;
     }
-
-    // The scene's camera with the render contract's near/far rule, and its light camera.
-    const vec3 centre = (scene.bounds_min + scene.bounds_max) * 0.5f;
-    const float radius = length(scene.bounds_max - scene.bounds_min) * 0.5f;
-    const float fov = 45.0f * 3.14159265358979f / 180.0f;
-    const vec3 eye = scene.eye;
-    const float dist = length(eye - centre);
-    const float near_z = std::max(dist - 2 * radius, 0.01f * radius), far_z = dist + 2 * radius;
-    const vec3 light_dir{-0.4f, -1.0f, -0.3f};
-    const vec3 d = normalize(light_dir);
-    const vec3 light_up = std::fabs(d.y) > 0.99f ? vec3(1, 0, 0) : vec3(0, 1, 0);
-    const mat4 light_vp = mat4::orthographic(-radius, radius, -radius, radius, radius, 3 * radius) *
-                          mat4::look_at(centre - d * (2 * radius), centre, light_up);
-
-    renderer.lit.view_projection =
-        mat4::perspective(fov, float(options.width) / float(options.height), near_z, far_z) *
-        mat4::look_at(eye, scene.target, vec3(0, 1, 0));
-    renderer.lit.light_view_projection = light_vp;
-    renderer.lit.eye = eye;
-    renderer.lit.light_dir = light_dir;
-    renderer.lit.shadow_map =
-        options.shadow_map_size > 0 ? renderer.shadow.as_texture() : TextureView{};
-    renderer.shadow_shader.light_view_projection = light_vp;
+    Pipeline* fast = options.reference ? nullptr : &pipeline.value();
 
     std::vector<double> times;
     for (int f = 0; f < options.frames; ++f) {
         const auto start = std::chrono::steady_clock::now();
-        if (Status s = renderer.render_frame(); !s.ok()) {
+        if (Status s = frame->render(fast); !s.ok()) {
             std::fprintf(stderr, "tessera-render: %s\n", s.message().c_str());
             return 1;
         }
@@ -174,7 +124,7 @@ int main(int argc, char** argv) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count());
     }
-    if (Status s = io::save_png(renderer.color, options.out); !s.ok()) {
+    if (Status s = io::save_png(frame->color(), options.out); !s.ok()) {
         std::fprintf(stderr, "tessera-render: %s\n", s.message().c_str());
         return 1;
     }
@@ -183,9 +133,22 @@ int main(int argc, char** argv) {
     const double median = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
     size_t triangles = 0;
     for (const demo::Mesh& m : scene.meshes) triangles += m.indices.size() / 3;
-    std::printf("wrote %s (%dx%d, %zu triangles, reference pipeline)\n", options.out.c_str(),
-                options.width, options.height, triangles);
+    std::printf("wrote %s (%dx%d, %zu triangles, %s pipeline, %d threads)\n", options.out.c_str(),
+                options.width, options.height, triangles, options.reference ? "reference" : "fast",
+                options.reference ? 1 : pipeline->thread_count());
     std::printf("frame time: median %.1f ms, min %.1f ms over %d frame%s\n", median, times[0],
                 options.frames, options.frames == 1 ? "" : "s");
+    if (!options.reference) {
+        const PipelineCounters& c = pipeline->counters();
+        const double f = double(options.frames);
+        std::printf(
+            "per frame: vertex %.1f ms, binning %.1f ms, rasterization %.1f ms, fragment %.1f ms; "
+            "%.0f fragments, %.0f%% vertex cache hits, %.0f tiles, masks %.0f tile / %.0f block / "
+            "%.0f partial\n",
+            c.vertex_ms / f, c.binning_ms / f, c.raster_ms / f, c.fragment_ms / f,
+            double(c.fragments_shaded) / f, 100.0 * c.vertex_cache_hit_rate(),
+            double(c.tiles_active) / f, double(c.masks_tile) / f, double(c.masks_block) / f,
+            double(c.masks_partial) / f);
+    }
     return 0;
 }

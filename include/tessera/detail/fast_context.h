@@ -12,6 +12,7 @@
 
 #include "tessera/detail/thread_pool.h"
 #include "tessera/detail/triangle_setup.h"
+#include "tessera/draw.h"
 #include "tessera/pipeline_config.h"
 
 namespace tessera::detail {
@@ -76,8 +77,11 @@ class CoverageBuffer {
     size_t segment_ = 0, used_ = 0;
 };
 
-// Everything one worker owns: nothing here is written by another thread.
-struct WorkerState {
+// Everything one worker owns: nothing here is written by another thread. Aligned so that two
+// workers' counters never share a cache line.
+struct alignas(128) WorkerState {
+    DrawStats stats;  // of the current draw
+
     std::vector<RasterFace> faces;
     std::vector<std::byte> shading;  // per-face shading data, laid out by the shader's varyings
     size_t shading_stride = 0;
@@ -127,6 +131,7 @@ struct PipelineContext {
     std::vector<WorkerState> workers;
     TileGrid grid;
     PipelineCounters counters;
+    size_t last_batch_triangles = 0;  // the batch size the last draw used
 
     explicit PipelineContext(const PipelineConfig& c);
 };

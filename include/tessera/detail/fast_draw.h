@@ -149,7 +149,8 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         context.config.batch_triangles > 0
             ? size_t(context.config.batch_triangles)
             : default_batch_triangles(workers, sizeof(RasterFace) + stride + 3 * 4 * (4 + K));
-    std::vector<DrawStats> worker_stats(static_cast<size_t>(workers));
+    context.last_batch_triangles = batch;
+    for (WorkerState& w : context.workers) w.stats = {};
 
     for (size_t first = 0; first < triangles; first += batch) {
         begin_batch(context);
@@ -158,7 +159,8 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
             const size_t begin = first + count * size_t(w) / size_t(workers);
             const size_t end = first + count * size_t(w + 1) / size_t(workers);
             vertex_and_bin(shader, vertices, indices, begin, end, state, shape,
-                           context.workers[size_t(w)], context.grid, worker_stats[size_t(w)]);
+                           context.workers[size_t(w)], context.grid,
+                           context.workers[size_t(w)].stats);
         });
 
         TileGrid& grid = context.grid;
@@ -181,7 +183,8 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         });
         collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
     }
-    for (const DrawStats& s : worker_stats) {
+    for (const WorkerState& w : context.workers) {
+        const DrawStats& s = w.stats;
         stats.triangles_invalid += s.triangles_invalid;
         stats.triangles_culled += s.triangles_culled;
         stats.triangles_clipped += s.triangles_clipped;

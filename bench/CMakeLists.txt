@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp)
+target_link_libraries(tessera_bench PRIVATE tessera_demo benchmark::benchmark_main)
+target_compile_options(tessera_bench PRIVATE ${TESSERA_WARNINGS})
+
+# Peak memory of one very long draw: internal buffers are bounded by the batch, not the draw.
+add_executable(tessera_memory_bench memory_bench.cpp)
+target_link_libraries(tessera_memory_bench PRIVATE tessera)
+target_compile_options(tessera_memory_bench PRIVATE ${TESSERA_WARNINGS})
