@@ -184,8 +184,8 @@ Frame render_fast(Pipeline& pipeline, int w, int h, SceneFn&& scene, bool ids = 
 // Comparisons. Each returns an AssertionResult whose message locates the first mismatch.
 
 struct Tolerance {
-    int color = 1;         // per 8-bit channel
-    float depth = 1e-6f;   // absolute
+    int color = 1;        // per 8-bit channel
+    float depth = 1e-6f;  // absolute
 };
 inline constexpr Tolerance kPromised{1, 1e-6f};
 inline constexpr Tolerance kExact{0, 0.0f};
@@ -199,7 +199,8 @@ inline std::string rgba(Rgba8 c) {
 // Shaders of these tests write alpha 1 and targets are cleared to alpha 0, so alpha tells
 // whether a pixel was written at all: a colour mismatch there is a coverage mismatch.
 inline ::testing::AssertionResult images_match(const Targets& expected, const Targets& actual,
-                                               Tolerance tol, const char* expected_name = "reference",
+                                               Tolerance tol,
+                                               const char* expected_name = "reference",
                                                const char* actual_name = "fast") {
     const int w = expected.color.width(), h = expected.color.height();
     if (actual.color.width() != w || actual.color.height() != h)
@@ -211,8 +212,8 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const Rgba8 a = expected.color.at(x, y), b = actual.color.at(x, y);
-            const int dc = std::max({std::abs(a.r - b.r), std::abs(a.g - b.g),
-                                     std::abs(a.b - b.b), std::abs(a.a - b.a)});
+            const int dc = std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b),
+                                     std::abs(a.a - b.a)});
             const float da = expected.depth.at(x, y), db = actual.depth.at(x, y);
             const double dd = std::fabs(double(da) - double(db));
             const bool depth_wrong = !(dd <= tol.depth) && !(std::isnan(da) && std::isnan(db));
@@ -229,12 +230,12 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
     if (first_x < 0) return ::testing::AssertionSuccess();
     const Rgba8 a = expected.color.at(first_x, first_y), b = actual.color.at(first_x, first_y);
     auto fail = ::testing::AssertionFailure();
-    fail << "on a " << w << "x" << h << " target, " << colour_bad << " pixels differ in colour by more than "
-         << tol.color << " (" << coverage_bad << " of them in coverage) and " << depth_bad
-         << " in depth by more than " << tol.depth << ".\n  first at pixel (" << first_x << ", "
-         << first_y << "): " << expected_name << " " << rgba(a) << " depth "
-         << expected.depth.at(first_x, first_y) << ", " << actual_name << " " << rgba(b)
-         << " depth " << actual.depth.at(first_x, first_y);
+    fail << "on a " << w << "x" << h << " target, " << colour_bad
+         << " pixels differ in colour by more than " << tol.color << " (" << coverage_bad
+         << " of them in coverage) and " << depth_bad << " in depth by more than " << tol.depth
+         << ".\n  first at pixel (" << first_x << ", " << first_y << "): " << expected_name << " "
+         << rgba(a) << " depth " << expected.depth.at(first_x, first_y) << ", " << actual_name
+         << " " << rgba(b) << " depth " << actual.depth.at(first_x, first_y);
     if (coverage_bad) {
         fail << ((a.a == 0) != (b.a == 0)
                      ? (a.a == 0 ? " [covered only by " + std::string(actual_name) + "]"
@@ -265,9 +266,8 @@ inline std::string id_list(std::vector<uint32_t> ids) {
 inline ::testing::AssertionResult records_match(const PixelRecord& expected,
                                                 const PixelRecord& actual) {
     if (actual.outside != 0)
-        return ::testing::AssertionFailure()
-               << actual.outside << " active lanes lay outside the " << actual.width << "x"
-               << actual.height << " target";
+        return ::testing::AssertionFailure() << actual.outside << " active lanes lay outside the "
+                                             << actual.width << "x" << actual.height << " target";
     uint64_t bad = 0;
     int fx = -1, fy = -1;
     std::vector<uint32_t> e, a;
@@ -291,8 +291,7 @@ inline ::testing::AssertionResult records_match(const PixelRecord& expected,
     auto fail = ::testing::AssertionFailure();
     fail << bad << " pixels of " << expected.width << "x" << expected.height
          << " are shaded differently; first at pixel (" << fx << ", " << fy
-         << "): reference shaded " << expected.count[i] << " fragments, fast "
-         << actual.count[i];
+         << "): reference shaded " << expected.count[i] << " fragments, fast " << actual.count[i];
     if (expected.keep_ids && actual.keep_ids) {
         std::vector<uint32_t> p = expected.ids[i], q = actual.ids[i];
         std::sort(p.begin(), p.end());
@@ -343,13 +342,20 @@ void expect_matches_reference(const std::string& what, int w, int h, SceneFn&& s
                               const std::vector<PipelineConfig>& configs,
                               CompareOptions options = {}) {
     const Frame expected = render_reference(w, h, scene, options.ids);
-    ASSERT_TRUE(expected.status.ok()) << what << ": reference failed: " << expected.status.message();
+    ASSERT_TRUE(expected.status.ok())
+        << what << ": reference failed: " << expected.status.message();
     std::optional<Frame> first;
     PipelineConfig first_config{};
+    // The first few failing configurations are reported in full; usually all fail alike.
     int failing = 0;
+    bool told = false;
     auto report = [&](const std::string& message) {
-        if (failing < 4) ADD_FAILURE() << message;
-        if (failing == 4) ADD_FAILURE() << what << ": further failures not reported";
+        if (failing < 4) {
+            ADD_FAILURE() << message;
+        } else if (!told) {
+            ADD_FAILURE() << what << ": further failing configurations not reported";
+            told = true;
+        }
     };
     for (const PipelineConfig& config : configs) {
         std::optional<Pipeline> pipeline = make_pipeline(config);
@@ -380,9 +386,9 @@ void expect_matches_reference(const std::string& what, int w, int h, SceneFn&& s
             }
         }
         if (first) {
-            if (const auto r = images_match(first->targets, got.targets, kExact,
-                                            describe(first_config).c_str(),
-                                            describe(config).c_str());
+            if (const auto r =
+                    images_match(first->targets, got.targets, kExact,
+                                 describe(first_config).c_str(), describe(config).c_str());
                 !r) {
                 report(where + ": not bit-identical to " + describe(first_config) + ": " +
                        r.message());

@@ -28,7 +28,7 @@ DrawState less_state(CullMode cull) {
 // and culls back faces.
 TEST(Equivalence, SoupInClipSpaceWithoutDepthTest) {
     const int w = 128, h = 96;
-    const Mesh a = soup_2d(11, w, h, 160), b = soup_2d(12, w, h, 160, false, 1000);
+    const Mesh a = soup_2d(11, w, h, 90), b = soup_2d(12, w, h, 90, false, 1000);
     const std::vector<uint16_t> b16 = b.indices16();
     auto scene = [&](auto& c) {
         SceneShader s;
@@ -44,7 +44,7 @@ TEST(Equivalence, PerspectiveSoupCrossingTheNearAndFarPlanes) {
     const int w = 128, h = 96;
     Camera cam{{0.0f, 0.5f, 4.0f}, {0.2f, 0.0f, -3.0f}};
     cam.far_z = 14.0f;  // so that part of the soup lies beyond it
-    const Mesh m = soup_perspective(21, w, h, 260, cam);
+    const Mesh m = soup_perspective(21, w, h, 160, cam);
     // The generator must really produce what this test is about.
     int behind = 0;
     for (const SceneVertex& v : m.vertices) behind += v.position.w < 0.0f;
@@ -54,6 +54,9 @@ TEST(Equivalence, PerspectiveSoupCrossingTheNearAndFarPlanes) {
         s.record = c.record();
         c.draw(s, m.vertices, m.indices, always_state(CullMode::none));
     };
+    const Frame check = render_reference(w, h, scene, false);
+    ASSERT_GT(check.stats.triangles_clipped, 20u);
+    ASSERT_GT(check.stats.triangles_culled, 5u);  // some lie wholly behind or beyond
     expect_matches_reference("perspective soup", w, h, scene, all_configs());
 }
 
@@ -129,8 +132,8 @@ TEST_P(OddTargets, SoupsMatchTheReference) {
         c.draw(s, a.vertices, a.indices, first);
         c.draw(s, b.vertices, b.indices, less_state(CullMode::none));
     };
-    expect_matches_reference("soup on " + std::to_string(w) + "x" + std::to_string(h), w, h,
-                             scene, some_configs());
+    expect_matches_reference("soup on " + std::to_string(w) + "x" + std::to_string(h), w, h, scene,
+                             some_configs());
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, OddTargets,

@@ -27,7 +27,8 @@ std::vector<PipelineConfig> order_configs() {
 TEST(Order, LastSubmittedTriangleEndsOnTop) {
     const int w = 256, h = 128;
     std::mt19937 rng(2024);
-    std::uniform_int_distribution<int64_t> x(-64 * 256, (w + 64) * 256), y(-64 * 256, (h + 64) * 256);
+    std::uniform_int_distribution<int64_t> x(-64 * 256, (w + 64) * 256),
+        y(-64 * 256, (h + 64) * 256);
     std::uniform_int_distribution<int64_t> small(-6 * 256, 6 * 256);
     const int count = 150;
     std::vector<std::array<Fixed2, 3>> tris(count);
@@ -41,7 +42,8 @@ TEST(Order, LastSubmittedTriangleEndsOnTop) {
             for (Fixed2& p : tris[t]) p = {x(rng), y(rng)};
         }
         const uint32_t base = uint32_t(m.vertices.size());
-        for (const Fixed2& p : tris[t]) m.vertices.push_back(fixed_vertex(p, w, h, uint32_t(t + 1)));
+        for (const Fixed2& p : tris[t])
+            m.vertices.push_back(fixed_vertex(p, w, h, uint32_t(t + 1)));
         m.indices.insert(m.indices.end(), {base, base + 1, base + 2});
     }
 
@@ -79,7 +81,8 @@ TEST(Order, LastSubmittedTriangleEndsOnTop) {
                 wrong_count += got.record.count[i] != expected_count[i];
             }
         EXPECT_EQ(wrong, 0) << describe(config) << ": first wrong pixel (" << fx << ", " << fy
-                            << "): expected " << (fx >= 0 ? rgba(expected[size_t(fy) * w + fx]) : "")
+                            << "): expected "
+                            << (fx >= 0 ? rgba(expected[size_t(fy) * w + fx]) : "")
                             << " (triangle id = r + 256 g), got "
                             << (fx >= 0 ? rgba(got.targets.color.at(fx, fy)) : "");
         EXPECT_EQ(wrong_count, 0) << describe(config) << ": pixels shaded a wrong number of times";
@@ -120,8 +123,13 @@ void expect_every_pixel_once(const std::string& what, std::vector<std::optional<
     }
 }
 
+// Small batches with more threads than cores cost a scheduler wake-up per batch, so meshes of
+// many thousands of triangles get the large-batch list.
 std::vector<PipelineConfig> watertight_configs() {
-    return {{1, 16, 0}, {2, 32, 1}, {3, 16, 7}, {8, 64, 0}, {2, 128, 1000}};
+    return {{1, 16, 0}, {2, 32, 1}, {3, 16, 7}, {8, 64, 1}, {2, 128, 1000}};
+}
+std::vector<PipelineConfig> big_mesh_configs() {
+    return {{1, 16, 0}, {2, 32, 1}, {3, 16, 1000}, {8, 64, 0}, {2, 128, 7}};
 }
 
 std::vector<std::optional<Pipeline>> make_pipelines(const std::vector<PipelineConfig>& configs) {
@@ -148,7 +156,8 @@ TEST(Watertight, TwoTrianglesSharingAnEdge) {
         const Fixed2 tl{-256, -256}, tr{(w + 1) * 256, -256}, bl{-256, (h + 1) * 256},
             br{(w + 1) * 256, (h + 1) * 256};
         Mesh m;
-        for (const Fixed2& p : {tl, bl, bottom, top, tr, br}) m.vertices.push_back(fixed_vertex(p, w, h));
+        for (const Fixed2& p : {tl, bl, bottom, top, tr, br})
+            m.vertices.push_back(fixed_vertex(p, w, h));
         m.indices = {0, 1, 2, 0, 2, 3, 3, 2, 5, 3, 5, 4};
         expect_every_pixel_once("shared edge trial " + std::to_string(trial), pipes, configs, w, h,
                                 m);
@@ -184,11 +193,11 @@ TEST(Watertight, FanAroundOneVertex) {
 
 TEST(Watertight, DenseGridMeshes) {
     const int w = 128, h = 64;
-    const auto configs = watertight_configs();
+    const auto configs = big_mesh_configs();
     auto pipes = make_pipelines(configs);
     // Cells of several pixels, of about one pixel, and of a fraction of a pixel.
-    for (auto [columns, rows] : {std::pair{13, 7}, std::pair{40, 20}, std::pair{130, 66},
-                                 std::pair{300, 150}}) {
+    for (auto [columns, rows] :
+         {std::pair{13, 7}, std::pair{40, 20}, std::pair{130, 66}, std::pair{300, 150}}) {
         const Mesh m = jittered_grid(uint32_t(columns * 31 + rows), w, h, columns, rows);
         expect_every_pixel_once("grid " + std::to_string(columns) + "x" + std::to_string(rows),
                                 pipes, configs, w, h, m);
@@ -206,7 +215,7 @@ TEST(Watertight, GridThroughU16IndicesMatchesTheReference) {
         s.record = c.record();
         c.draw(s, m.vertices, i16, counting_state());
     };
-    expect_matches_reference("u16 grid", w, h, scene, watertight_configs());
+    expect_matches_reference("u16 grid", w, h, scene, big_mesh_configs());
 }
 
 // A camera inside a closed box whose six faces are grids sharing their border vertices: every
@@ -225,8 +234,8 @@ Mesh box_around(const Camera& cam, int w, int h, int n) {
                     p[axis] = side;
                     p[(axis + 1) % 3] = lattice(i);
                     p[(axis + 2) % 3] = lattice(j);
-                    m.vertices.push_back(
-                        {vp * vec4(p, 1.0f), {0, float(i) / float(n), float(j) / float(n), 0, 0, 0}});
+                    m.vertices.push_back({vp * vec4(p, 1.0f),
+                                          {0, float(i) / float(n), float(j) / float(n), 0, 0, 0}});
                 }
             }
             for (int j = 0; j < n; ++j) {
@@ -243,7 +252,7 @@ Mesh box_around(const Camera& cam, int w, int h, int n) {
 
 TEST(Watertight, InsideAClosedBoxThroughClipping) {
     const int w = 128, h = 96;
-    const auto configs = watertight_configs();
+    const auto configs = big_mesh_configs();
     auto pipes = make_pipelines(configs);
     std::mt19937 rng(404);
     std::uniform_real_distribution<float> d(-1.0f, 1.0f);
@@ -284,7 +293,8 @@ TEST_P(FullScreenQuad, CoversEveryPixelOnce) {
     m.indices = {0, 1, 2, 0, 2, 3};
     const bool big = size_t(w) * size_t(h) > 1000000;
     const std::vector<PipelineConfig> configs =
-        big ? std::vector<PipelineConfig>{{2, 64, 0}, {3, 16, 1}} : watertight_configs();
+        big ? std::vector<PipelineConfig>{{2, 64, 0}, {3, 16, 1}, {8, 128, 1}}
+            : watertight_configs();
     auto pipes = make_pipelines(configs);
     expect_every_pixel_once("full-screen quad", pipes, configs, w, h, m);
 }

@@ -24,7 +24,7 @@ struct SceneVertex {
 };
 
 enum class Paint {
-    gradient,     // colour from uv (and facing): smooth, so the 1-unit tolerance means something
+    gradient,     // colour from uv, depth and facing: smooth, so a 1-unit tolerance means something
     lit,          // gradient times diffuse light from the interpolated, normalised normal
     derivatives,  // blue from the exact screen-space derivatives of uv
     id,           // red/green encode the triangle id exactly: comparisons of it are exact
@@ -50,8 +50,7 @@ struct SceneShader {
         if (record) {
             for (int l = 0; l < N; ++l)
                 if (in.active.lane(l))
-                    record->add(in.position.x.lane(l), in.position.y.lane(l),
-                                uint32_t(id.lane(l)));
+                    record->add(in.position.x.lane(l), in.position.y.lane(l), uint32_t(id.lane(l)));
         }
         if (discard_pattern) {
             // Every fourth pixel along a diagonal pattern, and every triangle whose id is 1 mod 5.
@@ -63,7 +62,9 @@ struct SceneShader {
             out.discard((i - quotient * five) == Int<N>(1));
         }
         const F u = in[1], v = in[2];
-        Vec3<F> c{saturate(u), saturate(v), saturate(F(1.0f) - F(0.5f) * (u + v))};
+        // Blue mixes in the fragment's depth, so that a wrong in.depth shows in the picture.
+        Vec3<F> c{saturate(u), saturate(v),
+                  saturate(F(0.5f) - F(0.25f) * (u + v) + F(0.5f) * in.depth)};
         if (!in.front_facing) c = {c.z, c.x, c.y};
         switch (paint) {
             case Paint::gradient:
@@ -98,8 +99,7 @@ struct Mesh {
     std::vector<SceneVertex> vertices;
     std::vector<uint32_t> indices;
 
-    void add_triangle(const vec4& a, const vec4& b, const vec4& c, uint32_t id,
-                      std::mt19937& rng) {
+    void add_triangle(const vec4& a, const vec4& b, const vec4& c, uint32_t id, std::mt19937& rng) {
         std::uniform_real_distribution<float> unit(0.0f, 1.0f);
         const uint32_t base = uint32_t(vertices.size());
         for (const vec4& p : {a, b, c}) {
@@ -152,7 +152,7 @@ inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = f
 // vertices), some beyond the far plane.
 inline Mesh soup_perspective(uint32_t seed, int w, int h, int count, const Camera& cam) {
     std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> box(-6.0f, 6.0f), ahead(-14.0f, 3.0f);
+    std::uniform_real_distribution<float> box(-6.0f, 6.0f), ahead(-14.0f, 7.0f);
     std::uniform_real_distribution<float> dir(-1.0f, 1.0f);
     const mat4 vp = cam.view_projection(w, h);
     Mesh m;
@@ -232,9 +232,9 @@ inline void add_sphere(Mesh& m, const mat4& vp, vec3 centre, float radius, int r
             const float phi = 2.0f * float(M_PI) * float(j) / float(segments);
             const vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta),
                          std::sin(theta) * std::sin(phi)};
-            m.vertices.push_back({vp * vec4(centre + n * radius, 1.0f),
-                                  {0, float(j) / float(segments), float(i) / float(rings), n.x,
-                                   n.y, n.z}});
+            m.vertices.push_back(
+                {vp * vec4(centre + n * radius, 1.0f),
+                 {0, float(j) / float(segments), float(i) / float(rings), n.x, n.y, n.z}});
         }
     }
     for (int i = 0; i < rings; ++i) {

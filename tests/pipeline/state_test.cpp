@@ -19,8 +19,8 @@ Mesh tilted_quad(float shift, uint32_t id) {
     const float u[4] = {0, 1, 1, 0}, v[4] = {0, 0, 1, 1};
     Mesh m;
     for (int i = 0; i < 4; ++i)
-        m.vertices.push_back(
-            {{x[i] * w[i], y[i] * w[i], (z[i] + shift) * w[i], w[i]}, {float(id), u[i], v[i], 0, 0, 0}});
+        m.vertices.push_back({{x[i] * w[i], y[i] * w[i], (z[i] + shift) * w[i], w[i]},
+                              {float(id), u[i], v[i], 0, 0, 0}});
     m.indices = {0, 1, 2, 0, 2, 3};
     return m;
 }
@@ -154,10 +154,10 @@ TEST(WriteMasks, ColourOnlyAndDepthOnlyTargets) {
                 st.depth_func = func;
                 c.draw(s, m.vertices, m.indices, st);
             };
-            expect_matches_reference(std::string(mode == TargetMode::color_only ? "colour-only"
-                                                                                : "depth-only") +
-                                         " " + func_name(func),
-                                     w, h, scene, some_configs());
+            expect_matches_reference(
+                std::string(mode == TargetMode::color_only ? "colour-only" : "depth-only") + " " +
+                    func_name(func),
+                w, h, scene, some_configs());
         }
     }
 }
@@ -199,8 +199,10 @@ TEST(Culling, BackFrontAndNone) {
             st.depth_func = DepthFunc::always;
             c.draw(s, m.vertices, m.indices, st);
         };
-        expect_matches_reference("cull " + std::to_string(int(cull)), w, h, scene,
-                                 some_configs());
+        const char* name = cull == CullMode::back    ? "back"
+                           : cull == CullMode::front ? "front"
+                                                     : "none";
+        expect_matches_reference(std::string("cull ") + name, w, h, scene, some_configs());
     }
 }
 
