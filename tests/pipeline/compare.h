@@ -209,6 +209,7 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
     int worst_colour = 0;
     double worst_depth = 0;
     int first_x = -1, first_y = -1, worst_cx = -1, worst_cy = -1, worst_dx = -1, worst_dy = -1;
+    int cover_x = -1, cover_y = -1;
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const Rgba8 a = expected.color.at(x, y), b = actual.color.at(x, y);
@@ -220,7 +221,7 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
             const bool coverage_wrong = (a.a == 0) != (b.a == 0);
             if (dc > tol.color) ++colour_bad;
             if (depth_wrong) ++depth_bad;
-            if (coverage_wrong) ++coverage_bad;
+            if (coverage_wrong && coverage_bad++ == 0) cover_x = x, cover_y = y;
             if ((dc > tol.color || depth_wrong) && first_x < 0) first_x = x, first_y = y;
             if (dc > worst_colour) worst_colour = dc, worst_cx = x, worst_cy = y;
             if (dd > worst_depth || (std::isnan(dd) && worst_dx < 0))
@@ -237,10 +238,9 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
          << rgba(a) << " depth " << expected.depth.at(first_x, first_y) << ", " << actual_name
          << " " << rgba(b) << " depth " << actual.depth.at(first_x, first_y);
     if (coverage_bad) {
-        fail << ((a.a == 0) != (b.a == 0)
-                     ? (a.a == 0 ? " [covered only by " + std::string(actual_name) + "]"
-                                 : " [covered only by " + std::string(expected_name) + "]")
-                     : "");
+        const bool by_expected = expected.color.at(cover_x, cover_y).a != 0;
+        fail << "\n  first coverage difference at (" << cover_x << ", " << cover_y
+             << "): written only by " << (by_expected ? expected_name : actual_name);
     }
     if (worst_cx >= 0)
         fail << "\n  largest colour difference " << worst_colour << " at (" << worst_cx << ", "
@@ -270,7 +270,6 @@ inline ::testing::AssertionResult records_match(const PixelRecord& expected,
                                              << actual.width << "x" << actual.height << " target";
     uint64_t bad = 0;
     int fx = -1, fy = -1;
-    std::vector<uint32_t> e, a;
     for (int y = 0; y < expected.height; ++y) {
         for (int x = 0; x < expected.width; ++x) {
             const size_t i = expected.index(x, y);
@@ -346,16 +345,12 @@ void expect_matches_reference(const std::string& what, int w, int h, SceneFn&& s
         << what << ": reference failed: " << expected.status.message();
     std::optional<Frame> first;
     PipelineConfig first_config{};
-    // The first few failing configurations are reported in full; usually all fail alike.
+    // The first few failing configurations are reported in full (usually all fail alike), the
+    // rest only by name at the end.
     int failing = 0;
-    bool told = false;
+    std::string unreported;
     auto report = [&](const std::string& message) {
-        if (failing < 4) {
-            ADD_FAILURE() << message;
-        } else if (!told) {
-            ADD_FAILURE() << what << ": further failing configurations not reported";
-            told = true;
-        }
+        if (failing < 4) ADD_FAILURE() << message;
     };
     for (const PipelineConfig& config : configs) {
         std::optional<Pipeline> pipeline = make_pipeline(config);
@@ -364,7 +359,7 @@ void expect_matches_reference(const std::string& what, int w, int h, SceneFn&& s
         const std::string where = what + " " + describe(config);
         if (!got.status.ok()) {
             report(where + ": draw failed: " + got.status.message());
-            ++failing;
+            if (failing++ >= 4) unreported += " " + describe(config);
             continue;
         }
         bool ok = true;
@@ -398,8 +393,11 @@ void expect_matches_reference(const std::string& what, int w, int h, SceneFn&& s
             first.emplace(std::move(got));
             first_config = config;
         }
-        if (!ok) ++failing;
+        if (!ok && failing++ >= 4) unreported += " " + describe(config);
     }
+    if (!unreported.empty())
+        ADD_FAILURE() << what << ": " << failing << " of " << configs.size()
+                      << " configurations fail; not reported above:" << unreported;
 }
 
 }  // namespace tessera::test

@@ -40,6 +40,19 @@ TEST(Equivalence, SoupInClipSpaceWithoutDepthTest) {
     expect_matches_reference("clip-space soup", w, h, scene, all_configs());
 }
 
+// The depth promise (1e-6) where it is hardest to keep: slivers whose depth sweeps the whole
+// range across a pixel or two, without a depth test so the last one's depth is compared.
+TEST(Equivalence, SteepDepthSlopesOnSlivers) {
+    const int w = 128, h = 96;
+    const Mesh m = slivers(1, w, h, 200);
+    auto scene = [&](auto& c) {
+        SceneShader s;
+        s.record = c.record();
+        c.draw(s, m.vertices, m.indices, always_state(CullMode::none));
+    };
+    expect_matches_reference("slivers", w, h, scene, some_configs());
+}
+
 TEST(Equivalence, PerspectiveSoupCrossingTheNearAndFarPlanes) {
     const int w = 128, h = 96;
     Camera cam{{0.0f, 0.5f, 4.0f}, {0.2f, 0.0f, -3.0f}};

@@ -148,6 +148,31 @@ inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = f
     return m;
 }
 
+// Long thin triangles (5 to 150 pixels long, 0.3 to 4 wide) at any angle, each vertex at its own
+// depth in (-0.99, 0.99): the depth slope across a sliver reaches the whole depth range within a
+// pixel or two, which is where depth interpolation in float loses most against the reference.
+inline Mesh slivers(uint32_t seed, int w, int h, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> px(-20.0f, float(w) + 20.0f),
+        py(-20.0f, float(h) + 20.0f);
+    std::uniform_real_distribution<float> angle(0.0f, float(2 * M_PI)), depth(-0.99f, 0.99f);
+    std::uniform_real_distribution<float> length(5.0f, 150.0f), width(0.3f, 4.0f);
+    Mesh m;
+    for (int t = 0; t < count; ++t) {
+        const float x = px(rng), y = py(rng), a = angle(rng), l = length(rng), d = width(rng);
+        const float dx = std::cos(a), dy = std::sin(a);
+        const vec2 p[3] = {{x, y},
+                           {x + dx * l, y + dy * l},
+                           {x + dx * l * 0.5f - dy * d, y + dy * l * 0.5f + dx * d}};
+        vec4 q[3];
+        for (int i = 0; i < 3; ++i)
+            q[i] = {2.0f * p[i].x / float(w) - 1.0f, 1.0f - 2.0f * p[i].y / float(h), depth(rng),
+                    1.0f};
+        m.add_triangle(q[0], q[1], q[2], uint32_t(t + 1), rng);
+    }
+    return m;
+}
+
 // Triangles in world space around a perspective camera, many of them reaching behind it (w < 0
 // vertices), some beyond the far plane.
 inline Mesh soup_perspective(uint32_t seed, int w, int h, int count, const Camera& cam) {

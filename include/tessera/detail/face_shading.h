@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "tessera/detail/clip.h"
 #include "tessera/detail/triangle_setup.h"
@@ -17,7 +18,14 @@ struct FaceShading {
     // face's bounding box, which depends on the triangle alone (not on tiles or threads), so
     // every configuration interpolates bit-identically. Values at that point:
     float x0, y0;
-    float z0, z_dx, z_dy;
+    float z_dx, z_dy;
+    // Depth is evaluated per 8x8 block from this double-precision plane, then per lane from the
+    // float slopes over at most 7 pixels: a steep sliver's depth stays within 1e-6 of the exact
+    // plane, where evaluating a float plane over a whole bounding box would not.
+    double z_ref, z_ref_dx, z_ref_dy;
+    // Depth changes by more than 2 across a block: the block's float terms would be large and
+    // cancel, so such faces (slivers seen edge-on) evaluate depth per lane in double.
+    bool steep_depth;
     float q0;
     std::array<float, K> p0;        // varying * q
     VaryingGradients<K> gradients;  // d(varying * q) and dq per pixel in x and y
@@ -40,19 +48,26 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
                                    int64_t(min_y) * kSubPixelScale + kPixelCentre)) *
                inv_area;
     }
-    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy) {
-        double r = 0, gx = 0, gy = 0;
+    auto plane_d = [&](const double value[3], double& at_ref, double& d_dx, double& d_dy) {
+        at_ref = d_dx = d_dy = 0;
         for (int i = 0; i < 3; ++i) {
-            r += l[i] * value[i];
-            gx += dl_dx[i] * value[i];
-            gy += dl_dy[i] * value[i];
+            at_ref += l[i] * value[i];
+            d_dx += dl_dx[i] * value[i];
+            d_dy += dl_dy[i] * value[i];
         }
+    };
+    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy) {
+        double r, gx, gy;
+        plane_d(value, r, gx, gy);
         at_ref = float(r), d_dx = float(gx), d_dy = float(gy);
     };
     f.x0 = float(rx);
     f.y0 = float(ry);
     const double z[3] = {t.v[0].z, t.v[1].z, t.v[2].z};
-    plane(z, f.z0, f.z_dx, f.z_dy);
+    plane_d(z, f.z_ref, f.z_ref_dx, f.z_ref_dy);
+    f.z_dx = float(f.z_ref_dx);
+    f.z_dy = float(f.z_ref_dy);
+    f.steep_depth = (std::fabs(f.z_ref_dx) + std::fabs(f.z_ref_dy)) * 7.0 > 2.0;
     const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
     plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
     for (int j = 0; j < K; ++j) {

@@ -87,20 +87,27 @@ class TileShader {
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      WorkerState& counters) {
         constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
+        const float z_block =
+            float(face.z_ref + face.z_ref_dx * (double(bx) + 0.5 - double(face.x0)) +
+                  face.z_ref_dy * (double(by) + 0.5 - double(face.y0)));
         for (int gy = 0; gy < kBlockSize; gy += G::height) {
             for (int gx = 0; gx < kBlockSize; gx += G::width) {
                 const uint64_t group = (bits >> (gy * kBlockSize + gx)) & kGroupBits;
-                if (group) shade_group(face, bx + gx, by + gy, uint32_t(group), counters);
+                if (group) shade_group(face, bx, by, gx, gy, z_block, uint32_t(group), counters);
             }
         }
     }
 
-    void shade_group(const FaceShading<K>& face, int x, int y, uint32_t group_bits,
-                     WorkerState& counters) {
+    void shade_group(const FaceShading<K>& face, int bx, int by, int gx, int gy, float z_block,
+                     uint32_t group_bits, WorkerState& counters) {
+        const int x = bx + gx, y = by + gy;
         const Mask<N> covered = Mask<N>::from_bits(group_bits);
-        const F px = F(float(x) + 0.5f) + lanes_.x, py = F(float(y) + 0.5f) + lanes_.y;
+        const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;  // in the block
+        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
         const F dx = px - F(face.x0), dy = py - F(face.y0);
-        const F z = min(max(F(face.z0) + F(face.z_dx) * dx + F(face.z_dy) * dy, F(0.0f)), F(1.0f));
+        F z_plane = F(z_block) + F(face.z_dx) * lx + F(face.z_dy) * ly;
+        if (face.steep_depth) z_plane = steep_depth(face, x, y);
+        const F z = min(max(z_plane, F(0.0f)), F(1.0f));
 
         Mask<N> pass = covered;
         float* depth_row = nullptr;
@@ -134,6 +141,17 @@ class TileShader {
             int32_t* color_row = reinterpret_cast<int32_t*>(target_.color->row(y) + x);
             simd::store_group<N>(color_row, target_.color->width(), write, pack_rgba8(out.color));
         }
+    }
+
+    // Depth of each lane of the group at (x, y) straight from the double-precision plane.
+    static F steep_depth(const FaceShading<K>& face, int x, int y) {
+        alignas(64) float z[N];
+        for (int l = 0; l < N; ++l) {
+            const double px = double(x + l % G::width) + 0.5, py = double(y + l / G::width) + 0.5;
+            z[l] = float(face.z_ref + face.z_ref_dx * (px - double(face.x0)) +
+                         face.z_ref_dy * (py - double(face.y0)));
+        }
+        return F::load(z);
     }
 
     const S& shader_;
