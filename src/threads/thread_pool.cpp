@@ -1,5 +1,7 @@
 #include "tessera/detail/thread_pool.h"
 
+#include <algorithm>
+
 namespace tessera::detail {
 
 namespace {
@@ -14,7 +16,11 @@ inline void cpu_relax() {
 }
 }  // namespace
 
-ThreadPool::ThreadPool(int workers) : workers_(workers < 1 ? 1 : workers) {
+ThreadPool::ThreadPool(int workers)
+    : workers_(workers < 1 ? 1 : workers),
+      spin_limit_(unsigned(workers_) <= std::max(1u, std::thread::hardware_concurrency())
+                      ? kSpinIterations
+                      : 0) {
     for (int i = 1; i < workers_; ++i) threads_.emplace_back([this, i] { worker_loop(i); });
 }
 
@@ -42,7 +48,7 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
     wake_.notify_all();
     fn(0);
     for (int spin = 0; remaining_.load(std::memory_order_acquire) != 0; ++spin) {
-        if (spin < kSpinIterations) {
+        if (spin < spin_limit_) {
             cpu_relax();
         } else {
             std::unique_lock<std::mutex> lock(mutex_);
@@ -56,7 +62,7 @@ void ThreadPool::worker_loop(int worker) {
     uint64_t seen = 0;
     for (;;) {
         uint64_t now = generation_.load(std::memory_order_acquire);
-        for (int spin = 0; now == seen && spin < kSpinIterations; ++spin) {
+        for (int spin = 0; now == seen && spin < spin_limit_; ++spin) {
             cpu_relax();
             now = generation_.load(std::memory_order_acquire);
         }

@@ -27,6 +27,9 @@ class ThreadPool {
     void worker_loop(int worker);
 
     int workers_;
+    // Spinning only pays while every worker has a core of its own; with more workers than
+    // cores a spinning thread takes time from the one it waits for, so they sleep at once.
+    int spin_limit_;
     std::vector<std::thread> threads_;
     const std::function<void(int)>* job_ = nullptr;
     std::atomic<uint64_t> generation_{0};
