@@ -31,7 +31,8 @@ namespace tessera {
 
 class Pipeline {
   public:
-    // Errors: threads < 0 or > 256, tile size not a power of two in [16, 256], negative batch.
+    // Errors: threads < 0 or > 256, tile size not a power of two in [16, 256], batch < 0 or
+    // > 2^21.
     static Result<Pipeline> create(const PipelineConfig& config = {});
     Pipeline(Pipeline&&) noexcept;
     Pipeline& operator=(Pipeline&&) noexcept;

@@ -8,7 +8,7 @@ namespace tessera {
 struct PipelineConfig {
     int threads = 0;          // worker threads including the caller; 0 = hardware threads
     int tile_size = 64;       // pixels, a power of two from 16 to 256
-    int batch_triangles = 0;  // triangles per batch; 0 = sized so a batch fits the L2 cache
+    int batch_triangles = 0;  // triangles per batch, at most 2^21; 0 = sized for the L2 cache
 };
 
 // Counters accumulated over the draws since the last reset_counters().

@@ -61,8 +61,12 @@ Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
         return {
             ErrorCode::invalid_argument,
             "pipeline: tile size must be a power of two from 16 to 256, got " + std::to_string(t)};
-    if (config.batch_triangles < 0)
-        return {ErrorCode::invalid_argument, "pipeline: batch size must be >= 0 (0 = automatic)"};
+    // Clipping makes up to 7 faces of a triangle, and a face is named by 24 bits per worker.
+    constexpr int kMaxBatch = 1 << 21;
+    if (config.batch_triangles < 0 || config.batch_triangles > kMaxBatch)
+        return {ErrorCode::invalid_argument, "pipeline: batch size must be 0 (automatic) to " +
+                                                 std::to_string(kMaxBatch) + " triangles, got " +
+                                                 std::to_string(config.batch_triangles)};
     if (config.threads == 0)
         config.threads = int(std::max(1u, std::thread::hardware_concurrency()));
     try {

@@ -13,9 +13,23 @@ namespace {
 
 TEST(Create, RejectsConfigurationsOutsideTheDocumentedRanges) {
     const PipelineConfig bad[] = {
-        {-1, 64, 0}, {-100, 64, 0}, {257, 64, 0}, {100000, 64, 0}, {1, 0, 0},
-        {1, 48, 0},  {1, 512, 0},   {1, 8, 0},    {1, 15, 0},      {1, 17, 0},
-        {1, 100, 0}, {1, -64, 0},   {1, 1024, 0}, {1, 64, -1},     {1, 64, -1000},
+        {-1, 64, 0},
+        {-100, 64, 0},
+        {257, 64, 0},
+        {100000, 64, 0},
+        {1, 0, 0},
+        {1, 48, 0},
+        {1, 512, 0},
+        {1, 8, 0},
+        {1, 15, 0},
+        {1, 17, 0},
+        {1, 100, 0},
+        {1, -64, 0},
+        {1, 1024, 0},
+        {1, 64, -1},
+        {1, 64, -1000},
+        // Faces are named by 24 bits per worker and a triangle clips into at most 7.
+        {1, 64, (1 << 21) + 1},
     };
     for (const PipelineConfig& c : bad) {
         Result<Pipeline> r = Pipeline::create(c);
@@ -25,6 +39,12 @@ TEST(Create, RejectsConfigurationsOutsideTheDocumentedRanges) {
             EXPECT_FALSE(r.status().message().empty()) << describe(c);
         }
     }
+}
+
+TEST(Create, AcceptsTheLargestBatch) {
+    Result<Pipeline> r = Pipeline::create({1, 64, 1 << 21});
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->batch_triangles(), 1 << 21);
 }
 
 TEST(Create, AcceptsTheDocumentedRangesAndReportsThem) {
