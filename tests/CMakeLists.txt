@@ -30,13 +30,16 @@ endif()
 if(TESSERA_HAVE_IO)
   add_test(NAME install.find_package_consumer
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test
+            "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240)
 endif()
 
 # The start-up ISA check: a binary run on a CPU without its ISA explains and exits, under qemu
 # with a CPU model that lacks the ISA.
-if(TESSERA_SIMD_WIDTH GREATER 1)
+# Not in sanitizer builds: their runtimes start before the check and need more address space than
+# qemu's user-mode emulation gives.
+if(TESSERA_SIMD_WIDTH GREATER 1 AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_executable(isa_guard_probe isa_guard/probe.cpp)
   target_link_libraries(isa_guard_probe PRIVATE tessera)
   if(TESSERA_SIMD_WIDTH EQUAL 4)
