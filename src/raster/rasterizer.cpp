@@ -31,19 +31,29 @@ bool fits_32bit_lanes(const EdgeFunction& e) {
     return e.a < kLimit && e.a > -kLimit && e.b < kLimit && e.b > -kLimit;
 }
 
+// Each lane's pixel position within its group.
+template <int N>
+struct GroupLanes {
+    Int<N> x, y;
+    GroupLanes() {
+        alignas(64) int32_t lx[N], ly[N];
+        for (int l = 0; l < N; ++l)
+            lx[l] = l % PixelGroup<N>::width, ly[l] = l / PixelGroup<N>::width;
+        x = Int<N>::load(lx);
+        y = Int<N>::load(ly);
+    }
+};
+
 // Pixels of the block covered by edge e, N lanes at a time in 32-bit lanes.
 template <int N>
 uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by) {
     using G = PixelGroup<N>;
+    static const GroupLanes<N> lanes;
     const int64_t step_x = e.a * kSubPixelScale, step_y = e.b * kSubPixelScale;
     const int64_t origin = e.at(centre(bx), centre(by)) + e.bias;
-    Int<N> lane_offset;
-    {
-        alignas(64) int32_t offsets[N];
-        for (int l = 0; l < N; ++l)
-            offsets[l] = int32_t(step_x * (l % G::width) + step_y * (l / G::width));
-        lane_offset = Int<N>::load(offsets);
-    }
+    // The steps fit 32 bits (|a|, |b| < 2^17, so |step| < 2^25).
+    const Int<N> lane_offset =
+        Int<N>(int32_t(step_x)) * lanes.x + Int<N>(int32_t(step_y)) * lanes.y;
     uint64_t bits = 0;
     for (int gy = 0; gy < kBlockSize; gy += G::height) {
         for (int gx = 0; gx < kBlockSize; gx += G::width) {
@@ -121,7 +131,10 @@ void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
                         if (edge_min(e, bx, by, bx1, by1) < 0) crossing |= 1u << i;
                     }
                     if (rejected) continue;
-                    const uint64_t inside = target_mask(bx, by, grid.width, grid.height);
+                    const bool interior =
+                        bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
+                    const uint64_t inside =
+                        interior ? ~0ull : target_mask(bx, by, grid.width, grid.height);
                     if (crossing == 0 && inside == ~0ull) {
                         writer.emit(~0ull, face_id, bx, by, MaskKind::block);
                         ++out.masks_block;
