@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <new>
 #include <span>
@@ -150,6 +151,7 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
             ? size_t(context.config.batch_triangles)
             : default_batch_triangles(workers, sizeof(RasterFace) + stride + 3 * 4 * (4 + K));
     context.last_batch_triangles = batch;
+    std::atomic<bool> out_of_memory{false};
     for (WorkerState& w : context.workers) w.stats = {};
 
     for (size_t first = 0; first < triangles; first += batch) {
@@ -158,18 +160,29 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         context.pool.run([&](int w) {
             const size_t begin = first + count * size_t(w) / size_t(workers);
             const size_t end = first + count * size_t(w + 1) / size_t(workers);
-            vertex_and_bin(shader, vertices, indices, begin, end, state, shape,
-                           context.workers[size_t(w)], context.grid,
-                           context.workers[size_t(w)].stats);
+            // Face buffers and bins grow here; an allocation failure must not escape a worker.
+            try {
+                vertex_and_bin(shader, vertices, indices, begin, end, state, shape,
+                               context.workers[size_t(w)], context.grid,
+                               context.workers[size_t(w)].stats);
+            } catch (const std::bad_alloc&) {
+                out_of_memory.store(true);
+            }
         });
+        if (out_of_memory.load()) break;
 
         TileGrid& grid = context.grid;
         const uint32_t active = grid.queue_size.load();
         auto start = std::chrono::steady_clock::now();
         context.pool.run([&](int w) {
-            for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                rasterize_tile(grid.queue[i], context, context.workers[size_t(w)]);
+            try {
+                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                    rasterize_tile(grid.queue[i], context, context.workers[size_t(w)]);
+            } catch (const std::bad_alloc&) {
+                out_of_memory.store(true);
+            }
         });
+        if (out_of_memory.load()) break;
         const double raster_ms = elapsed_ms(start);
 
         start = std::chrono::steady_clock::now();
@@ -182,6 +195,11 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
             });
         });
         collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
+    }
+    if (out_of_memory.load()) {
+        begin_batch(context);  // leave no half-built batch behind for the next draw
+        return Status(ErrorCode::out_of_memory,
+                      "draw: out of memory in the pipeline's buffers; the target is partly drawn");
     }
     for (const WorkerState& w : context.workers) {
         const DrawStats& s = w.stats;
