@@ -201,13 +201,8 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         return Status(ErrorCode::out_of_memory,
                       "draw: out of memory in the pipeline's buffers; the target is partly drawn");
     }
-    for (const WorkerState& w : context.workers) {
-        const DrawStats& s = w.stats;
-        stats.triangles_invalid += s.triangles_invalid;
-        stats.triangles_culled += s.triangles_culled;
-        stats.triangles_clipped += s.triangles_clipped;
-        stats.triangles_rasterized += s.triangles_rasterized;
-    }
+    // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
+    for (const WorkerState& w : context.workers) stats += w.stats;
     PipelineCounters& c = context.counters;
     c.triangles_in += stats.triangles_in;
     c.triangles_invalid += stats.triangles_invalid;
