@@ -111,6 +111,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
 
 option(TESSERA_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" OFF)
-if(TESSERA_BUILD_BENCHMARKS AND TARGET tessera_demo)
+if(TESSERA_BUILD_BENCHMARKS AND TARGET tessera_scene_render)
   add_subdirectory(bench)
 endif()

@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp)
-target_link_libraries(tessera_bench PRIVATE tessera_demo benchmark::benchmark_main)
+target_link_libraries(tessera_bench PRIVATE tessera_scene_render benchmark::benchmark_main)
 target_compile_options(tessera_bench PRIVATE ${TESSERA_WARNINGS})
 
 # Peak memory of one very long draw: internal buffers are bounded by the batch, not the draw.

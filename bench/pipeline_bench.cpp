@@ -3,15 +3,21 @@
 // batch size; and the reference pipeline for scale. Counters give the stage breakdown.
 #include <benchmark/benchmark.h>
 
-#include "demo_frame.h"
+#include "render/scene_renderer.h"
+#include "scene/demo_scene.h"
 
 namespace {
 
 using namespace tessera;
 
-const demo::Scene& scene() {
-    static const demo::Scene s = demo::make_demo_scene();
+const scene::Scene& demo_scene() {
+    static const scene::Scene s = scene::make_demo_scene();
     return s;
+}
+
+// The demo frame as tessera-render draws it by default (1920x1080, lit, 1024 shadow map).
+Result<render::SceneRenderer> demo_frame() {
+    return render::SceneRenderer::create(demo_scene(), render::RenderSettings{});
 }
 
 void report_stages(benchmark::State& state, const Pipeline& pipeline) {
@@ -28,7 +34,7 @@ void report_stages(benchmark::State& state, const Pipeline& pipeline) {
 
 void run_demo_frame(benchmark::State& state, PipelineConfig config) {
     auto pipeline = Pipeline::create(config);
-    auto frame = demo::DemoFrame::create(scene(), {});
+    auto frame = demo_frame();
     if (!pipeline.ok() || !frame.ok()) {
         state.SkipWithError("setup failed");
         return;
@@ -77,7 +83,7 @@ BENCHMARK(BM_DemoFrame_Batch)
     ->UseRealTime();
 
 void BM_DemoFrame_Reference(benchmark::State& state) {
-    auto frame = demo::DemoFrame::create(scene(), {});
+    auto frame = demo_frame();
     for (auto _ : state) {
         if (!frame->render(nullptr).ok()) state.SkipWithError("render failed");
     }

@@ -24,6 +24,8 @@ if(TESSERA_HAVE_IO)
 endif()
 if(TARGET tessera-render)
   tessera_test_module(tools tessera_io)
+  tessera_test_module(scene tessera_scene)
+  tessera_test_module(render tessera_scene_render)
 endif()
 
 # find_package(tessera) from an installed copy, as another project would use it.

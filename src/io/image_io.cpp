@@ -268,17 +268,28 @@ Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
 }
 
 Status save_png(const ColorImage& image, const std::string& path) {
-    namespace fs = std::filesystem;
     if (path.empty()) return {ErrorCode::invalid_argument, "cannot save a PNG to an empty path"};
+    Result<std::vector<uint8_t>> png = encode_png(image);
+    if (!png.ok())
+        return {png.status().code(),
+                "cannot save " + in_quotes(path) + ": " + png.status().message()};
+    return write_file(path, *png);
+}
+
+Result<std::vector<uint8_t>> read_file(const std::string& path) {
+    std::vector<uint8_t> bytes;
+    if (Status s = read_file(path, bytes); !s.ok()) return s;
+    return bytes;
+}
+
+Status write_file(const std::string& path, std::span<const uint8_t> bytes) {
+    namespace fs = std::filesystem;
+    if (path.empty()) return {ErrorCode::invalid_argument, "cannot write a file to an empty path"};
     const fs::path target(path);
     const std::string file_name = target.filename().string();
     if (file_name.empty() || file_name == "." || file_name == "..") {
         return {ErrorCode::invalid_argument, in_quotes(path) + " does not name a file"};
     }
-    Result<std::vector<uint8_t>> png = encode_png(image);
-    if (!png.ok())
-        return {png.status().code(),
-                "cannot save " + in_quotes(path) + ": " + png.status().message()};
 
     // Same directory as the target, so that the rename is atomic (same file system).
     std::string temp = (target.parent_path() / ("." + file_name + ".tmp.XXXXXX")).string();
@@ -307,8 +318,8 @@ Status save_png(const ColorImage& image, const std::string& path) {
         return fail("cannot set the permissions of " + in_quotes(temp), err);
     }
 
-    const uint8_t* p = png->data();
-    size_t left = png->size();
+    const uint8_t* p = bytes.data();
+    size_t left = bytes.size();
     while (left > 0) {
         const ssize_t n = ::write(fd.get(), p, left);
         if (n < 0) {

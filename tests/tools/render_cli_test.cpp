@@ -1,23 +1,25 @@
-// tessera-render as a user runs it: it writes a PNG that loads back at the asked size, reports
-// the frame time, and rejects bad options with exit status 2.
+// tessera-render as a user runs it: options, exit statuses, the PNG, --stats, --save-scene and
+// scene files written here, end to end.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tessera/io/image_io.h"
 
 namespace {
 
+namespace fs = std::filesystem;
+
 struct CommandResult {
     int status;
-    std::string output;
+    std::string output;  // stdout and stderr
 };
 
-CommandResult run(const std::string& args) {
-    const std::string command = std::string(TESSERA_RENDER_PATH) + " " + args + " 2>&1";
+CommandResult run_command(const std::string& command) {
     CommandResult r{-1, {}};
     FILE* p = popen(command.c_str(), "r");
     if (!p) return r;
@@ -28,28 +30,96 @@ CommandResult run(const std::string& args) {
     return r;
 }
 
+CommandResult run(const std::string& args) {
+    return run_command(std::string(TESSERA_RENDER_PATH) + " " + args + " 2>&1");
+}
+
+// Only stdout.
+CommandResult run_stdout(const std::string& args) {
+    return run_command(std::string(TESSERA_RENDER_PATH) + " " + args + " 2>/dev/null");
+}
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "cli";
+    fs::create_directories(dir);
+    const fs::path p = dir / name;
+    fs::remove(p);
+    return p;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string read_text(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+tessera::ColorImage load(const fs::path& path) {
+    auto image = tessera::io::load_image(path.string());
+    EXPECT_TRUE(image.ok()) << image.status().message();
+    return image.ok() ? std::move(image.value()) : tessera::ColorImage{};
+}
+
+int count_differences(const tessera::ColorImage& a, const tessera::ColorImage& b) {
+    if (a.width() != b.width() || a.height() != b.height()) return -1;
+    int n = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i) n += !(a.pixels()[i] == b.pixels()[i]);
+    return n;
+}
+
 TEST(RenderCli, WritesTheDemoAtTheAskedSize) {
-    const std::filesystem::path dir = TESSERA_TEST_TMPDIR;
-    std::filesystem::create_directories(dir);
-    const std::string out = (dir / "demo_small.png").string();
-    std::filesystem::remove(out);
+    const std::string out = scratch("demo_small.png").string();
     const CommandResult r = run("--size 96x54 --shadow-map 128 --frames 3 --out " + out);
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("wrote " + out), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("median"), std::string::npos) << r.output;
-    auto image = tessera::io::load_image(out);
-    ASSERT_TRUE(image.ok()) << image.status().message();
-    EXPECT_EQ(image->width(), 96);
-    EXPECT_EQ(image->height(), 54);
+    const tessera::ColorImage image = load(out);
+    EXPECT_EQ(image.width(), 96);
+    EXPECT_EQ(image.height(), 54);
     // Not just the background: the scene is in the picture.
-    int lit = 0;
-    for (const tessera::Rgba8& p : image->pixels()) lit += p.r > 100;
-    EXPECT_GT(lit, 96 * 54 / 10);
+    int bright = 0;
+    for (const tessera::Rgba8& p : image.pixels()) bright += p.r > 100;
+    EXPECT_GT(bright, 96 * 54 / 10);
+}
+
+TEST(RenderCli, HelpListsEveryOptionOfTheContract) {
+    const CommandResult r = run("--help");
+    ASSERT_EQ(r.status, 0);
+    for (const char* option :
+         {"--size",       "--out",        "--eye",   "--target",  "--up",
+          "--fov",        "--near",       "--far",   "--shading", "--light-dir",
+          "--shadow-map", "--background", "--cull",  "--filter",  "--threads",
+          "--frames",     "--save-scene", "--stats", "1920x1080", "-0.4,-1,-0.3",
+          "0.1,0.1,0.12", "trilinear",    "1024"})
+        EXPECT_NE(r.output.find(option), std::string::npos) << option;
 }
 
 TEST(RenderCli, BadOptionsAreUsageErrors) {
-    for (const char* args :
-         {"--size 0x10", "--size 10", "--frames -1", "--bogus", "--shadow-map 99999", "--out"}) {
+    for (const char* args : {"--size 0x10",
+                             "--size 10",
+                             "--size 10x",
+                             "--frames -1",
+                             "--frames 0",
+                             "--bogus",
+                             "--shadow-map 99999",
+                             "--out",
+                             "--eye 1,2",
+                             "--eye 1,2,x",
+                             "--fov 0",
+                             "--fov 180",
+                             "--near -1",
+                             "--near 2 --far 1",
+                             "--shading shiny",
+                             "--cull front",
+                             "--filter cubic",
+                             "--light-dir 0,0,0",
+                             "--background 2,0,0",
+                             "--threads 0",
+                             "--up 0,0,0",
+                             "a.obj b.obj",
+                             "--eye nan,0,0"}) {
         const CommandResult r = run(args);
         EXPECT_EQ(r.status, 2) << args << ": " << r.output;
         EXPECT_NE(r.output.find("tessera-render:"), std::string::npos) << args;
@@ -60,6 +130,107 @@ TEST(RenderCli, UnwritableOutputIsAnErrorNotACrash) {
     const CommandResult r = run("--size 16x16 --out /nonexistent-dir/x.png");
     EXPECT_EQ(r.status, 1) << r.output;
     EXPECT_NE(r.output.find("/nonexistent-dir/x.png"), std::string::npos) << r.output;
+}
+
+TEST(RenderCli, StatsAreWrittenAndPrintedAsOneJsonLine) {
+    const fs::path stats = scratch("stats.json");
+    const CommandResult r =
+        run_stdout("--size 64x36 --shadow-map 64 --frames 4 --threads 2 --stats " + stats.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string file = read_text(stats);
+    EXPECT_EQ(r.output, file);  // stdout holds nothing but the JSON line
+    ASSERT_FALSE(file.empty());
+    EXPECT_EQ(file.find('\n'), file.size() - 1);
+    for (const char* field :
+         {"\"frames\":4",
+          "\"frame_ms_median\":", "\"frame_ms_min\":", "\"triangles_in\":", "\"threads\":2",
+          "\"width\":64", "\"height\":36", "\"stage_ms_median\":", "\"vertex_cache_hit_rate\":",
+          "\"triangles_culled\":", "\"triangles_clipped\":", "\"fragments_shaded\":"})
+        EXPECT_NE(file.find(field), std::string::npos) << field << " in " << file;
+}
+
+TEST(RenderCli, SavedDemoSceneRendersTheSameImage) {
+    const fs::path glb = scratch("demo.glb"), direct = scratch("direct.png"),
+                   reloaded = scratch("reloaded.png");
+    const std::string common = " --size 160x90 --shadow-map 256 --out ";
+    ASSERT_EQ(run("--save-scene " + glb.string() + common + direct.string()).status, 0);
+    const CommandResult r = run(glb.string() + common + reloaded.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(count_differences(load(direct), load(reloaded)), 0);
+}
+
+// A red triangle in a glTF file with embedded buffers: it covers the image's lower-left half,
+// seen by an explicit camera (gluPerspective with fov 90 at distance 1 maps [-1, 1]^2 to the
+// whole image).
+TEST(RenderCli, RendersAGltfFile) {
+    // Positions (-1,-1,0), (1,-1,0), (-1,1,0) as little-endian floats, base64.
+    const fs::path gltf = scratch("triangle.gltf"), png = scratch("triangle.png");
+    write_text(gltf, R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+      "nodes":[{"mesh":0}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"material":0}]}],
+      "materials":[{"pbrMetallicRoughness":{"baseColorFactor":[1,0,0,1]}}],
+      "accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",
+                    "min":[-1,-1,0],"max":[1,1,0]}],
+      "bufferViews":[{"buffer":0,"byteLength":36}],
+      "buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AACAvwAAgL8AAAAAAACAPwAAgL8AAAAAAACAvwAAgD8AAAAA"}]})");
+    const CommandResult r = run(gltf.string() +
+                                " --size 32x32 --shading unlit --eye 0,0,1 --target 0,0,0 "
+                                "--fov 90 --near 0.5 --far 2 --out " +
+                                png.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const tessera::ColorImage image = load(png);
+    int wrong = 0;
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+            // Inside when the pixel centre is below the diagonal from top-left to
+            // bottom-right... of the lower-left half: x + 0.5 < y + 0.5 (row 0 on top).
+            const bool inside = x < y;
+            const bool on_diagonal = x == y;  // centre exactly on the edge: fill rule decides
+            if (on_diagonal) continue;
+            const tessera::Rgba8 p = image.at(x, y);
+            wrong += inside ? !(p.r == 255 && p.g == 0 && p.b == 0) : p.r == 255;
+        }
+    EXPECT_EQ(wrong, 0);
+}
+
+TEST(RenderCli, RendersAnObjFileWithItsMaterial) {
+    const fs::path obj = scratch("quad.obj"), mtl = scratch("quad.mtl"), png = scratch("quad.png");
+    write_text(mtl, "newmtl green\nKd 0 1 0\n");
+    write_text(obj,
+               "mtllib quad.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nusemtl green\n"
+               "f 1 2 3 4\n");
+    const CommandResult r = run(obj.string() +
+                                " --size 16x16 --shading unlit --eye 0,0,1 --fov 90 --near 0.5 "
+                                "--far 2 --out " +
+                                png.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const tessera::ColorImage image = load(png);
+    int green = 0;
+    for (const tessera::Rgba8& p : image.pixels()) green += p.r == 0 && p.g == 255 && p.b == 0;
+    EXPECT_EQ(green, 16 * 16);
+}
+
+TEST(RenderCli, BrokenScenesAreErrorsThatNameTheFile) {
+    const fs::path missing = scratch("missing.gltf");
+    const fs::path garbage = scratch("garbage.glb");
+    write_text(garbage, std::string("glTF\x02\0\0\0\xff\xff\xff\x7f", 12) + "junk");
+    const fs::path bad_index = scratch("bad_index.obj");
+    write_text(bad_index, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    const fs::path unknown = scratch("scene.xyz");
+    write_text(unknown, "hello");
+    for (const fs::path& p : {missing, garbage, bad_index, unknown}) {
+        const CommandResult r = run(p.string() + " --size 8x8");
+        EXPECT_EQ(r.status, 1) << p << ": " << r.output;
+        EXPECT_NE(r.output.find(p.string()), std::string::npos) << r.output;
+    }
+}
+
+TEST(RenderCli, AFailedRunLeavesTheOldImageAlone) {
+    const fs::path png = scratch("keep.png");
+    ASSERT_EQ(run("--size 8x8 --out " + png.string()).status, 0);
+    const std::string before = read_text(png);
+    EXPECT_EQ(
+        run(scratch("nothing-here.obj").string() + " --size 8x8 --out " + png.string()).status, 1);
+    EXPECT_EQ(read_text(png), before);
 }
 
 }  // namespace

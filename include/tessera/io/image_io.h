@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -33,5 +34,12 @@ Status save_png(const ColorImage& image, const std::string& path);
 
 // The bytes of an RGBA8 PNG of `image`.
 Result<std::vector<uint8_t>> encode_png(const ColorImage& image);
+
+// A whole file's bytes (up to 2 GiB). Errors: io_error naming the file and the reason.
+Result<std::vector<uint8_t>> read_file(const std::string& path);
+
+// Writes `bytes` as the file `path`, whole or not at all, as save_png does (temporary file in
+// the same directory, fsync, rename; permissions and symbolic links as for save_png).
+Status write_file(const std::string& path, std::span<const uint8_t> bytes);
 
 }  // namespace tessera::io

@@ -1,0 +1,8 @@
+# The render contract's frame: cameras, shading modes and the shadow pass over a Scene.
+add_library(tessera_scene_render STATIC
+  camera.cpp
+  draw_batches.cpp
+  scene_renderer.cpp)
+target_link_libraries(tessera_scene_render PUBLIC tessera_scene)
+target_include_directories(tessera_scene_render PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_compile_options(tessera_scene_render PRIVATE ${TESSERA_WARNINGS})

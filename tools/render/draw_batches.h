@@ -1,0 +1,39 @@
+// A scene flattened for drawing: every instance's primitives in world space, merged into as few
+// draw calls as submission order allows. Done once at load time, not per frame.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/camera.h"
+#include "scene/scene.h"
+
+namespace tessera::render {
+
+struct RenderVertex {
+    vec3 position;  // world space
+    vec3 normal;    // world space, not normalised (the fragment shader normalises)
+    vec2 uv;
+    vec3 color;  // COLOR_0.rgb
+};
+
+struct DrawBatch {
+    std::vector<RenderVertex> vertices;
+    std::vector<uint32_t> indices;
+    int material = -1;  // index into Scene::materials; -1: the default material
+    bool double_sided = false;
+};
+
+struct FlatScene {
+    std::vector<DrawBatch> batches;  // in the order the contract draws them
+    SceneBounds bounds;
+    uint64_t triangle_count = 0;
+};
+
+// Positions go through the instance's world matrix and normals through its inverse-transpose;
+// a mirroring world matrix (negative determinant) reverses its triangles' winding; a primitive
+// without normals gets flat normals of its world-space triangles (three vertices a triangle).
+// Consecutive primitives with the same material share one batch.
+FlatScene flatten_scene(const scene::Scene& scene);
+
+}  // namespace tessera::render

@@ -1,0 +1,147 @@
+#include "render/scene_renderer.h"
+
+#include <cmath>
+
+#include "tessera/reference.h"
+
+namespace tessera::render {
+namespace {
+
+Status check_settings(const RenderSettings& s) {
+    if (Status st = check_image_size(s.width, s.height, "the output image"); !st.ok()) return st;
+    if (s.shadow_map_size < 0 || s.shadow_map_size > kMaxImageSize)
+        return {ErrorCode::invalid_argument,
+                "the shadow map size must be in [0, " + std::to_string(kMaxImageSize) + "]"};
+    const vec3& d = s.light_dir;
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || !(length(d) > 0.0f))
+        return {ErrorCode::invalid_argument, "the light direction must be a non-zero vector"};
+    return Status::success();
+}
+
+}  // namespace
+
+Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
+                                            const RenderSettings& settings) {
+    if (Status s = check_settings(settings); !s.ok()) return s;
+    SceneRenderer r;
+    r.settings_ = settings;
+    try {
+        r.flat_ = flatten_scene(scene);
+        r.materials_ = scene.materials;
+        for (const scene::SceneImage& image : scene.images) {
+            Result<Texture> t = Texture::from_image(image.pixels, true);
+            if (!t.ok()) return t.status();
+            r.textures_.push_back(std::move(t.value()));
+        }
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory, "not enough memory to prepare the scene for drawing"};
+    }
+    Result<ViewCamera> camera =
+        choose_view_camera(scene, r.flat_.bounds, settings.camera, settings.width, settings.height);
+    if (!camera.ok()) return camera.status();
+    r.camera_ = std::move(camera.value());
+    r.light_view_projection_ = light_view_projection(r.flat_.bounds, settings.light_dir);
+
+    Result<ColorImage> color = ColorImage::create(settings.width, settings.height);
+    if (!color.ok()) return color.status();
+    Result<DepthImage> depth = DepthImage::create(settings.width, settings.height);
+    if (!depth.ok()) return depth.status();
+    r.color_ = std::move(color.value());
+    r.depth_ = std::move(depth.value());
+    if (settings.shading == Shading::lit && settings.shadow_map_size > 0) {
+        Result<DepthImage> shadow =
+            DepthImage::create(settings.shadow_map_size, settings.shadow_map_size);
+        if (!shadow.ok()) return shadow.status();
+        r.shadow_ = std::move(shadow.value());
+    }
+    return r;
+}
+
+template <class S>
+Result<DrawStats> SceneRenderer::draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
+                                      const DrawState& state, const Framebuffer& target) {
+    const std::span<const RenderVertex> vertices(batch.vertices);
+    const std::span<const uint32_t> indices(batch.indices);
+    return pipeline ? pipeline->draw(shader, vertices, indices, state, target)
+                    : reference::draw(shader, vertices, indices, state, target);
+}
+
+BaseColor SceneRenderer::base_color(int material) const {
+    BaseColor base;
+    base.sampler.filter = settings_.filter;
+    if (material < 0) return base;
+    const scene::Material& m = materials_[size_t(material)];
+    base.factor = vec3(m.base_color_factor.x, m.base_color_factor.y, m.base_color_factor.z);
+    base.sampler.wrap_u = m.wrap_u;
+    base.sampler.wrap_v = m.wrap_v;
+    if (m.base_color_image >= 0) base.texture = textures_[size_t(m.base_color_image)].view();
+    return base;
+}
+
+template <bool kTextured, bool kShadowed>
+Result<DrawStats> SceneRenderer::draw_lit(Pipeline* pipeline, const DrawBatch& batch,
+                                          const DrawState& state) {
+    LitShader<kTextured, kShadowed> shader;
+    shader.view_projection = camera_.projection * camera_.view;
+    shader.light_view_projection = light_view_projection_;
+    shader.eye = camera_.eye;
+    shader.light_dir = settings_.light_dir;
+    shader.base = base_color(batch.material);
+    if constexpr (kShadowed) shader.shadow_map = shadow_.as_texture();
+    return draw(pipeline, shader, batch, state, Framebuffer{&color_, &depth_});
+}
+
+Result<DrawStats> SceneRenderer::draw_main(Pipeline* pipeline, const DrawBatch& batch) {
+    DrawState state;
+    state.cull = settings_.cull_back_faces && !batch.double_sided ? CullMode::back : CullMode::none;
+    const Framebuffer target{&color_, &depth_};
+    const mat4 view_projection = camera_.projection * camera_.view;
+    const BaseColor base = base_color(batch.material);
+    const bool textured = !base.texture.empty();
+    switch (settings_.shading) {
+        case Shading::lit:
+            if (shadow_.empty())
+                return textured ? draw_lit<true, false>(pipeline, batch, state)
+                                : draw_lit<false, false>(pipeline, batch, state);
+            return textured ? draw_lit<true, true>(pipeline, batch, state)
+                            : draw_lit<false, true>(pipeline, batch, state);
+        case Shading::unlit:
+            if (textured)
+                return draw(pipeline, UnlitShader<true>{view_projection, base}, batch, state,
+                            target);
+            return draw(pipeline, UnlitShader<false>{view_projection, base}, batch, state, target);
+        case Shading::normal:
+            return draw(pipeline, NormalShader{view_projection}, batch, state, target);
+        case Shading::depth:
+            return draw(pipeline, DepthShader{view_projection}, batch, state, target);
+    }
+    return {ErrorCode::invalid_argument, "unknown shading mode"};
+}
+
+Result<FrameStats> SceneRenderer::render(Pipeline* pipeline) {
+    FrameStats stats;
+    if (!shadow_.empty()) {
+        shadow_.clear(1.0f);
+        DrawState state;
+        state.cull = CullMode::none;
+        state.color_write = false;
+        const DepthOnlyShader shader{light_view_projection_};
+        for (const DrawBatch& batch : flat_.batches) {
+            Result<DrawStats> s =
+                draw(pipeline, shader, batch, state, Framebuffer{nullptr, &shadow_});
+            if (!s.ok()) return s.status();
+            stats.shadow_pass += *s;
+        }
+    }
+    const vec3& bg = settings_.background;
+    color_.clear(vec4(bg.x, bg.y, bg.z, 1.0f));
+    depth_.clear(1.0f);
+    for (const DrawBatch& batch : flat_.batches) {
+        Result<DrawStats> s = draw_main(pipeline, batch);
+        if (!s.ok()) return s.status();
+        stats.main_pass += *s;
+    }
+    return stats;
+}
+
+}  // namespace tessera::render

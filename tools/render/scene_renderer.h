@@ -1,0 +1,70 @@
+// One frame of the render contract: the shadow pass from the light (lit shading only), then
+// the main pass in the chosen shading mode, drawn by the fast pipeline or the reference one.
+// Shared by tessera-render, the benchmarks and the tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/draw_batches.h"
+#include "render/scene_shaders.h"
+#include "scene/scene.h"
+#include "tessera/pipeline.h"
+
+namespace tessera::render {
+
+enum class Shading { lit, unlit, normal, depth };
+
+struct RenderSettings {
+    int width = 1920, height = 1080;
+    Shading shading = Shading::lit;
+    vec3 light_dir{-0.4f, -1.0f, -0.3f};  // the direction light travels
+    int shadow_map_size = 1024;           // 0: no shadows
+    vec3 background{0.1f, 0.1f, 0.12f};
+    bool cull_back_faces = true;  // doubleSided materials are never culled
+    Filter filter = Filter::trilinear;
+    CameraOptions camera;
+};
+
+struct FrameStats {
+    DrawStats main_pass, shadow_pass;
+};
+
+class SceneRenderer {
+  public:
+    // Flattens the scene, makes its textures, chooses the cameras and allocates the targets.
+    // The scene must pass scene::validate. Errors: invalid_argument for settings the contract
+    // rejects (sizes, zero light direction, camera errors), out_of_memory.
+    static Result<SceneRenderer> create(const scene::Scene& scene, const RenderSettings& settings);
+
+    // pipeline == nullptr draws with the reference pipeline.
+    Result<FrameStats> render(Pipeline* pipeline);
+
+    const ColorImage& color() const { return color_; }
+    const DepthImage& shadow_map() const { return shadow_; }
+    const ViewCamera& camera() const { return camera_; }
+    const SceneBounds& bounds() const { return flat_.bounds; }
+    uint64_t triangle_count() const { return flat_.triangle_count; }
+    const RenderSettings& settings() const { return settings_; }
+
+  private:
+    template <class S>
+    Result<DrawStats> draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
+                           const DrawState& state, const Framebuffer& target);
+    template <bool kTextured, bool kShadowed>
+    Result<DrawStats> draw_lit(Pipeline* pipeline, const DrawBatch& batch, const DrawState& state);
+    Result<DrawStats> draw_main(Pipeline* pipeline, const DrawBatch& batch);
+    BaseColor base_color(int material) const;
+
+    RenderSettings settings_;
+    FlatScene flat_;
+    std::vector<Texture> textures_;  // one per scene image, with mips
+    std::vector<scene::Material> materials_;
+    ViewCamera camera_;
+    mat4 light_view_projection_;
+    ColorImage color_;
+    DepthImage depth_, shadow_;
+};
+
+}  // namespace tessera::render

@@ -1,0 +1,18 @@
+# The scene model, its files (glTF, OBJ in; GLB out) and the built-in demo scene.
+add_library(tessera_scene STATIC
+  scene.cpp
+  load_scene.cpp
+  load_gltf.cpp
+  gltf_json.cpp
+  gltf_checks.cpp
+  gltf_accessors.cpp
+  gltf_nodes.cpp
+  save_glb.cpp
+  load_obj.cpp
+  demo_scene.cpp
+  demo_figure.cpp
+  sdf_mesher.cpp)
+target_link_libraries(tessera_scene PUBLIC tessera tessera_io
+                      PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader)
+target_include_directories(tessera_scene PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_compile_options(tessera_scene PRIVATE ${TESSERA_WARNINGS})

@@ -1,0 +1,39 @@
+// A small JSON reader for checking a glTF file before tinygltf sees it.
+//
+// tinygltf silently ignores a property of the wrong type (an accessor whose "bufferView" is a
+// string reads as zeros) and recurses without limit into "extras", so load_gltf first parses
+// the JSON here, with a nesting limit, and checks the types of what it uses (gltf_checks.h).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "tessera/status.h"
+
+namespace tessera::scene::gltf {
+
+struct JsonValue {
+    enum class Kind { null, boolean, number, string, array, object };
+
+    Kind kind = Kind::null;
+    bool boolean = false;
+    double number = 0.0;   // out-of-range literals read as +-infinity or 0
+    bool integer = false;  // a number written without fraction or exponent
+    std::string string;
+    std::vector<JsonValue> array;
+    std::vector<std::pair<std::string, JsonValue>> object;  // in file order
+
+    // The member `key` of an object (the first one if repeated), or nullptr.
+    const JsonValue* find(std::string_view key) const;
+};
+
+// A name for the kind in messages: "a string", "an object", ...
+const char* json_kind_name(JsonValue::Kind kind);
+
+// Parses RFC 8259 JSON (a leading UTF-8 byte order mark is skipped). Arrays and objects may
+// nest at most `max_depth` deep. Errors: bad_format, "JSON syntax error at line L column C: ...".
+Result<JsonValue> parse_json(std::string_view text, int max_depth);
+
+}  // namespace tessera::scene::gltf

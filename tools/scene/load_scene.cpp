@@ -1,0 +1,18 @@
+#include <algorithm>
+#include <cctype>
+
+#include "scene/scene_io.h"
+
+namespace tessera::scene {
+
+Result<Scene> load_scene(const std::string& path) {
+    std::string ext = path.substr(std::min(path.size(), path.find_last_of('.')));
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext == ".gltf" || ext == ".glb") return load_gltf(path);
+    if (ext == ".obj") return load_obj(path);
+    return {ErrorCode::invalid_argument,
+            path + ": unknown scene type (expected .gltf, .glb or .obj)"};
+}
+
+}  // namespace tessera::scene

@@ -1,0 +1,94 @@
+#include "scene/scene.h"
+
+#include <cmath>
+#include <string>
+
+namespace tessera::scene {
+namespace {
+
+bool finite(const vec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+bool finite(const vec3& v) { return finite(vec2(v.x, v.y)) && std::isfinite(v.z); }
+bool finite(const vec4& v) { return finite(vec3(v.x, v.y, v.z)) && std::isfinite(v.w); }
+bool finite(const mat4& m) {
+    for (int c = 0; c < 4; ++c)
+        if (!finite(m.col[c])) return false;
+    return true;
+}
+
+template <class T>
+bool all_finite(const std::vector<T>& values) {
+    for (const T& v : values)
+        if (!finite(v)) return false;
+    return true;
+}
+
+Status invalid(const std::string& what) { return {ErrorCode::bad_format, what}; }
+
+Status validate_primitive(const Scene& scene, const Primitive& p, const std::string& where) {
+    const size_t n = p.positions.size();
+    if (!p.normals.empty() && p.normals.size() != n)
+        return invalid(where + ": " + std::to_string(p.normals.size()) + " normals for " +
+                       std::to_string(n) + " positions");
+    if (!p.uvs.empty() && p.uvs.size() != n)
+        return invalid(where + ": " + std::to_string(p.uvs.size()) + " texcoords for " +
+                       std::to_string(n) + " positions");
+    if (!p.colors.empty() && p.colors.size() != n)
+        return invalid(where + ": " + std::to_string(p.colors.size()) + " colours for " +
+                       std::to_string(n) + " positions");
+    if (p.indices.size() % 3 != 0)
+        return invalid(where + ": index count " + std::to_string(p.indices.size()) +
+                       " is not a multiple of 3");
+    for (uint32_t i : p.indices)
+        if (i >= n)
+            return invalid(where + ": index " + std::to_string(i) + " is out of range (" +
+                           std::to_string(n) + " vertices)");
+    if (!all_finite(p.positions) || !all_finite(p.normals) || !all_finite(p.uvs) ||
+        !all_finite(p.colors))
+        return invalid(where + ": a vertex attribute holds NaN or infinity");
+    if (p.material < -1 || p.material >= int(scene.materials.size()))
+        return invalid(where + ": material " + std::to_string(p.material) + " does not exist");
+    return Status::success();
+}
+
+}  // namespace
+
+Status validate(const Scene& scene) {
+    for (size_t i = 0; i < scene.materials.size(); ++i) {
+        const Material& m = scene.materials[i];
+        const std::string where = "material " + std::to_string(i);
+        if (!finite(m.base_color_factor))
+            return invalid(where + ": baseColorFactor holds NaN or infinity");
+        if (m.base_color_image < -1 || m.base_color_image >= int(scene.images.size()))
+            return invalid(where + ": image " + std::to_string(m.base_color_image) +
+                           " does not exist");
+        if (m.base_color_image >= 0 && scene.images[size_t(m.base_color_image)].pixels.empty())
+            return invalid(where + ": its base colour image has no pixels");
+    }
+    for (size_t i = 0; i < scene.meshes.size(); ++i)
+        for (size_t j = 0; j < scene.meshes[i].primitives.size(); ++j)
+            if (Status s = validate_primitive(
+                    scene, scene.meshes[i].primitives[j],
+                    "mesh " + std::to_string(i) + " primitive " + std::to_string(j));
+                !s.ok())
+                return s;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+        const Instance& inst = scene.instances[i];
+        const std::string where = "node instance " + std::to_string(i);
+        if (inst.mesh < 0 || inst.mesh >= int(scene.meshes.size()))
+            return invalid(where + ": mesh " + std::to_string(inst.mesh) + " does not exist");
+        if (!finite(inst.world)) return invalid(where + ": its matrix holds NaN or infinity");
+    }
+    if (scene.camera) {
+        const Camera& c = *scene.camera;
+        if (!finite(c.world)) return invalid("camera: its matrix holds NaN or infinity");
+        if (!(c.yfov_radians > 0.0f && c.yfov_radians < 3.14159f))
+            return invalid("camera: yfov must be in (0, pi)");
+        if (!(c.znear > 0.0f) || !std::isfinite(c.znear))
+            return invalid("camera: znear must be a positive number");
+        if (c.zfar && (!std::isfinite(*c.zfar) || !(*c.zfar > c.znear)))
+            return invalid("camera: zfar must be a number greater than znear");
+    }
+    return Status::success();
+}
+
+}  // namespace tessera::scene

@@ -1,0 +1,35 @@
+// What tessera-render reports about its frames: the human summary on stderr and the --stats
+// JSON (the contract's fields plus the pipeline's counters).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "options.h"
+#include "tessera/pipeline_config.h"
+
+namespace tessera::cli {
+
+struct FrameTimes {
+    std::vector<double> frame_ms;            // shadow + main pass, each frame
+    std::vector<PipelineCounters> counters;  // per frame (fast pipeline only)
+    std::vector<render::FrameStats> stats;   // per frame
+    double median_ms() const;                // mean of the middle two for even counts
+    double min_ms() const;
+};
+
+struct RunInfo {
+    const Options* options = nullptr;
+    std::string scene_name;  // the file, or "demo"
+    int threads = 1;
+    uint64_t triangles_in = 0;  // main pass, after strip/fan expansion, culled ones included
+    double load_ms = 0;
+};
+
+// One line of JSON, no trailing newline.
+std::string stats_json(const RunInfo& run, const FrameTimes& times);
+
+// A few lines for people.
+std::string summary(const RunInfo& run, const FrameTimes& times);
+
+}  // namespace tessera::cli

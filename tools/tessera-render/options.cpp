@@ -1,0 +1,213 @@
+#include "options.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+namespace tessera::cli {
+namespace {
+
+struct Bad {
+    std::string message;
+};
+
+int to_int(const std::string& text, const std::string& what, long lo, long hi) {
+    errno = 0;
+    char* end = nullptr;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < lo || v > hi)
+        throw Bad{what + " wants an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                  "], got '" + text + "'"};
+    return int(v);
+}
+
+float to_float(const std::string& text, const std::string& what) {
+    errno = 0;
+    char* end = nullptr;
+    const float v = std::strtof(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+        throw Bad{what + " wants a finite number, got '" + text + "'"};
+    return v;
+}
+
+vec3 to_vec3(const std::string& text, const std::string& what) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (;;) {
+        const size_t comma = text.find(',', start);
+        parts.push_back(text.substr(start, comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (parts.size() != 3) throw Bad{what + " wants x,y,z, got '" + text + "'"};
+    return {to_float(parts[0], what), to_float(parts[1], what), to_float(parts[2], what)};
+}
+
+template <class E, size_t M>
+E to_choice(const std::string& text, const std::string& what,
+            const std::pair<const char*, E> (&choices)[M]) {
+    std::string names;
+    for (const auto& [name, value] : choices) {
+        if (text == name) return value;
+        names += names.empty() ? name : std::string("|") + name;
+    }
+    throw Bad{what + " wants " + names + ", got '" + text + "'"};
+}
+
+void parse_size(const std::string& v, Options& o) {
+    const size_t x = v.find('x');
+    if (x == std::string::npos) throw Bad{"--size wants WxH, got '" + v + "'"};
+    o.render.width = to_int(v.substr(0, x), "--size width", 1, kMaxImageSize);
+    o.render.height = to_int(v.substr(x + 1), "--size height", 1, kMaxImageSize);
+}
+
+float positive(float v, const std::string& what) {
+    if (!(v > 0.0f)) throw Bad{what + " must be greater than 0"};
+    return v;
+}
+
+// Applies one option with its value.
+void apply(const std::string& name, const std::string& v, Options& o) {
+    render::RenderSettings& r = o.render;
+    render::CameraOptions& cam = r.camera;
+    if (name == "--size") {
+        parse_size(v, o);
+    } else if (name == "--out") {
+        o.out = v;
+    } else if (name == "--eye") {
+        cam.eye = to_vec3(v, name);
+    } else if (name == "--target") {
+        cam.target = to_vec3(v, name);
+    } else if (name == "--up") {
+        cam.up = to_vec3(v, name);
+        if (!(length(*cam.up) > 0.0f)) throw Bad{"--up must not be the zero vector"};
+    } else if (name == "--fov") {
+        const float fov = to_float(v, name);
+        if (!(fov > 0.0f && fov < 180.0f)) throw Bad{"--fov must be in (0, 180) degrees"};
+        cam.fov_degrees = fov;
+    } else if (name == "--near") {
+        cam.near_z = positive(to_float(v, name), name);
+    } else if (name == "--far") {
+        cam.far_z = positive(to_float(v, name), name);
+    } else if (name == "--shading") {
+        static constexpr std::pair<const char*, render::Shading> kModes[] = {
+            {"lit", render::Shading::lit},
+            {"unlit", render::Shading::unlit},
+            {"normal", render::Shading::normal},
+            {"depth", render::Shading::depth}};
+        r.shading = to_choice(v, name, kModes);
+    } else if (name == "--light-dir") {
+        r.light_dir = to_vec3(v, name);
+        if (!(length(r.light_dir) > 0.0f)) throw Bad{"--light-dir must not be the zero vector"};
+    } else if (name == "--shadow-map") {
+        r.shadow_map_size = to_int(v, name, 0, kMaxImageSize);
+    } else if (name == "--background") {
+        r.background = to_vec3(v, name);
+        for (float c : {r.background.x, r.background.y, r.background.z})
+            if (c < 0.0f || c > 1.0f) throw Bad{"--background components must be in [0, 1]"};
+    } else if (name == "--cull") {
+        static constexpr std::pair<const char*, bool> kCull[] = {{"back", true}, {"none", false}};
+        r.cull_back_faces = to_choice(v, name, kCull);
+    } else if (name == "--filter") {
+        static constexpr std::pair<const char*, Filter> kFilters[] = {
+            {"nearest", Filter::nearest},
+            {"bilinear", Filter::bilinear},
+            {"trilinear", Filter::trilinear}};
+        r.filter = to_choice(v, name, kFilters);
+    } else if (name == "--threads") {
+        o.threads = to_int(v, name, 1, 256);
+    } else if (name == "--frames") {
+        o.frames = to_int(v, name, 1, 1000000);
+    } else if (name == "--save-scene") {
+        o.save_scene = v;
+    } else if (name == "--stats") {
+        o.stats = v;
+    } else if (name == "--pipeline") {
+        static constexpr std::pair<const char*, bool> kPipelines[] = {{"fast", false},
+                                                                      {"reference", true}};
+        o.reference = to_choice(v, name, kPipelines);
+    } else {
+        throw Bad{"unknown option '" + name + "'"};
+    }
+}
+
+bool is_path_option(const std::string& name) {
+    return name == "--out" || name == "--save-scene" || name == "--stats";
+}
+
+}  // namespace
+
+std::optional<UsageError> parse_options(int argc, const char* const* argv, Options& o, bool& help) {
+    help = false;
+    try {
+        for (int i = 1; i < argc; ++i) {
+            std::string arg = argv[i];
+            if (arg == "--help" || arg == "-h") {
+                help = true;
+                return std::nullopt;
+            }
+            if (arg.rfind("--", 0) != 0 || arg == "--") {
+                if (arg == "--" && i + 1 < argc) arg = argv[++i];
+                if (!o.scene.empty())
+                    throw Bad{"only one scene file can be given ('" + o.scene + "' and '" + arg +
+                              "')"};
+                o.scene = arg;
+                continue;
+            }
+            // --name=value or --name value
+            std::string name = arg, value;
+            if (const size_t eq = arg.find('='); eq != std::string::npos) {
+                name = arg.substr(0, eq);
+                value = arg.substr(eq + 1);
+            } else {
+                if (i + 1 >= argc) throw Bad{arg + " needs a value"};
+                value = argv[++i];
+            }
+            if (is_path_option(name) && value.empty()) throw Bad{name + " needs a file name"};
+            apply(name, value, o);
+        }
+        const render::CameraOptions& cam = o.render.camera;
+        if (cam.near_z && cam.far_z && !(*cam.far_z > *cam.near_z))
+            throw Bad{"--far must be greater than --near"};
+    } catch (const Bad& bad) {
+        return UsageError{bad.message};
+    }
+    return std::nullopt;
+}
+
+const char* help_text() {
+    return "Usage: tessera-render [SCENE] [options]\n"
+           "Renders a glTF 2.0 (.gltf, .glb) or Wavefront .obj scene, or the built-in demo\n"
+           "scene when no SCENE is given, as ../shared/render-contract.md specifies.\n"
+           "\n"
+           "  --size WxH               output size in pixels (default 1920x1080)\n"
+           "  --out FILE.png           write the last frame as a PNG (default: no file)\n"
+           "  --eye x,y,z              camera position (default: the glTF camera, else the\n"
+           "                           automatic camera framing the scene)\n"
+           "  --target x,y,z           point looked at (default: the scene's centre)\n"
+           "  --up x,y,z               camera up direction (default 0,1,0)\n"
+           "  --fov DEG                vertical field of view (default 45)\n"
+           "  --near N --far F         clip planes (default: from the scene's bounds)\n"
+           "  --shading MODE           lit|unlit|normal|depth (default lit)\n"
+           "  --light-dir x,y,z        direction the light travels (default -0.4,-1,-0.3)\n"
+           "  --shadow-map N           shadow map size, 0 = no shadows (default 1024)\n"
+           "  --background r,g,b       clear colour in [0,1] (default 0.1,0.1,0.12)\n"
+           "  --cull back|none         back-face culling (default back; doubleSided\n"
+           "                           materials are never culled)\n"
+           "  --filter MODE            nearest|bilinear|trilinear base colour filtering\n"
+           "                           (default trilinear)\n"
+           "  --threads N              worker threads (default: all hardware threads)\n"
+           "  --frames N               render N frames, report median and minimum time\n"
+           "                           (default 1)\n"
+           "  --save-scene FILE.glb    also write the scene as binary glTF 2.0\n"
+           "  --stats FILE.json        write timing and counters as JSON (also printed on\n"
+           "                           stdout as one line)\n"
+           "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
+           "                           the single-threaded oracle)\n"
+           "  --help                   this text\n"
+           "\n"
+           "Exit status: 0 success, 1 a file or rendering error, 2 a usage error.\n";
+}
+
+}  // namespace tessera::cli
