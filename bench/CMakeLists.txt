@@ -8,3 +8,5 @@ target_compile_options(tessera_bench PRIVATE ${TESSERA_WARNINGS})
 add_executable(tessera_memory_bench memory_bench.cpp)
 target_link_libraries(tessera_memory_bench PRIVATE tessera)
 target_compile_options(tessera_memory_bench PRIVATE ${TESSERA_WARNINGS})
+
+add_subdirectory(gl_peer)

@@ -247,7 +247,7 @@ Scene make_demo_scene() {
 
     Material marble;
     marble.name = "statue_marble";
-    marble.base_color_factor = {0.85f, 0.82f, 0.76f, 1.0f};
+    marble.base_color_factor = {0.93f, 0.9f, 0.84f, 1.0f};
     Material pedestal;
     pedestal.name = "pedestal_stone";
     pedestal.base_color_factor = {0.74f, 0.72f, 0.68f, 1.0f};
@@ -266,7 +266,7 @@ Scene make_demo_scene() {
     // the shadow falling back and to the left, and the tiles running off to the far edge.
     Camera camera;
     const vec3 target{0.0f, 0.98f, 0.0f};
-    const vec3 eye = target + yaw(vec3(0.0f, 0.36f, 1.0f), 0.08f) * 4.5f;
+    const vec3 eye = target + yaw(vec3(0.0f, 0.3f, 1.0f), 0.3f) * 3.5f;
     camera.world = inverse(mat4::look_at(eye, target, {0.0f, 1.0f, 0.0f}));
     camera.yfov_radians = 45.0f * kPi / 180.0f;
     camera.znear = 0.1f;

@@ -91,6 +91,11 @@ std::string draw_stats_json(const DrawStats& s) {
         .str();
 }
 
+std::string pipeline_name(const RunInfo& run) {
+    if (!run.pipeline_name.empty()) return run.pipeline_name;
+    return run.options->reference ? "reference" : "fast";
+}
+
 }  // namespace
 
 double FrameTimes::median_ms() const { return median_of(frame_ms); }
@@ -113,7 +118,7 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .integer("width", uint64_t(o.render.width))
         .integer("height", uint64_t(o.render.height))
         .text("scene", run.scene_name)
-        .text("pipeline", o.reference ? "reference" : "fast")
+        .text("pipeline", pipeline_name(run))
         .integer("simd_width", uint64_t(simd::kWidth))
         .text("shading", shading_name(o.render.shading))
         .integer("shadow_map",
@@ -160,7 +165,7 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
     std::string s;
     std::snprintf(buf, sizeof buf, "%s: %dx%d, %llu triangles, %s pipeline, %d thread%s\n",
                   run.scene_name.c_str(), o.render.width, o.render.height,
-                  (unsigned long long)run.triangles_in, o.reference ? "reference" : "fast",
+                  (unsigned long long)run.triangles_in, pipeline_name(run).c_str(),
                   run.threads, run.threads == 1 ? "" : "s");
     s += buf;
     std::snprintf(buf, sizeof buf, "frame time: median %.2f ms, min %.2f ms over %zu frame%s\n",

@@ -24,6 +24,7 @@ struct RunInfo {
     int threads = 1;
     uint64_t triangles_in = 0;  // main pass, after strip/fan expansion, culled ones included
     double load_ms = 0;
+    std::string pipeline_name;  // empty: "fast" or "reference" from the options
 };
 
 // One line of JSON, no trailing newline.

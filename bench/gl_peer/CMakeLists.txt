@@ -1,0 +1,32 @@
+# tessera-gl-render: tessera-render's frame in OpenGL 3.3 core on Mesa's llvmpipe (EGL, no
+# window), for comparing frame times and images; tessera-compare-images compares two PNGs.
+# Built only when GL and EGL are found (apt-get install libgl-dev libegl-dev libegl-mesa0
+# libgl1-mesa-dri).
+set(TESSERA_RENDER_DIR ${PROJECT_SOURCE_DIR}/tools/tessera-render)
+
+add_executable(tessera-compare-images compare_images.cpp)
+target_link_libraries(tessera-compare-images PRIVATE tessera_io)
+target_compile_options(tessera-compare-images PRIVATE ${TESSERA_WARNINGS})
+
+find_package(OpenGL COMPONENTS OpenGL EGL)
+if(NOT OpenGL_OpenGL_FOUND OR NOT OpenGL_EGL_FOUND)
+  message(WARNING "OpenGL or EGL not found: tessera-gl-render is not built "
+                  "(apt-get install libgl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri)")
+  return()
+endif()
+
+add_executable(tessera-gl-render
+  main.cpp
+  gl_context.cpp
+  gl_frame.cpp
+  gl_shaders.cpp
+  # The same command line, report and progress line as tessera-render.
+  ${TESSERA_RENDER_DIR}/options.cpp
+  ${TESSERA_RENDER_DIR}/frame_report.cpp
+  ${TESSERA_RENDER_DIR}/progress.cpp)
+target_include_directories(tessera-gl-render PRIVATE ${TESSERA_RENDER_DIR})
+# GL 3.3 entry points straight from glvnd's libOpenGL (it exports the whole core API).
+target_compile_definitions(tessera-gl-render PRIVATE GL_GLEXT_PROTOTYPES)
+target_link_libraries(tessera-gl-render PRIVATE tessera_scene_render tessera_io OpenGL::OpenGL
+                      OpenGL::EGL)
+target_compile_options(tessera-gl-render PRIVATE ${TESSERA_WARNINGS})

@@ -1,0 +1,80 @@
+// One frame of the render contract in OpenGL 3.3 core, mirroring render::SceneRenderer: the
+// shadow pass from the light (lit shading with a shadow map only), then the main pass into an
+// RGBA8 + DEPTH_COMPONENT32F framebuffer object. Geometry, textures and programs are created
+// once; render() only issues the passes.
+#pragma once
+
+#include <GL/glcorearb.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "gl_shaders.h"
+#include "render/scene_renderer.h"
+#include "scene/scene.h"
+
+namespace tessera::gl_peer {
+
+struct GlFrameOptions {
+    // Draw with clip y negated and front faces clockwise, so that GL's row 0 is the image's
+    // top row and its top-left fill rule is the contract's (see gl_frame.cpp).
+    bool y_down = true;
+    // Trilinear mip levels: Tessera's own (exact box filter) instead of glGenerateMipmap.
+    bool tessera_mips = false;
+};
+
+class GlFrame {
+  public:
+    GlFrame() = default;
+    GlFrame(const GlFrame&) = delete;
+    GlFrame& operator=(const GlFrame&) = delete;
+    ~GlFrame();
+
+    // Needs a current GL context. Errors: invalid_argument (sizes GL cannot hold), io_error
+    // (a shader that does not compile or link, an incomplete framebuffer, a GL error).
+    Status create(const scene::Scene& scene, const render::RenderSettings& settings,
+                  const GlFrameOptions& options = {});
+
+    // Issues the shadow and main passes; does not wait for them (call glFinish()).
+    void render();
+
+    // The main pass's colour, row 0 on top (waits for the frame).
+    Result<ColorImage> read_color() const;
+
+    const render::ViewCamera& camera() const { return camera_; }
+    uint64_t triangle_count() const { return triangle_count_; }
+
+  private:
+    struct Batch {
+        GLuint vao = 0, vertex_buffer = 0, index_buffer = 0;
+        GLsizei index_count = 0;
+        int material = -1;
+        bool double_sided = false;
+    };
+    struct Program {
+        GLuint id = 0;
+        GLint base_factor = -1;
+    };
+
+    Result<GLuint> program_for(const ProgramVariant& v);
+    const Program& main_program(const Batch& b) const;
+    bool textured(int material) const;
+
+    render::RenderSettings settings_;
+    GlFrameOptions options_;
+    render::ViewCamera camera_;
+    mat4 light_view_projection_;
+    uint64_t triangle_count_ = 0;
+    std::vector<scene::Material> materials_;
+    std::vector<Batch> batches_;
+    std::vector<GLuint> textures_;  // one per scene image
+    std::vector<GLuint> samplers_;  // one per material (filter + its wrap modes)
+    std::map<std::string, Program> programs_;  // by variant name
+    Program shadow_program_, textured_program_, plain_program_;
+    GLuint main_fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
+    GLuint shadow_fbo_ = 0, shadow_texture_ = 0;
+    int shadow_size_ = 0;
+};
+
+}  // namespace tessera::gl_peer

@@ -1,0 +1,33 @@
+// The render contract's shaders (tools/render/scene_shaders.h) in GLSL 330 core: the depth-only
+// pass from the light and one program per shading mode, textured and shadowed variants chosen
+// by #defines so that, as in Tessera, the fragment code carries no branch on them.
+#pragma once
+
+#include <string>
+
+namespace tessera::gl_peer {
+
+enum class ProgramKind { shadow_depth, lit, unlit, normal, depth };
+
+struct ProgramVariant {
+    ProgramKind kind = ProgramKind::lit;
+    bool textured = false;  // lit, unlit: base colour texture bound
+    bool shadowed = false;  // lit: shadow map bound
+    bool y_down = false;    // clip y negated: GL row 0 is the image's (and shadow map's) top
+};
+
+// Vertex attribute locations (RenderVertex's fields, in order).
+inline constexpr int kPositionLocation = 0;
+inline constexpr int kNormalLocation = 1;
+inline constexpr int kUvLocation = 2;
+inline constexpr int kColorLocation = 3;
+
+// Texture units.
+inline constexpr int kBaseColorUnit = 0;
+inline constexpr int kShadowMapUnit = 1;
+
+std::string vertex_source(const ProgramVariant& v);
+std::string fragment_source(const ProgramVariant& v);
+std::string variant_name(const ProgramVariant& v);
+
+}  // namespace tessera::gl_peer
