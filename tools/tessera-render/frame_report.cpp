@@ -1,5 +1,7 @@
 #include "frame_report.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -96,6 +98,12 @@ std::string pipeline_name(const RunInfo& run) {
     return run.options->reference ? "reference" : "fast";
 }
 
+// The process's peak resident set so far (Linux reports ru_maxrss in KiB).
+uint64_t peak_rss_kib() {
+    rusage usage{};
+    return getrusage(RUSAGE_SELF, &usage) == 0 ? uint64_t(usage.ru_maxrss) : 0;
+}
+
 }  // namespace
 
 double FrameTimes::median_ms() const { return median_of(frame_ms); }
@@ -124,6 +132,7 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .integer("shadow_map",
                  uint64_t(o.render.shading == render::Shading::lit ? o.render.shadow_map_size : 0))
         .real("load_ms", run.load_ms)
+        .integer("peak_rss_kib", peak_rss_kib())
         .field("frame_ms", all_frames);
     if (!t.stats.empty()) {
         j.field("main_pass", draw_stats_json(t.stats.back().main_pass));
@@ -165,8 +174,8 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
     std::string s;
     std::snprintf(buf, sizeof buf, "%s: %dx%d, %llu triangles, %s pipeline, %d thread%s\n",
                   run.scene_name.c_str(), o.render.width, o.render.height,
-                  (unsigned long long)run.triangles_in, pipeline_name(run).c_str(),
-                  run.threads, run.threads == 1 ? "" : "s");
+                  (unsigned long long)run.triangles_in, pipeline_name(run).c_str(), run.threads,
+                  run.threads == 1 ? "" : "s");
     s += buf;
     std::snprintf(buf, sizeof buf, "frame time: median %.2f ms, min %.2f ms over %zu frame%s\n",
                   t.median_ms(), t.min_ms(), t.frame_ms.size(), t.frame_ms.size() == 1 ? "" : "s");

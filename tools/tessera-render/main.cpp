@@ -72,7 +72,7 @@ int run(const cli::Options& o) {
 
     std::optional<Pipeline> pipeline;
     if (!o.reference) {
-        Result<Pipeline> p = Pipeline::create({o.threads, 64, 0});
+        Result<Pipeline> p = Pipeline::create({o.threads, o.tile_size, o.batch_triangles});
         if (!p.ok()) return fail(p.status().message());
         pipeline.emplace(std::move(p.value()));
     }

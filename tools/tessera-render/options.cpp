@@ -117,6 +117,11 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         r.filter = to_choice(v, name, kFilters);
     } else if (name == "--threads") {
         o.threads = to_int(v, name, 1, 256);
+    } else if (name == "--tile-size") {
+        o.tile_size = to_int(v, name, 16, 256);
+        if (o.tile_size & (o.tile_size - 1)) throw Bad{"--tile-size must be a power of two"};
+    } else if (name == "--batch") {
+        o.batch_triangles = to_int(v, name, 0, 1 << 21);
     } else if (name == "--frames") {
         o.frames = to_int(v, name, 1, 1000000);
     } else if (name == "--save-scene") {
@@ -205,6 +210,10 @@ const char* help_text() {
            "                           stdout as one line)\n"
            "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
            "                           the single-threaded oracle)\n"
+           "  --tile-size N            fast pipeline tile size, a power of two in [16, 256]\n"
+           "                           (default 64)\n"
+           "  --batch N                fast pipeline triangles per batch, 0 = sized for the\n"
+           "                           L2 cache (default 0)\n"
            "  --help                   this text\n"
            "\n"
            "Exit status: 0 success, 1 a file or rendering error, 2 a usage error.\n";

@@ -12,7 +12,8 @@ struct Options {
     std::string scene;  // empty: the built-in demo
     std::string out, save_scene, stats;
     render::RenderSettings render;
-    int threads = 0;  // 0: all hardware threads
+    int threads = 0;                          // 0: all hardware threads
+    int tile_size = 64, batch_triangles = 0;  // the fast pipeline's knobs (0: sized for the L2)
     int frames = 1;
     bool reference = false;  // --pipeline reference
 };
