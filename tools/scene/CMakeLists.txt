@@ -9,6 +9,8 @@ add_library(tessera_scene STATIC
   gltf_nodes.cpp
   save_glb.cpp
   load_obj.cpp
+  obj_scan.cpp
+  mtl_library.cpp
   demo_scene.cpp
   demo_figure.cpp
   sdf_mesher.cpp)

@@ -32,6 +32,8 @@ void warn(const std::string& message) {
 }
 
 Result<scene::Scene> load(const cli::Options& o) {
+    const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
+                                                     : "loading " + o.scene);
     if (o.scene.empty()) return scene::make_demo_scene();
     return scene::load_scene(o.scene);
 }
@@ -65,7 +67,10 @@ int run(const cli::Options& o) {
         std::fprintf(stderr, "tessera-render: wrote %s\n", o.save_scene.c_str());
     }
 
-    Result<render::SceneRenderer> renderer = render::SceneRenderer::create(*scene, o.render);
+    Result<render::SceneRenderer> renderer = [&] {
+        const cli::SlowStepNotice notice("preparing the scene for drawing");
+        return render::SceneRenderer::create(*scene, o.render);
+    }();
     if (!renderer.ok()) return fail(renderer.status().message());
     for (const std::string& w : renderer->camera().warnings) warn(w);
     const double load_ms = ms_since(load_start);

@@ -34,4 +34,21 @@ void Progress::done() {
     shown_ = false;
 }
 
+SlowStepNotice::SlowStepNotice(std::string text) {
+    waiter_ = std::thread([this, text = std::move(text)] {
+        std::unique_lock lock(mutex_);
+        if (!finished_.wait_for(lock, kQuiet, [this] { return done_; }))
+            std::fprintf(stderr, "tessera-render: %s...\n", text.c_str());
+    });
+}
+
+SlowStepNotice::~SlowStepNotice() {
+    {
+        std::lock_guard lock(mutex_);
+        done_ = true;
+    }
+    finished_.notify_one();
+    waiter_.join();
+}
+
 }  // namespace tessera::cli

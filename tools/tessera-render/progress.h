@@ -3,7 +3,10 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 
 namespace tessera::cli {
 
@@ -19,6 +22,22 @@ class Progress {
     using Clock = std::chrono::steady_clock;
     Clock::time_point start_, last_;
     bool terminal_ = false, shown_ = false;
+};
+
+// For one long call that cannot report progress itself (loading a file): prints "text..." on
+// stderr once the call has taken longer than a moment, and nothing if it ends before.
+class SlowStepNotice {
+  public:
+    explicit SlowStepNotice(std::string text);
+    ~SlowStepNotice();
+    SlowStepNotice(const SlowStepNotice&) = delete;
+    SlowStepNotice& operator=(const SlowStepNotice&) = delete;
+
+  private:
+    std::mutex mutex_;
+    std::condition_variable finished_;
+    bool done_ = false;
+    std::thread waiter_;
 };
 
 }  // namespace tessera::cli
