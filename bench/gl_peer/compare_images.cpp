@@ -124,17 +124,19 @@ int main(int argc, char** argv) {
         std::snprintf(psnr, sizeof psnr, "%.2f", c.psnr_rgb);
     if (json) {
         std::printf(
-            "{\"a\":%s,\"b\":%s,\"width\":%d,\"height\":%d,\"pixels\":%llu,\"identical_share\":%.6f,"
+            "{\"a\":%s,\"b\":%s,\"width\":%d,\"height\":%d,\"pixels\":%llu,\"identical_share\":%."
+            "6f,"
             "\"within_one_share\":%.6f,\"differing_pixels\":%llu,\"max_channel_diff\":%d,"
             "\"psnr_rgb\":%s}\n",
             quoted(files[0]).c_str(), quoted(files[1]).c_str(), c.width, c.height,
             (unsigned long long)c.pixels, identical, within_one,
             (unsigned long long)(c.pixels - c.identical), c.max_diff, psnr);
     } else {
-        std::printf("%dx%d: identical %.4f%%, within 1 %.4f%%, %llu pixels differ, max channel "
-                    "difference %d, PSNR(RGB) %s dB\n",
-                    c.width, c.height, 100.0 * identical, 100.0 * within_one,
-                    (unsigned long long)(c.pixels - c.identical), c.max_diff, psnr);
+        std::printf(
+            "%dx%d: identical %.4f%%, within 1 %.4f%%, %llu pixels differ, max channel "
+            "difference %d, PSNR(RGB) %s dB\n",
+            c.width, c.height, 100.0 * identical, 100.0 * within_one,
+            (unsigned long long)(c.pixels - c.identical), c.max_diff, psnr);
     }
     return 0;
 }

@@ -21,14 +21,12 @@ bool has_extension(const char* list, const char* name) {
     return false;
 }
 
-std::string egl_error_text() {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "EGL error 0x%04x", unsigned(eglGetError()));
-    return buf;
-}
-
 Status fail(const std::string& what) {
-    return {ErrorCode::io_error, what + " (" + egl_error_text() + ")"};
+    const EGLint e = eglGetError();
+    if (e == EGL_SUCCESS) return {ErrorCode::io_error, what};
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " (EGL error 0x%04x)", unsigned(e));
+    return {ErrorCode::io_error, what + buf};
 }
 
 // The surfaceless platform, else the first software device (else the first device) of
@@ -54,7 +52,7 @@ EGLDisplay open_display(std::string& platform) {
         EGLint count = 0;
         if (query_devices && query_device_string && query_devices(0, nullptr, &count) &&
             count > 0) {
-            std::vector<EGLDeviceEXT> devices(size_t(count));
+            std::vector<EGLDeviceEXT> devices(static_cast<size_t>(count));
             query_devices(count, devices.data(), &count);
             EGLDeviceEXT chosen = devices[0];
             for (EGLDeviceEXT dev : devices)

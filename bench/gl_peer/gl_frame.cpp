@@ -168,8 +168,8 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
     if (settings.width > max_size || settings.height > max_size ||
         settings.shadow_map_size > max_size)
-        return {ErrorCode::invalid_argument,
-                "this GL's render targets are at most " + std::to_string(max_size) + " pixels wide"};
+        return {ErrorCode::invalid_argument, "this GL's render targets are at most " +
+                                                 std::to_string(max_size) + " pixels wide"};
 
     // Geometry: one vertex and index buffer per batch, uploaded once.
     for (const render::DrawBatch& db : flat.batches) {

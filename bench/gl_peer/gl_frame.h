@@ -20,8 +20,11 @@ struct GlFrameOptions {
     // Draw with clip y negated and front faces clockwise, so that GL's row 0 is the image's
     // top row and its top-left fill rule is the contract's (see gl_frame.cpp).
     bool y_down = true;
-    // Trilinear mip levels: Tessera's own (exact box filter) instead of glGenerateMipmap.
-    bool tessera_mips = false;
+    // Trilinear mip levels: Tessera's own chain (the exact, correctly rounded box filter of
+    // Texture::from_image) uploaded level by level, so that both sample the same texels; else
+    // glGenerateMipmap, whose levels differ by rounding that compounds down the chain (on the
+    // demo floor: 90% of pixels within 1 instead of 98.6%). Not part of the frame either way.
+    bool tessera_mips = true;
 };
 
 class GlFrame {
@@ -68,8 +71,8 @@ class GlFrame {
     uint64_t triangle_count_ = 0;
     std::vector<scene::Material> materials_;
     std::vector<Batch> batches_;
-    std::vector<GLuint> textures_;  // one per scene image
-    std::vector<GLuint> samplers_;  // one per material (filter + its wrap modes)
+    std::vector<GLuint> textures_;             // one per scene image
+    std::vector<GLuint> samplers_;             // one per material (filter + its wrap modes)
     std::map<std::string, Program> programs_;  // by variant name
     Program shadow_program_, textured_program_, plain_program_;
     GLuint main_fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;

@@ -11,8 +11,8 @@ std::string header(const ProgramVariant& v) {
     return s;
 }
 
-// gl_Position is the contract's clip position; nothing else is changed (GL's viewport
-// transform and Tessera's agree on window y once the image is read back with row 0 on top).
+// gl_Position is the contract's clip position; with Y_DOWN its y is negated (exactly), so that
+// GL's row 0 is the image's top row and llvmpipe's top-left fill rule is the contract's.
 constexpr const char* kVertexCommon = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -93,7 +93,7 @@ layout(location = 0) out vec4 o_color;
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;  // the direction light travels
 uniform mat4 u_light_view_projection;
-uniform sampler2D u_shadow_map;  // DEPTH_COMPONENT32F, GL row 0 = light-space -y
+uniform sampler2D u_shadow_map;  // DEPTH_COMPONENT32F; GL row 0: light +y (Y_DOWN), else -y
 BASE_COLOR
 // 1 where the light reaches p, 0 in shadow; outside the map counts as lit.
 float shadow_factor(vec3 p) {
@@ -102,7 +102,8 @@ float shadow_factor(vec3 p) {
     float v = c.y * 0.5 + 0.5;
     float depth = c.z * 0.5 + 0.5;
     int size = textureSize(u_shadow_map, 0).x;
-    // Tessera's row N - 1 - floor(v N) counted from the top is GL row floor(v N) from the bottom.
+    // Tessera reads row N - 1 - floor(v N) counted from the light's +y side: the same row when
+    // drawn y-down, GL row floor(v N) (counted from -y) when upright.
     int column = clamp(int(floor(u * float(size))), 0, size - 1);
 #ifdef Y_DOWN
     int row = clamp(size - 1 - int(floor(v * float(size))), 0, size - 1);

@@ -37,6 +37,8 @@ void warn(const std::string& message) {
 }
 
 Result<scene::Scene> load(const cli::Options& o) {
+    const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
+                                                     : "loading " + o.scene);
     if (o.scene.empty()) return scene::make_demo_scene();
     return scene::load_scene(o.scene);
 }
@@ -49,10 +51,12 @@ int llvmpipe_threads() {
     return n ? int(n) : 1;
 }
 
-bool names_pipeline(int argc, char** argv) {
-    for (int i = 1; i < argc; ++i)
-        if (std::strcmp(argv[i], "--pipeline") == 0 || std::strncmp(argv[i], "--pipeline=", 11) == 0)
-            return true;
+// Whether argv names option `name` (as "--name value" or "--name=value").
+bool names_option(int argc, char** argv, const std::string& name) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == name || arg.rfind(name + "=", 0) == 0) return true;
+    }
     return false;
 }
 
@@ -97,7 +101,20 @@ int run(const cli::Options& o) {
     // (here uploads and program linking), not the start of the drawing machinery (EGL).
     const Clock::time_point prepare_start = Clock::now();
     gl_peer::GlFrame frame;
-    if (Status s = frame.create(*scene, o.render); !s.ok()) return fail(s.message());
+    // Two switches for checking the agreement itself (see gl_frame.h): TESSERA_GL_Y_UP=1 draws
+    // upright and flips on read-back, TESSERA_GL_MIPS=generate builds mips with glGenerateMipmap.
+    gl_peer::GlFrameOptions frame_options;
+    if (const char* v = std::getenv("TESSERA_GL_Y_UP"); v && std::strcmp(v, "1") == 0)
+        frame_options.y_down = false;
+    if (const char* v = std::getenv("TESSERA_GL_MIPS"); v && std::strcmp(v, "generate") == 0)
+        frame_options.tessera_mips = false;
+    if (Status s =
+            [&] {
+                const cli::SlowStepNotice notice("preparing the scene for drawing");
+                return frame.create(*scene, o.render, frame_options);
+            }();
+        !s.ok())
+        return fail(s.message());
     for (const std::string& w : frame.camera().warnings) warn(w);
     glFinish();
     const double load_ms = scene_ms + ms_since(prepare_start);
@@ -153,12 +170,17 @@ int main(int argc, char** argv) {
         std::fputs(
             "tessera-gl-render takes tessera-render's options and renders the same picture with\n"
             "OpenGL 3.3 core on Mesa's llvmpipe (EGL, no window); --threads N sets\n"
-            "LP_NUM_THREADS, and --pipeline is ignored.\n\n",
+            "LP_NUM_THREADS; --pipeline, --tile-size and --batch are ignored.\n"
+            "Environment: TESSERA_GL_Y_UP=1 draws upright and flips on read-back (GL then owns\n"
+            "the other horizontal edges), TESSERA_GL_MIPS=generate uses glGenerateMipmap instead\n"
+            "of Tessera's mip chain; LP_NUM_THREADS and GALLIVM_PERF reach llvmpipe.\n\n",
             stdout);
         std::fputs(cli::help_text(), stdout);
         return 0;
     }
-    if (names_pipeline(argc, argv))
-        warn("--pipeline has no meaning here (llvmpipe draws every frame); ignored");
+    // The fast pipeline's knobs mean nothing to llvmpipe.
+    for (const char* name : {"--pipeline", "--tile-size", "--batch"})
+        if (names_option(argc, argv, name))
+            warn(std::string(name) + " has no meaning for llvmpipe; ignored");
     return run(options);
 }
