@@ -85,17 +85,19 @@ TEST(Flatten, BoundsCountOnlyVerticesOfDrawnTriangles) {
     EXPECT_FLOAT_EQ(empty.bounds.center.y, 0.0f);
 }
 
-TEST(Flatten, ConsecutivePrimitivesOfOneMaterialShareABatch) {
+TEST(Flatten, PrimitivesOfOneMaterialShareABatch) {
     const std::vector<scene::Material> m = {plain({1, 0, 0}), plain({0, 1, 0}, true)};
     const render::FlatScene flat =
         render::flatten_scene(scene_of({rectangle(0, 1, 0, 1, 0, 0), rectangle(1, 2, 0, 1, 0, 0),
                                         rectangle(2, 3, 0, 1, 0, 1), rectangle(3, 4, 0, 1, 0, 0)},
                                        m));
-    ASSERT_EQ(flat.batches.size(), 3u);  // order is kept: red, green, red
-    EXPECT_EQ(flat.batches[0].indices.size(), 12u);
+    ASSERT_EQ(flat.batches.size(), 2u);  // red (three rectangles, in scene order), then green
+    ASSERT_EQ(flat.batches[0].indices.size(), 18u);
     EXPECT_EQ(flat.batches[0].material, 0);
+    EXPECT_FALSE(flat.batches[0].double_sided);
     EXPECT_TRUE(flat.batches[1].double_sided);
-    EXPECT_FALSE(flat.batches[2].double_sided);
+    // The third red rectangle (x in [3, 4]) comes after the first two.
+    EXPECT_EQ(flat.batches[0].vertices[flat.batches[0].indices[12]].position.x, 3.0f);
     EXPECT_EQ(flat.triangle_count, 8u);
     // Vertex colour defaults to white, uv to (0,0) when missing.
     scene::Primitive bare;

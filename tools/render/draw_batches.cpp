@@ -86,17 +86,21 @@ SceneBounds bounds_of(const std::vector<DrawBatch>& batches) {
 
 FlatScene flatten_scene(const scene::Scene& scene) {
     FlatScene flat;
+    // One batch per material, in the order of first use: a draw call costs the fast pipeline
+    // a few barriers, so a scene of many small instances should not become many small draws.
+    std::vector<int> batch_of_material(scene.materials.size() + 1, -1);  // [0]: material -1
     for (const scene::Instance& inst : scene.instances) {
         for (const scene::Primitive& p : scene.meshes[size_t(inst.mesh)].primitives) {
             if (p.indices.empty()) continue;
-            const bool double_sided =
-                p.material >= 0 && scene.materials[size_t(p.material)].double_sided;
-            if (flat.batches.empty() || flat.batches.back().material != p.material) {
+            int& slot = batch_of_material[size_t(p.material + 1)];
+            if (slot < 0) {
+                slot = int(flat.batches.size());
                 flat.batches.emplace_back();
                 flat.batches.back().material = p.material;
-                flat.batches.back().double_sided = double_sided;
+                flat.batches.back().double_sided =
+                    p.material >= 0 && scene.materials[size_t(p.material)].double_sided;
             }
-            append_primitive(p, inst.world, flat.batches.back());
+            append_primitive(p, inst.world, flat.batches[size_t(slot)]);
             flat.triangle_count += p.indices.size() / 3;
         }
     }

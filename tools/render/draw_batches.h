@@ -1,5 +1,5 @@
-// A scene flattened for drawing: every instance's primitives in world space, merged into as few
-// draw calls as submission order allows. Done once at load time, not per frame.
+// A scene flattened for drawing: every instance's primitives in world space, one draw call per
+// material. Done once at load time, not per frame.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,7 @@ struct DrawBatch {
 };
 
 struct FlatScene {
-    std::vector<DrawBatch> batches;  // in the order the contract draws them
+    std::vector<DrawBatch> batches;  // one per material, in the order of first use
     SceneBounds bounds;
     uint64_t triangle_count = 0;
 };
@@ -33,7 +33,9 @@ struct FlatScene {
 // Positions go through the instance's world matrix and normals through its inverse-transpose;
 // a mirroring world matrix (negative determinant) reverses its triangles' winding; a primitive
 // without normals gets flat normals of its world-space triangles (three vertices a triangle).
-// Consecutive primitives with the same material share one batch.
+// All primitives of one material share one batch, in scene order (instances, then primitives):
+// only fragments at exactly equal depth from different materials can depend on this order, and
+// every renderer that draws a FlatScene (the GL peer too) draws the same order.
 FlatScene flatten_scene(const scene::Scene& scene);
 
 }  // namespace tessera::render
