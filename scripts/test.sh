@@ -3,7 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
-ensure_packages cmake make g++ libgtest-dev libstb-dev libtinygltf-dev libtinyobjloader-dev assimp-testmodels qemu-user
+ensure_packages cmake make g++ libgtest-dev libstb-dev libtinygltf-dev libtinyobjloader-dev assimp-testmodels qemu-user libsdl2-dev xvfb xauth
 
 build=build/test
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_WERROR=ON >/dev/null

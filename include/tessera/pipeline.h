@@ -50,6 +50,20 @@ class Pipeline {
     int batch_triangles() const;  // the configured size, or the last draw's automatic one
     const PipelineCounters& counters() const;
     void reset_counters();
+    // Per-tile statistics, off by default. When enabled, every draw also records, per tile of
+    // its target, the fragments shaded there and the time rasterizing and shading it (timing
+    // adds two clock reads per tile and stage). The entries accumulate since reset_counters()
+    // over draws to one target; a draw to another target (other images or another size)
+    // starts them over, so they always describe the latest draw's target. Disabled, a draw
+    // does no per-tile work for them, and tile_stats() is empty.
+    void set_tile_stats_enabled(bool enabled);
+    bool tile_stats_enabled() const;
+    // Row-major, tile_columns() x tile_rows() entries of tile_size() pixels (tiles at the right
+    // and bottom edges are cut by the target); empty while disabled or before the first draw
+    // after enabling.
+    std::span<const TileStats> tile_stats() const;
+    int tile_columns() const;  // 0 while tile_stats() is empty
+    int tile_rows() const;
     // Bytes held by the pipeline's internal buffers (faces, bins, coverage masks, caches). They
     // grow with the batch size, not with the draw: a draw of any length fits in the same bytes.
     size_t internal_memory_bytes() const;

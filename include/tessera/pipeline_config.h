@@ -30,4 +30,12 @@ struct PipelineCounters {
     }
 };
 
+// Per-tile cost of the draws since the last reset_counters(), gathered only when
+// Pipeline::set_tile_stats_enabled(true) (see Pipeline::tile_stats()).
+struct TileStats {
+    uint64_t fragments = 0;  // fragments shaded in the tile, counted as fragments_shaded
+    double raster_ms = 0;    // wall-clock time rasterizing the tile, summed over batches
+    double shade_ms = 0;     // wall-clock time in the tile's fragment stage, summed over batches
+};
+
 }  // namespace tessera

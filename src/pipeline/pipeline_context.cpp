@@ -48,6 +48,22 @@ void begin_batch(PipelineContext& context) {
     grid.next_tile.store(0);
 }
 
+TileStats* prepare_tile_stats(PipelineContext& context, const Framebuffer& target) {
+    TileStatsState& t = context.tile_stats;
+    const TileGrid& grid = context.grid;
+    if (t.color != target.color || t.depth != target.depth || t.width != grid.width ||
+        t.height != grid.height || t.tiles.size() != size_t(grid.tile_count())) {
+        t.tiles.assign(size_t(grid.tile_count()), TileStats{});
+        t.color = target.color;
+        t.depth = target.depth;
+        t.width = grid.width;
+        t.height = grid.height;
+        t.columns = grid.columns;
+        t.rows = grid.rows;
+    }
+    return t.tiles.data();
+}
+
 }  // namespace detail
 
 Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
@@ -89,7 +105,21 @@ int Pipeline::batch_triangles() const {
                                                 : int(context_->last_batch_triangles);
 }
 const PipelineCounters& Pipeline::counters() const { return context_->counters; }
-void Pipeline::reset_counters() { context_->counters = {}; }
+void Pipeline::reset_counters() {
+    context_->counters = {};
+    for (TileStats& t : context_->tile_stats.tiles) t = {};
+}
+
+void Pipeline::set_tile_stats_enabled(bool enabled) {
+    detail::TileStatsState& t = context_->tile_stats;
+    if (enabled == t.enabled) return;
+    t = {};  // enabling starts from nothing; disabling releases the entries
+    t.enabled = enabled;
+}
+bool Pipeline::tile_stats_enabled() const { return context_->tile_stats.enabled; }
+std::span<const TileStats> Pipeline::tile_stats() const { return context_->tile_stats.tiles; }
+int Pipeline::tile_columns() const { return context_->tile_stats.columns; }
+int Pipeline::tile_rows() const { return context_->tile_stats.rows; }
 
 size_t Pipeline::internal_memory_bytes() const {
     using namespace detail;
@@ -101,6 +131,7 @@ size_t Pipeline::internal_memory_bytes() const {
         bytes += w.coverage.segment_count() * CoverageBuffer::kSegmentMasks * sizeof(CoverageMask);
         bytes += w.cache_tags.capacity() * 4 + w.cache_data.capacity() * 4;
     }
+    bytes += context_->tile_stats.tiles.capacity() * sizeof(TileStats);
     const TileGrid& grid = context_->grid;
     bytes += grid.queue.capacity() * 4 + size_t(grid.tile_count()) * sizeof(grid.queued[0]);
     for (const auto& spans : grid.masks) bytes += spans.capacity() * sizeof(spans[0]);

@@ -48,13 +48,67 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
     if (!depth.ok()) return depth.status();
     r.color_ = std::move(color.value());
     r.depth_ = std::move(depth.value());
-    if (settings.shading == Shading::lit && settings.shadow_map_size > 0) {
-        Result<DepthImage> shadow =
-            DepthImage::create(settings.shadow_map_size, settings.shadow_map_size);
-        if (!shadow.ok()) return shadow.status();
-        r.shadow_ = std::move(shadow.value());
-    }
+    if (Status s = r.allocate_shadow_map(); !s.ok()) return s;
     return r;
+}
+
+// The shadow map the settings ask for: one for lit shading with a size, else none.
+Status SceneRenderer::allocate_shadow_map() {
+    const int n = settings_.shading == Shading::lit ? settings_.shadow_map_size : 0;
+    if (n == 0) {
+        shadow_ = DepthImage();
+        return Status::success();
+    }
+    if (shadow_.width() == n) return Status::success();
+    Result<DepthImage> shadow = DepthImage::create(n, n);
+    if (!shadow.ok()) return shadow.status();
+    shadow_ = std::move(shadow.value());
+    return Status::success();
+}
+
+void SceneRenderer::set_camera(const ViewCamera& camera) {
+    camera_.view = camera.view;
+    camera_.projection = camera.projection;
+    camera_.eye = camera.eye;
+    camera_.fov_degrees = camera.fov_degrees;
+    camera_.near_z = camera.near_z;
+    camera_.far_z = camera.far_z;
+}
+
+Status SceneRenderer::set_shading(Shading shading) {
+    const RenderSettings before = settings_;
+    settings_.shading = shading;
+    Status s = allocate_shadow_map();
+    if (!s.ok()) settings_ = before;
+    return s;
+}
+
+Status SceneRenderer::set_shadow_map_size(int size) {
+    RenderSettings changed = settings_;
+    changed.shadow_map_size = size;
+    if (Status s = check_settings(changed); !s.ok()) return s;
+    const RenderSettings before = settings_;
+    settings_ = changed;
+    Status s = allocate_shadow_map();
+    if (!s.ok()) settings_ = before;
+    return s;
+}
+
+Status SceneRenderer::resize(int width, int height) {
+    if (Status s = check_image_size(width, height, "the output image"); !s.ok()) return s;
+    Result<ColorImage> color = ColorImage::create(width, height);
+    if (!color.ok()) return color.status();
+    Result<DepthImage> depth = DepthImage::create(width, height);
+    if (!depth.ok()) return depth.status();
+    color_ = std::move(color.value());
+    depth_ = std::move(depth.value());
+    settings_.width = width;
+    settings_.height = height;
+    constexpr float kPi = 3.14159265358979f;
+    camera_.projection =
+        mat4::perspective(camera_.fov_degrees * kPi / 180.0f, float(width) / float(height),
+                          camera_.near_z, camera_.far_z);
+    return Status::success();
 }
 
 template <class S>

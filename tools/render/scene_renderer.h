@@ -41,6 +41,19 @@ class SceneRenderer {
     // pipeline == nullptr draws with the reference pipeline.
     Result<FrameStats> render(Pipeline* pipeline);
 
+    // Changes for later frames, for an interactive viewer. Each leaves the renderer as create()
+    // would have made it with the changed settings, except that the camera stays the one set.
+
+    // Draws from `camera` (its view, projection and eye) instead of the chosen one.
+    void set_camera(const ViewCamera& camera);
+    // Errors: out_of_memory (a shadow map for lit shading); the renderer is then unchanged.
+    Status set_shading(Shading shading);
+    // 0: no shadows. Errors: invalid_argument outside [0, kMaxImageSize], out_of_memory.
+    Status set_shadow_map_size(int size);
+    // New targets of width x height; the camera's projection takes the new aspect ratio (its
+    // field of view and clip planes stay). Errors: invalid_argument, out_of_memory.
+    Status resize(int width, int height);
+
     const ColorImage& color() const { return color_; }
     const DepthImage& shadow_map() const { return shadow_; }
     const ViewCamera& camera() const { return camera_; }
@@ -56,6 +69,7 @@ class SceneRenderer {
     Result<DrawStats> draw_lit(Pipeline* pipeline, const DrawBatch& batch, const DrawState& state);
     Result<DrawStats> draw_main(Pipeline* pipeline, const DrawBatch& batch);
     BaseColor base_color(int material) const;
+    Status allocate_shadow_map();
 
     RenderSettings settings_;
     FlatScene flat_;

@@ -1,5 +1,6 @@
 #include "options.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -141,9 +142,21 @@ bool is_path_option(const std::string& name) {
     return name == "--out" || name == "--save-scene" || name == "--stats";
 }
 
+bool contains(const std::vector<std::string>& names, const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+const ExtraOption* find_extra(const OptionSet* program, const std::string& name) {
+    if (!program) return nullptr;
+    for (const ExtraOption& e : program->extra)
+        if (e.name == name) return &e;
+    return nullptr;
+}
+
 }  // namespace
 
-std::optional<UsageError> parse_options(int argc, const char* const* argv, Options& o, bool& help) {
+std::optional<UsageError> parse_options(int argc, const char* const* argv, Options& o, bool& help,
+                                        const OptionSet* program) {
     help = false;
     try {
         for (int i = 1; i < argc; ++i) {
@@ -160,14 +173,24 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
                 o.scene = arg;
                 continue;
             }
-            // --name=value or --name value
+            // --name=value or --name value; a flag of the program's takes no value
             std::string name = arg, value;
-            if (const size_t eq = arg.find('='); eq != std::string::npos) {
-                name = arg.substr(0, eq);
+            const size_t eq = arg.find('=');
+            if (eq != std::string::npos) name = arg.substr(0, eq);
+            if (program && contains(program->omitted, name))
+                throw Bad{"unknown option '" + name + "'"};
+            const ExtraOption* extra = find_extra(program, name);
+            if (extra && !extra->takes_value) {
+                if (eq != std::string::npos) throw Bad{name + " takes no value"};
+            } else if (eq != std::string::npos) {
                 value = arg.substr(eq + 1);
             } else {
                 if (i + 1 >= argc) throw Bad{arg + " needs a value"};
                 value = argv[++i];
+            }
+            if (extra) {
+                if (std::optional<std::string> error = extra->apply(value)) throw Bad{*error};
+                continue;
             }
             if (is_path_option(name) && value.empty()) throw Bad{name + " needs a file name"};
             apply(name, value, o);
@@ -181,42 +204,74 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
     return std::nullopt;
 }
 
-const char* help_text() {
-    return "Usage: tessera-render [SCENE] [options]\n"
-           "Renders a glTF 2.0 (.gltf, .glb) or Wavefront .obj scene, or the built-in demo\n"
-           "scene when no SCENE is given, as ../shared/render-contract.md specifies.\n"
-           "\n"
-           "  --size WxH               output size in pixels (default 1920x1080)\n"
-           "  --out FILE.png           write the last frame as a PNG (default: no file)\n"
-           "  --eye x,y,z              camera position (default: the glTF camera, else the\n"
-           "                           automatic camera framing the scene)\n"
-           "  --target x,y,z           point looked at (default: the scene's centre)\n"
-           "  --up x,y,z               camera up direction (default 0,1,0)\n"
-           "  --fov DEG                vertical field of view (default 45)\n"
-           "  --near N --far F         clip planes (default: from the scene's bounds)\n"
-           "  --shading MODE           lit|unlit|normal|depth (default lit)\n"
-           "  --light-dir x,y,z        direction the light travels (default -0.4,-1,-0.3)\n"
-           "  --shadow-map N           shadow map size, 0 = no shadows (default 1024)\n"
-           "  --background r,g,b       clear colour in [0,1] (default 0.1,0.1,0.12)\n"
-           "  --cull back|none         back-face culling (default back; doubleSided\n"
-           "                           materials are never culled)\n"
-           "  --filter MODE            nearest|bilinear|trilinear base colour filtering\n"
-           "                           (default trilinear)\n"
-           "  --threads N              worker threads (default: all hardware threads)\n"
-           "  --frames N               render N frames, report median and minimum time\n"
-           "                           (default 1)\n"
-           "  --save-scene FILE.glb    also write the scene as binary glTF 2.0\n"
-           "  --stats FILE.json        write timing and counters as JSON (also printed on\n"
-           "                           stdout as one line)\n"
-           "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
-           "                           the single-threaded oracle)\n"
-           "  --tile-size N            fast pipeline tile size, a power of two in [16, 256]\n"
-           "                           (default 64)\n"
-           "  --batch N                fast pipeline triangles per batch, 0 = sized for the\n"
-           "                           L2 cache (default 0)\n"
-           "  --help                   this text\n"
-           "\n"
-           "Exit status: 0 success, 1 a file or rendering error, 2 a usage error.\n";
+constexpr const char* kHelp =
+    "Usage: tessera-render [SCENE] [options]\n"
+    "Renders a glTF 2.0 (.gltf, .glb) or Wavefront .obj scene, or the built-in demo\n"
+    "scene when no SCENE is given, as ../shared/render-contract.md specifies.\n"
+    "\n"
+    "  --size WxH               output size in pixels (default 1920x1080)\n"
+    "  --out FILE.png           write the last frame as a PNG (default: no file)\n"
+    "  --eye x,y,z              camera position (default: the glTF camera, else the\n"
+    "                           automatic camera framing the scene)\n"
+    "  --target x,y,z           point looked at (default: the scene's centre)\n"
+    "  --up x,y,z               camera up direction (default 0,1,0)\n"
+    "  --fov DEG                vertical field of view (default 45)\n"
+    "  --near N --far F         clip planes (default: from the scene's bounds)\n"
+    "  --shading MODE           lit|unlit|normal|depth (default lit)\n"
+    "  --light-dir x,y,z        direction the light travels (default -0.4,-1,-0.3)\n"
+    "  --shadow-map N           shadow map size, 0 = no shadows (default 1024)\n"
+    "  --background r,g,b       clear colour in [0,1] (default 0.1,0.1,0.12)\n"
+    "  --cull back|none         back-face culling (default back; doubleSided\n"
+    "                           materials are never culled)\n"
+    "  --filter MODE            nearest|bilinear|trilinear base colour filtering\n"
+    "                           (default trilinear)\n"
+    "  --threads N              worker threads (default: all hardware threads)\n"
+    "  --frames N               render N frames, report median and minimum time\n"
+    "                           (default 1)\n"
+    "  --save-scene FILE.glb    also write the scene as binary glTF 2.0\n"
+    "  --stats FILE.json        write timing and counters as JSON (also printed on\n"
+    "                           stdout as one line)\n"
+    "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
+    "                           the single-threaded oracle)\n"
+    "  --tile-size N            fast pipeline tile size, a power of two in [16, 256]\n"
+    "                           (default 64)\n"
+    "  --batch N                fast pipeline triangles per batch, 0 = sized for the\n"
+    "                           L2 cache (default 0)\n"
+    "  --help                   this text\n"
+    "\n"
+    "Exit status: 0 success, 1 a file or rendering error, 2 a usage error.\n";
+
+const char* help_text() { return kHelp; }
+
+std::string option_help(const OptionSet& program) {
+    // kHelp's option entries: a line "  --name ..." and the more indented lines after it.
+    std::vector<std::pair<std::string, std::string>> entries;  // option, entry
+    const std::string help = kHelp;
+    for (size_t start = 0; start < help.size();) {
+        const size_t newline = help.find('\n', start);
+        const size_t end = newline == std::string::npos ? help.size() : newline + 1;
+        const std::string line = help.substr(start, end - start);
+        start = end;
+        if (line.rfind("  --", 0) == 0) {
+            entries.emplace_back(line.substr(2, line.find(' ', 2) - 2), line);
+        } else if (!entries.empty() && line.rfind("    ", 0) == 0) {
+            entries.back().second += line;
+        }
+    }
+    std::string out, help_entry;
+    for (const auto& [name, entry] : entries) {
+        if (contains(program.omitted, name)) continue;
+        const std::string* text = &entry;
+        for (const auto& [overridden, replacement] : program.help_overrides)
+            if (overridden == name) text = &replacement;
+        if (name == "--help") {
+            help_entry = *text;  // last, after the program's own
+            continue;
+        }
+        out += *text;
+    }
+    for (const ExtraOption& e : program.extra) out += e.help;
+    return out + help_entry;
 }
 
 }  // namespace tessera::cli

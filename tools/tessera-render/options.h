@@ -1,8 +1,11 @@
 // tessera-render's command line, as ../shared/render-contract.md defines it.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "render/scene_renderer.h"
 
@@ -23,11 +26,38 @@ struct UsageError {
     std::string message;
 };
 
-// Parses argv; `help` is set when --help was asked for (the other fields are then unset).
+// An option a program built on this parser adds to tessera-render's (tessera-view's
+// --screenshot, say).
+struct ExtraOption {
+    std::string name;         // "--screenshot"
+    bool takes_value = true;  // false: a flag, given without a value
+    // Its entry in --help, formatted like help_text()'s lines (two spaces, the option, its
+    // description from column 27), ending in a newline.
+    std::string help;
+    // Applies the value ("" for a flag); returns the message of a usage error for a bad one.
+    std::function<std::optional<std::string>(const std::string& value)> apply;
+};
+
+// What a program changes of tessera-render's options: the shared parser does the rest.
+struct OptionSet {
+    std::vector<std::string> omitted;  // shared options it does not take: unknown to it
+    std::vector<ExtraOption> extra;    // its own; their names must not be shared ones
+    // Shared options whose --help entry reads differently for it: option, entry.
+    std::vector<std::pair<std::string, std::string>> help_overrides;
+};
+
+// Parses argv into `options`, whose fields keep the values they had for options not given (a
+// program may start from its own defaults). `help` is set when --help was asked for (the other
+// fields are then unset). `program`, when given, adds and removes options.
 // Returns the usage error, if any.
 std::optional<UsageError> parse_options(int argc, const char* const* argv, Options& options,
-                                        bool& help);
+                                        bool& help, const OptionSet* program = nullptr);
 
+// tessera-render's --help.
 const char* help_text();
+
+// The --help entries of the shared options as `program` takes them (omitted ones left out,
+// overridden ones replaced), in help_text()'s order, then its extra options' entries.
+std::string option_help(const OptionSet& program);
 
 }  // namespace tessera::cli

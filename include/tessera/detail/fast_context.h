@@ -13,6 +13,7 @@
 #include "tessera/detail/thread_pool.h"
 #include "tessera/detail/triangle_setup.h"
 #include "tessera/draw.h"
+#include "tessera/image.h"
 #include "tessera/pipeline_config.h"
 
 namespace tessera::detail {
@@ -125,12 +126,26 @@ struct TileGrid {
     int tile_count() const { return columns * rows; }
 };
 
+// Opt-in per-tile statistics (Pipeline::set_tile_stats_enabled): one entry per tile of the grid
+// of the target the latest draw drew to. A tile is rasterized and shaded by one worker per
+// batch, so the entries need no synchronisation.
+struct TileStatsState {
+    bool enabled = false;
+    std::vector<TileStats> tiles;
+    // The target the entries belong to: a draw to another one starts them over.
+    const void* color = nullptr;
+    const void* depth = nullptr;
+    int width = 0, height = 0;
+    int columns = 0, rows = 0;  // the grid of `tiles`
+};
+
 struct PipelineContext {
     PipelineConfig config;
     ThreadPool pool;
     std::vector<WorkerState> workers;
     TileGrid grid;
     PipelineCounters counters;
+    TileStatsState tile_stats;
     size_t last_batch_triangles = 0;  // the batch size the last draw used
 
     explicit PipelineContext(const PipelineConfig& c);
@@ -147,5 +162,9 @@ void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out);
 
 // Resets bins, queue and coverage for the next batch.
 void begin_batch(PipelineContext& context);
+
+// With tile statistics enabled, after prepare_draw: the per-tile entries for the draw's target
+// (zeroed when the target differs from the previous draw's). Throws std::bad_alloc.
+TileStats* prepare_tile_stats(PipelineContext& context, const Framebuffer& target);
 
 }  // namespace tessera::detail

@@ -138,8 +138,10 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
     if (indices.size() == 0) return stats;
 
     const size_t stride = (sizeof(FaceShading<K>) + 15) / 16 * 16;
+    TileStats* tile_stats = nullptr;  // null unless enabled
     try {
         prepare_draw(context, width, height, K, stride);
+        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
     } catch (const std::bad_alloc&) {
         return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers");
     }
@@ -175,9 +177,18 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         const uint32_t active = grid.queue_size.load();
         auto start = std::chrono::steady_clock::now();
         context.pool.run([&](int w) {
+            WorkerState& worker = context.workers[size_t(w)];
             try {
-                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                    rasterize_tile(grid.queue[i], context, context.workers[size_t(w)]);
+                if (!tile_stats) {
+                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                        rasterize_tile(grid.queue[i], context, worker);
+                } else {
+                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
+                        const auto tile_start = std::chrono::steady_clock::now();
+                        rasterize_tile(grid.queue[i], context, worker);
+                        tile_stats[grid.queue[i]].raster_ms += elapsed_ms(tile_start);
+                    }
+                }
             } catch (const std::bad_alloc&) {
                 out_of_memory.store(true);
             }
@@ -190,8 +201,21 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
         dispatch_fragment_state(state, target, [&]<DepthFunc Func, bool DW, bool CW>() {
             context.pool.run([&](int w) {
                 TileShader<S, Func, DW, CW> tile_shader(shader, context, target);
-                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                    tile_shader.shade(grid.queue[i], context.workers[size_t(w)]);
+                WorkerState& worker = context.workers[size_t(w)];
+                if (!tile_stats) {
+                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                        tile_shader.shade(grid.queue[i], worker);
+                    return;
+                }
+                // The same, timing and counting each tile (one branch per worker and batch).
+                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
+                    const uint32_t tile = grid.queue[i];
+                    const auto tile_start = std::chrono::steady_clock::now();
+                    const uint64_t fragments = worker.fragments;
+                    tile_shader.shade(tile, worker);
+                    tile_stats[tile].shade_ms += elapsed_ms(tile_start);
+                    tile_stats[tile].fragments += worker.fragments - fragments;
+                }
             });
         });
         collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
