@@ -59,11 +59,13 @@ CommandResult view(const std::string& args) {
 }
 
 // Under a virtual X server of its own; the server number search starts at a number of this
-// process's so that tests run in parallel do not race for the same one.
+// process's so that tests run in parallel do not race for the same one. LeakSanitizer is off for
+// the windowed runs: SDL's X11 and D-Bus libraries keep allocations for the process's lifetime
+// whose stacks it cannot even symbolize (Tessera's own code is leak-checked in the other tests).
 CommandResult view_headless(const std::string& args) {
     const std::string server = std::to_string(100 + int(getpid() % 800));
-    return run_command("xvfb-run -a -n " + server + " -s '-screen 0 1280x1024x24' " + kView + " " +
-                       args + " 2>&1");
+    return run_command("ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:detect_leaks=0\" xvfb-run -a -n " +
+                       server + " -s '-screen 0 1280x1024x24' " + kView + " " + args + " 2>&1");
 }
 
 CommandResult render(const std::string& args) {
