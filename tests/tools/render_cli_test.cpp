@@ -8,27 +8,16 @@
 #include <fstream>
 #include <string>
 
+#include "cli_support.h"
 #include "tessera/io/image_io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-    int status;
-    std::string output;  // stdout and stderr
-};
-
-CommandResult run_command(const std::string& command) {
-    CommandResult r{-1, {}};
-    FILE* p = popen(command.c_str(), "r");
-    if (!p) return r;
-    char buffer[512];
-    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+using cli_test::CommandResult;
+using cli_test::count_differences;
+using cli_test::run_command;
+const auto load = cli_test::load_png;
 
 CommandResult run(const std::string& args) {
     return run_command(std::string(TESSERA_RENDER_PATH) + " " + args + " 2>&1");
@@ -39,13 +28,7 @@ CommandResult run_stdout(const std::string& args) {
     return run_command(std::string(TESSERA_RENDER_PATH) + " " + args + " 2>/dev/null");
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "cli";
-    fs::create_directories(dir);
-    const fs::path p = dir / name;
-    fs::remove(p);
-    return p;
-}
+fs::path scratch(const std::string& name) { return cli_test::scratch_path("cli", name); }
 
 void write_text(const fs::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
@@ -54,19 +37,6 @@ void write_text(const fs::path& path, const std::string& text) {
 std::string read_text(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
-}
-
-tessera::ColorImage load(const fs::path& path) {
-    auto image = tessera::io::load_image(path.string());
-    EXPECT_TRUE(image.ok()) << image.status().message();
-    return image.ok() ? std::move(image.value()) : tessera::ColorImage{};
-}
-
-int count_differences(const tessera::ColorImage& a, const tessera::ColorImage& b) {
-    if (a.width() != b.width() || a.height() != b.height()) return -1;
-    int n = 0;
-    for (size_t i = 0; i < a.pixels().size(); ++i) n += !(a.pixels()[i] == b.pixels()[i]);
-    return n;
 }
 
 TEST(RenderCli, WritesTheDemoAtTheAskedSize) {

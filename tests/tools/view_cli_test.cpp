@@ -11,27 +11,16 @@
 #include <filesystem>
 #include <string>
 
+#include "cli_support.h"
 #include "tessera/io/image_io.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandResult {
-    int status;
-    std::string output;  // stdout and stderr
-};
-
-CommandResult run_command(const std::string& command) {
-    CommandResult r{-1, {}};
-    FILE* p = popen(command.c_str(), "r");
-    if (!p) return r;
-    char buffer[512];
-    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+using cli_test::CommandResult;
+using cli_test::count_differences;
+using cli_test::run_command;
+const auto load = cli_test::load_png;
 
 #ifdef TESSERA_VIEW_PATH
 constexpr const char* kView = TESSERA_VIEW_PATH;
@@ -72,27 +61,7 @@ CommandResult render(const std::string& args) {
     return run_command(std::string(TESSERA_RENDER_PATH) + " " + args + " 2>&1");
 }
 
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "view_cli";
-    fs::create_directories(dir);
-    const fs::path p = dir / name;
-    fs::remove(p);
-    return p;
-}
-
-tessera::ColorImage load(const fs::path& path) {
-    auto image = tessera::io::load_image(path.string());
-    EXPECT_TRUE(image.ok()) << image.status().message();
-    return image.ok() ? std::move(image.value()) : tessera::ColorImage{};
-}
-
-// -1 for different sizes.
-int count_differences(const tessera::ColorImage& a, const tessera::ColorImage& b) {
-    if (a.width() != b.width() || a.height() != b.height()) return -1;
-    int n = 0;
-    for (size_t i = 0; i < a.pixels().size(); ++i) n += !(a.pixels()[i] == b.pixels()[i]);
-    return n;
-}
+fs::path scratch(const std::string& name) { return cli_test::scratch_path("view_cli", name); }
 
 // The viewer's screenshot after `frames` frames against tessera-render's --out, same options.
 void expect_same_as_render(const std::string& name, const std::string& options, int frames) {

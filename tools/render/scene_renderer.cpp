@@ -20,6 +20,20 @@ Status check_settings(const RenderSettings& s) {
 
 }  // namespace
 
+const char* shading_name(Shading s) {
+    switch (s) {
+        case Shading::lit:
+            return "lit";
+        case Shading::unlit:
+            return "unlit";
+        case Shading::normal:
+            return "normal";
+        case Shading::depth:
+            return "depth";
+    }
+    return "?";
+}
+
 Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
                                             const RenderSettings& settings) {
     if (Status s = check_settings(settings); !s.ok()) return s;

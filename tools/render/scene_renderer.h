@@ -16,6 +16,9 @@ namespace tessera::render {
 
 enum class Shading { lit, unlit, normal, depth };
 
+// "lit", "unlit", "normal" or "depth", as the command line spells them.
+const char* shading_name(Shading shading);
+
 struct RenderSettings {
     int width = 1920, height = 1080;
     Shading shading = Shading::lit;

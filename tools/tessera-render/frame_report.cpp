@@ -61,20 +61,6 @@ class JsonObject {
     std::string text_;
 };
 
-const char* shading_name(render::Shading s) {
-    switch (s) {
-        case render::Shading::lit:
-            return "lit";
-        case render::Shading::unlit:
-            return "unlit";
-        case render::Shading::normal:
-            return "normal";
-        case render::Shading::depth:
-            return "depth";
-    }
-    return "?";
-}
-
 // The median over frames of one per-frame stage time.
 double median_stage(const FrameTimes& t, const std::function<double(const PipelineCounters&)>& f) {
     std::vector<double> v;
@@ -128,7 +114,7 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .text("scene", run.scene_name)
         .text("pipeline", pipeline_name(run))
         .integer("simd_width", uint64_t(simd::kWidth))
-        .text("shading", shading_name(o.render.shading))
+        .text("shading", render::shading_name(o.render.shading))
         .integer("shadow_map",
                  uint64_t(o.render.shading == render::Shading::lit ? o.render.shadow_map_size : 0))
         .real("load_ms", run.load_ms)

@@ -41,20 +41,6 @@ constexpr float kBoxOpacity = 0.7f;
 
 }  // namespace
 
-const char* shading_name(render::Shading s) {
-    switch (s) {
-        case render::Shading::lit:
-            return "lit";
-        case render::Shading::unlit:
-            return "unlit";
-        case render::Shading::normal:
-            return "normal";
-        case render::Shading::depth:
-            return "depth";
-    }
-    return "?";
-}
-
 std::vector<std::string> overlay_lines(const OverlayInfo& i) {
     const PipelineCounters& c = i.counters;
     std::vector<std::string> lines;
@@ -69,7 +55,8 @@ std::vector<std::string> overlay_lines(const OverlayInfo& i) {
     const std::string shadows = i.shading != render::Shading::lit ? "-"
                                 : i.shadow_map_size > 0           ? format("%d", i.shadow_map_size)
                                                                   : "off";
-    lines.push_back(std::string("shading ") + shading_name(i.shading) + "  shadows " + shadows);
+    lines.push_back(std::string("shading ") + render::shading_name(i.shading) + "  shadows " +
+                    shadows);
     if (i.heat_map) lines.push_back(heat_line(i));
     return lines;
 }

@@ -25,8 +25,6 @@ struct OverlayInfo {
     double heat_max = 0;  // the costliest tile, in the metric's unit
 };
 
-const char* shading_name(render::Shading shading);
-
 // The overlay's text, one string per line.
 std::vector<std::string> overlay_lines(const OverlayInfo& info);
 
