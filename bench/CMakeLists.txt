@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp)
+add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp stage_micro_bench.cpp)
 target_link_libraries(tessera_bench PRIVATE tessera_scene_render benchmark::benchmark_main)
 target_compile_options(tessera_bench PRIVATE ${TESSERA_WARNINGS})
 
@@ -10,3 +10,4 @@ target_link_libraries(tessera_memory_bench PRIVATE tessera)
 target_compile_options(tessera_memory_bench PRIVATE ${TESSERA_WARNINGS})
 
 add_subdirectory(gl_peer)
+add_subdirectory(scenes)

@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
-ensure_packages cmake make g++ libbenchmark-dev libstb-dev libtinygltf-dev libtinyobjloader-dev
+ensure_packages cmake make g++ libbenchmark-dev libstb-dev libtinygltf-dev libtinyobjloader-dev \
+    libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 
 build_for() {  # build_for DIR SIMD
     cmake -S . -B "$1" -DCMAKE_BUILD_TYPE=Release -DTESSERA_SIMD="$2" -DTESSERA_BUILD_TESTS=OFF \

@@ -1,0 +1,368 @@
+// tessera-bench-scene: writes the benchmark scenes as binary glTF, each with an explicit camera
+// so that tessera-render and tessera-gl-render draw exactly the same view:
+//
+//   small-triangles --triangles N   a finely tessellated wavy surface filling the view: most
+//                                   triangles cover under 4 pixels (the vertex, setup and
+//                                   binning stages dominate)
+//   fill --layers K                 K screen-filling quads, drawn back to front so that every
+//                                   layer passes the depth test: overdraw K (the fragment stage
+//                                   dominates)
+//   triangles --triangles N         a UV sphere of about N triangles whose screen coverage does
+//                                   not depend on N (the triangle-count scaling curve)
+//
+// After writing, it projects every triangle with the camera tessera-render will use
+// (render::flatten_scene + render::choose_view_camera, the render contract's rules) and prints
+// the distribution of screen areas and the overdraw factor for the --size given.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/draw_batches.h"
+#include "scene/scene.h"
+#include "scene/scene_io.h"
+
+namespace {
+
+using namespace tessera;
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kFov = 45.0f * kPi / 180.0f;
+
+struct Args {
+    std::string kind, out;
+    long long triangles = 1'000'000;
+    int layers = 64;
+    int width = 1920, height = 1080;
+    bool triangles_given = false;
+};
+
+[[noreturn]] void usage(const char* message) {
+    std::fprintf(stderr,
+                 "tessera-bench-scene: %s\n"
+                 "usage: tessera-bench-scene small-triangles [--triangles N] OUT.glb\n"
+                 "       tessera-bench-scene fill [--layers K] OUT.glb\n"
+                 "       tessera-bench-scene triangles [--triangles N] OUT.glb\n"
+                 "options: --size WxH (the target the statistics are computed for, and whose\n"
+                 "         aspect ratio the scene is laid out for; default 1920x1080)\n"
+                 "defaults: --triangles 1000000, --layers 64\n",
+                 message);
+    std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+    Args a;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        auto next = [&]() -> const char* {
+            if (i + 1 >= argc) usage(("missing value after " + arg).c_str());
+            return argv[++i];
+        };
+        if (arg == "--help" || arg == "-h") {
+            usage("writes a benchmark scene");
+        } else if (arg == "--triangles") {
+            a.triangles = std::atoll(next());
+            a.triangles_given = true;
+        } else if (arg == "--layers") {
+            a.layers = std::atoi(next());
+        } else if (arg == "--size") {
+            if (std::sscanf(next(), "%dx%d", &a.width, &a.height) != 2) usage("bad --size");
+        } else if (!arg.empty() && arg[0] == '-') {
+            usage(("unknown option " + arg).c_str());
+        } else if (a.kind.empty()) {
+            a.kind = arg;
+        } else if (a.out.empty()) {
+            a.out = arg;
+        } else {
+            usage("too many arguments");
+        }
+    }
+    if (a.kind.empty() || a.out.empty()) usage("a scene kind and an output file are required");
+    if (a.kind != "small-triangles" && a.kind != "fill" && a.kind != "triangles")
+        usage(("unknown scene kind " + a.kind).c_str());
+    if (a.triangles < 2 || a.triangles > 50'000'000) usage("--triangles must be 2 to 50000000");
+    if (a.layers < 1 || a.layers > 4096) usage("--layers must be 1 to 4096");
+    if (a.width < 1 || a.height < 1) usage("bad --size");
+    return a;
+}
+
+// A camera at (0, 0, distance) looking down -Z, +Y up.
+scene::Camera camera_at(float distance, float znear, float zfar) {
+    scene::Camera c;
+    c.world = mat4::translate({0.0f, 0.0f, distance});
+    c.yfov_radians = kFov;
+    c.znear = znear;
+    c.zfar = zfar;
+    return c;
+}
+
+scene::Material material(const char* name, vec4 color) {
+    scene::Material m;
+    m.name = name;
+    m.base_color_factor = color;
+    return m;
+}
+
+// A cols x rows grid of quads (two triangles each) over [-hx, hx] x [-hy, hy] at z = the
+// wave's height, counter-clockwise seen from +Z, with analytic normals.
+scene::Scene wavy_surface(long long triangles, float aspect) {
+    const float distance = 10.0f;
+    const float hy = 0.97f * distance * std::tan(0.5f * kFov), hx = hy * aspect;
+    const long long quads = (triangles + 1) / 2;
+    const int cols = std::max(1, int(std::lround(std::sqrt(double(quads) * hx / hy))));
+    const int rows = std::max(1, int((quads + cols - 1) / cols));
+    const float amplitude = 0.12f, kx = 2.0f * kPi / 1.7f, ky = 2.0f * kPi / 2.3f;
+
+    scene::Primitive p;
+    p.positions.reserve(size_t(cols + 1) * size_t(rows + 1));
+    p.normals.reserve(p.positions.capacity());
+    for (int j = 0; j <= rows; ++j) {
+        const float y = -hy + 2.0f * hy * float(j) / float(rows);
+        for (int i = 0; i <= cols; ++i) {
+            const float x = -hx + 2.0f * hx * float(i) / float(cols);
+            const float z = amplitude * std::sin(kx * x) * std::cos(ky * y);
+            const float dzdx = amplitude * kx * std::cos(kx * x) * std::cos(ky * y);
+            const float dzdy = -amplitude * ky * std::sin(kx * x) * std::sin(ky * y);
+            p.positions.push_back({x, y, z});
+            p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
+        }
+    }
+    // Exactly `triangles` triangles: the last quad may be half.
+    p.indices.reserve(size_t(triangles) * 3);
+    const uint32_t stride = uint32_t(cols + 1);
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < cols; ++i) {
+            const uint32_t a = uint32_t(j) * stride + uint32_t(i), b = a + 1, c = a + stride,
+                           d = c + 1;
+            if (p.indices.size() / 3 < size_t(triangles))
+                p.indices.insert(p.indices.end(), {a, b, d});
+            if (p.indices.size() / 3 < size_t(triangles))
+                p.indices.insert(p.indices.end(), {a, d, c});
+        }
+    }
+    p.material = 0;
+    scene::Scene s;
+    s.materials.push_back(material("wavy surface", {0.75f, 0.62f, 0.45f, 1.0f}));
+    s.meshes.push_back({"small triangles", {std::move(p)}});
+    s.instances.push_back({0, mat4::identity(), "small triangles"});
+    s.camera = camera_at(distance, distance - 2.0f, distance + 2.0f);
+    return s;
+}
+
+// K quads at distances from the camera of 2 + 0.5 (K - 1) (drawn first) down to 2 (drawn
+// last), each 10% larger than the view there: every layer covers every pixel and passes LESS.
+scene::Scene fill_layers(int layers, float aspect) {
+    const float distance = 10.0f, step = 0.5f, closest = 2.0f;
+    scene::Primitive p;
+    for (int k = 0; k < layers; ++k) {
+        const float d = closest + step * float(layers - 1 - k);  // from the camera
+        const float hy = 1.1f * d * std::tan(0.5f * kFov), hx = hy * aspect;
+        const float z = distance - d;
+        const float hue = float(k) / float(layers);
+        const vec4 color{0.5f + 0.5f * std::cos(2.0f * kPi * hue),
+                         0.5f + 0.5f * std::cos(2.0f * kPi * (hue - 1.0f / 3.0f)),
+                         0.5f + 0.5f * std::cos(2.0f * kPi * (hue - 2.0f / 3.0f)), 1.0f};
+        const uint32_t b = uint32_t(p.positions.size());
+        for (const vec2 c : {vec2{-hx, -hy}, vec2{hx, -hy}, vec2{hx, hy}, vec2{-hx, hy}}) {
+            p.positions.push_back({c.x, c.y, z});
+            p.normals.push_back({0.0f, 0.0f, 1.0f});
+            p.colors.push_back(color);
+        }
+        p.indices.insert(p.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+    }
+    p.material = 0;
+    scene::Scene s;
+    s.materials.push_back(material("layers", {1.0f, 1.0f, 1.0f, 1.0f}));
+    s.meshes.push_back({"fill layers", {std::move(p)}});
+    s.instances.push_back({0, mat4::identity(), "fill layers"});
+    const float farthest = closest + step * float(layers - 1);
+    s.camera = camera_at(distance, 1.0f, farthest + 1.0f);
+    return s;
+}
+
+// A UV sphere of radius 1 with `rings` latitude bands and 2 * rings segments: 2 * segments *
+// (rings - 1) triangles, about N. It fills about 60% of the view height whatever N is.
+scene::Scene sphere(long long triangles) {
+    const int rings = std::max(3, int(std::lround(0.5 + std::sqrt(double(triangles) / 4.0))));
+    const int segments = 2 * rings;
+    scene::Primitive p;
+    p.positions.reserve(size_t(rings + 1) * size_t(segments + 1));
+    p.normals.reserve(p.positions.capacity());
+    for (int r = 0; r <= rings; ++r) {
+        const float theta = kPi * float(r) / float(rings);  // 0 at the north pole
+        for (int s = 0; s <= segments; ++s) {
+            const float phi = 2.0f * kPi * float(s) / float(segments);
+            const vec3 n{std::sin(theta) * std::sin(phi), std::cos(theta),
+                         std::sin(theta) * std::cos(phi)};
+            p.positions.push_back(n);
+            p.normals.push_back(n);
+        }
+    }
+    p.indices.reserve(size_t(2) * size_t(segments) * size_t(rings - 1) * 3);
+    const uint32_t stride = uint32_t(segments + 1);
+    for (int r = 0; r < rings; ++r) {
+        for (int s = 0; s < segments; ++s) {
+            const uint32_t a = uint32_t(r) * stride + uint32_t(s), b = a + 1, c = a + stride,
+                           d = c + 1;
+            // Counter-clockwise seen from outside: a (top left), c (bottom left), d, b.
+            if (r != 0) p.indices.insert(p.indices.end(), {a, c, b});
+            if (r != rings - 1) p.indices.insert(p.indices.end(), {b, c, d});
+        }
+    }
+    p.material = 0;
+    scene::Scene s;
+    s.materials.push_back(material("sphere", {0.55f, 0.7f, 0.85f, 1.0f}));
+    s.meshes.push_back({"sphere", {std::move(p)}});
+    s.instances.push_back({0, mat4::identity(), "sphere"});
+    const float distance = 1.0f / (0.6f * std::tan(0.5f * kFov));  // radius = 60% of half-height
+    s.camera = camera_at(distance, distance - 1.5f, distance + 1.5f);
+    return s;
+}
+
+double percentile(std::vector<float>& v, double q) {
+    if (v.empty()) return 0.0;
+    const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+    return v[k];
+}
+
+// Area of the polygon clipped to [0, w] x [0, h] (Sutherland-Hodgman), in pixels.
+double clipped_area(std::vector<vec2> poly, float w, float h) {
+    auto clip = [&](auto inside, auto cut) {
+        std::vector<vec2> out;
+        for (size_t i = 0; i < poly.size(); ++i) {
+            const vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+            const bool ia = inside(a), ib = inside(b);
+            if (ia) out.push_back(a);
+            if (ia != ib) out.push_back(cut(a, b));
+        }
+        poly.swap(out);
+    };
+    auto cut_x = [](float x) {
+        return [x](vec2 a, vec2 b) { return vec2{x, a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x)}; };
+    };
+    auto cut_y = [](float y) {
+        return [y](vec2 a, vec2 b) { return vec2{a.x + (b.x - a.x) * (y - a.y) / (b.y - a.y), y}; };
+    };
+    clip([](vec2 p) { return p.x >= 0.0f; }, cut_x(0.0f));
+    clip([w](vec2 p) { return p.x <= w; }, cut_x(w));
+    clip([](vec2 p) { return p.y >= 0.0f; }, cut_y(0.0f));
+    clip([h](vec2 p) { return p.y <= h; }, cut_y(h));
+    double area = 0.0;
+    for (size_t i = 0; i < poly.size(); ++i) {
+        const vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+        area += double(a.x) * double(b.y) - double(b.x) * double(a.y);
+    }
+    return std::fabs(area) * 0.5;
+}
+
+// Projects every triangle with the camera the render contract gives this scene and prints the
+// distribution of front-facing on-screen areas and the overdraw factor.
+int print_statistics(const scene::Scene& s, int width, int height) {
+    const render::FlatScene flat = render::flatten_scene(s);
+    Result<render::ViewCamera> cam = render::choose_view_camera(s, flat.bounds, {}, width, height);
+    if (!cam.ok()) {
+        std::fprintf(stderr, "tessera-bench-scene: %s\n", cam.status().message().c_str());
+        return 1;
+    }
+    const mat4 vp = cam->projection * cam->view;
+    const float w = float(width), h = float(height);
+    std::vector<float> areas;
+    areas.reserve(size_t(flat.triangle_count));
+    uint64_t back = 0, offscreen = 0, near_cut = 0, under4 = 0, under1 = 0;
+    double covered = 0.0;
+    for (const render::DrawBatch& batch : flat.batches) {
+        for (size_t t = 0; t + 2 < batch.indices.size(); t += 3) {
+            vec2 win[3];
+            bool behind = false;
+            for (int k = 0; k < 3; ++k) {
+                const vec3& p = batch.vertices[batch.indices[t + size_t(k)]].position;
+                const vec4 c = vp * vec4(p, 1.0f);
+                if (!(c.w > 0.0f)) behind = true;
+                win[k] = {(c.x / c.w * 0.5f + 0.5f) * w, (0.5f - c.y / c.w * 0.5f) * h};
+            }
+            if (behind) {
+                ++near_cut;
+                continue;
+            }
+            // Row 0 on top: counter-clockwise in the picture has a negative cross product here.
+            const double cross = double(win[1].x - win[0].x) * double(win[2].y - win[0].y) -
+                                 double(win[2].x - win[0].x) * double(win[1].y - win[0].y);
+            if (cross >= 0.0 && !batch.double_sided) {
+                ++back;
+                continue;
+            }
+            const double on_screen = clipped_area({win[0], win[1], win[2]}, w, h);
+            if (on_screen <= 0.0) {
+                ++offscreen;
+                continue;
+            }
+            const float area = float(0.5 * std::fabs(cross));
+            areas.push_back(area);
+            under4 += area < 4.0f;
+            under1 += area < 1.0f;
+            covered += on_screen;
+        }
+    }
+    const double total = double(flat.triangle_count), front = double(areas.size());
+    std::printf("%llu triangles, %zu vertices in the scene; at %dx%d with the scene's camera:\n",
+                (unsigned long long)flat.triangle_count,
+                flat.batches.empty() ? size_t(0) : flat.batches[0].vertices.size(), width, height);
+    std::printf(
+        "  front-facing on screen %.0f (%.1f%%), back-facing %llu, off screen %llu, "
+        "behind the eye %llu\n",
+        front, total > 0 ? 100.0 * front / total : 0.0, (unsigned long long)back,
+        (unsigned long long)offscreen, (unsigned long long)near_cut);
+    const double mean = front > 0 ? covered / front : 0.0;
+    const double p50 = percentile(areas, 0.5), p90 = percentile(areas, 0.9),
+                 p99 = percentile(areas, 0.99);
+    std::printf(
+        "  area of the drawn triangles: under 4 px %.1f%%, under 1 px %.1f%%; median "
+        "%.2f px, p90 %.2f px, p99 %.2f px; mean on screen %.2f px\n",
+        front > 0 ? 100.0 * double(under4) / front : 0.0,
+        front > 0 ? 100.0 * double(under1) / front : 0.0, p50, p90, p99, mean);
+    std::printf("  share of all triangles under 4 px: %.1f%%\n",
+                total > 0 ? 100.0 * double(under4) / total : 0.0);
+    std::printf("  covered area / screen area (overdraw factor): %.2f\n",
+                covered / (double(width) * double(height)));
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Args a = parse(argc, argv);
+    const float aspect = float(a.width) / float(a.height);
+    scene::Scene s;
+    if (a.kind == "small-triangles")
+        s = wavy_surface(a.triangles, aspect);
+    else if (a.kind == "fill")
+        s = fill_layers(a.layers, aspect);
+    else
+        s = sphere(a.triangles_given ? a.triangles : 1'000'000);
+    if (Status st = scene::validate(s); !st.ok()) {
+        std::fprintf(stderr, "tessera-bench-scene: generated scene is invalid: %s\n",
+                     st.message().c_str());
+        return 1;
+    }
+    if (Status st = scene::save_glb(s, a.out); !st.ok()) {
+        std::fprintf(stderr, "tessera-bench-scene: %s\n", st.message().c_str());
+        return 1;
+    }
+    std::printf("tessera-bench-scene: wrote %s (%s)\n", a.out.c_str(), a.kind.c_str());
+    // Flattening copies the vertices once more: above a few million triangles only the
+    // counts are printed, to keep the generator's memory near the scene's own size.
+    uint64_t triangles = 0;
+    for (const scene::Mesh& m : s.meshes)
+        for (const scene::Primitive& p : m.primitives) triangles += p.indices.size() / 3;
+    if (triangles > 4'000'000) {
+        std::printf("%llu triangles; area statistics are computed up to 4M triangles only\n",
+                    (unsigned long long)triangles);
+        return 0;
+    }
+    return print_statistics(s, a.width, a.height);
+}
