@@ -111,6 +111,14 @@ def ms(v):
     return sbs.fmt_ms(v)
 
 
+def ratio(num, den):
+    return "n/a" if num != num or den != den or not den else "%.2fx" % (num / den)
+
+
+def mib(v):
+    return "n/a" if v != v else "%.0f" % v
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--render", required=True, help="tessera-render (the machine's best SIMD)")
@@ -137,7 +145,7 @@ def main():
     img = lambda name: os.path.join(args.images_dir, "perf_%s.png" % name)  # noqa: E731
     if not b.gl:
         sbs.log("tessera-gl-render is not built: the plots show Tessera only")
-    gl_title = "llvmpipe (LP_NUM_THREADS)"
+    gl_title = "llvmpipe (LP_NUM_THREADS)" if b.gl else "llvmpipe (not built)"
 
     # --- threads (and the stage shares at 2 threads) ------------------------------------
     if want("threads") or want("stages"):
@@ -288,10 +296,9 @@ def main():
             t, g = res[("tessera", n)], res.get(("llvmpipe", n), nan)
             t1, g1 = res[("tessera-1", n)], res.get(("llvmpipe-1", n), nan)
             tri = t["runs"][0]["triangles_in"]
-            rows.append(["{:,}".format(tri), ms(t["ms"]), ms(g["ms"]),
-                         "%.2fx" % (g["ms"] / t["ms"]), ms(t1["ms"]), ms(g1["ms"]),
-                         "%.2fx" % (g1["ms"] / t1["ms"]), "%.0f" % t["rss_mib"],
-                         "%.0f" % g["rss_mib"]])
+            rows.append(["{:,}".format(tri), ms(t["ms"]), ms(g["ms"]), ratio(g["ms"], t["ms"]),
+                         ms(t1["ms"]), ms(g1["ms"]), ratio(g1["ms"], t1["ms"]),
+                         mib(t["rss_mib"]), mib(g["rss_mib"])])
             data.append([tri, t["ms"], t["rss_mib"], g["ms"], g["rss_mib"], t1["ms"], g1["ms"]])
         data = [[("NaN" if v != v else v) for v in row] for row in data]
         b.table("triangles", ["Triangles", "Tessera ms (%d thr.)" % hw,

@@ -243,8 +243,8 @@ def main():
     if gl_string:
         footer.append("GL peer: " + gl_string)
     if not have_gl:
-        footer.append("tessera-gl-render was not built (OpenGL/EGL missing), so llvmpipe's "
-                      "columns are empty.")
+        footer.append("tessera-gl-render is not available (OpenGL/EGL missing, or it did not "
+                      "build), so llvmpipe's columns are empty.")
     table = "\n".join(lines + [""] + ["- " + n for n in notes] + footer) + "\n"
     print(table)
     with open(os.path.join(args.out_dir, "side_by_side.md"), "w") as f:
