@@ -143,13 +143,7 @@ int run(const cli::Options& o) {
     std::fputs(cli::summary(info, times).c_str(), stderr);
     if (!o.out.empty()) std::fprintf(stderr, "tessera-gl-render: wrote %s\n", o.out.c_str());
     if (!o.stats.empty()) {
-        const std::string json = cli::stats_json(info, times);
-        const std::string file = json + "\n";
-        if (Status s = io::write_file(o.stats,
-                                      {reinterpret_cast<const uint8_t*>(file.data()), file.size()});
-            !s.ok())
-            return fail(s.message());
-        std::printf("%s\n", json.c_str());
+        if (Status s = cli::write_stats(o.stats, info, times); !s.ok()) return fail(s.message());
     }
     if (o.out.empty() && o.stats.empty() && o.save_scene.empty())
         std::fprintf(stderr, "tessera-gl-render: no --out given, so no image was written\n");

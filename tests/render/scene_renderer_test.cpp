@@ -155,10 +155,9 @@ TEST(SceneRenderer, ShadowMapDarkensWhatTheCardHides) {
     settings.light_dir = vec3(-1.0f, 0.0f, -1.0f);  // travels towards -x and -z
     // Off the axis in y, so that a map read upside down would put the shadow elsewhere.
     const float card = 0.4f, card_y0 = 0.1f;
-    const scene::Scene s =
-        scene_of({rectangle(-2, 2, -2, 2, 0, 0),
-                  rectangle(-card, card, card_y0, card_y0 + 2 * card, 1, 1)},
-                 {plain({1, 1, 1}), plain({0, 0, 1})});
+    const scene::Scene s = scene_of(
+        {rectangle(-2, 2, -2, 2, 0, 0), rectangle(-card, card, card_y0, card_y0 + 2 * card, 1, 1)},
+        {plain({1, 1, 1}), plain({0, 0, 1})});
     const ColorImage image = render(s, settings);
     const ColorImage reference = render(s, settings, false);
 
