@@ -18,7 +18,6 @@ struct V3 {
 constexpr V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 constexpr V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 constexpr V3 operator*(const V3& a, const V3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-constexpr V3 operator/(const V3& a, const V3& b) { return {a.x / b.x, a.y / b.y, a.z / b.z}; }
 constexpr V3 operator*(const V3& a, float s) { return {a.x * s, a.y * s, a.z * s}; }
 constexpr float dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline float length(const V3& a) { return std::sqrt(dot(a, a)); }

@@ -160,8 +160,8 @@ class Parser {
             skip_whitespace();
             if (peek() != ':') return fail("expected ':' after an object key");
             ++pos_;
-            out.object.emplace_back(std::move(key), JsonValue{});
-            if (!parse_value(out.object.back().second, depth)) return false;
+            out.object.push_back(JsonMember{std::move(key), {}});
+            if (!parse_value(out.object.back().value, depth)) return false;
             skip_whitespace();
             if (peek() == ',') {
                 ++pos_;

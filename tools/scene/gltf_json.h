@@ -7,12 +7,13 @@
 
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include "tessera/status.h"
 
 namespace tessera::scene::gltf {
+
+struct JsonMember;
 
 struct JsonValue {
     enum class Kind { null, boolean, number, string, array, object };
@@ -23,10 +24,17 @@ struct JsonValue {
     bool integer = false;  // a number written without fraction or exponent
     std::string string;
     std::vector<JsonValue> array;
-    std::vector<std::pair<std::string, JsonValue>> object;  // in file order
+    std::vector<JsonMember> object;  // in file order
 
     // The member `key` of an object (the first one if repeated), or nullptr.
     const JsonValue* find(std::string_view key) const;
+};
+
+// A named member of an object. Not a std::pair: a pair of a type still being defined is
+// ill-formed, and clang's libFuzzer build rejects it.
+struct JsonMember {
+    std::string key;
+    JsonValue value;
 };
 
 // A name for the kind in messages: "a string", "an object", ...
