@@ -40,7 +40,7 @@ Result<scene::Scene> load(const cli::Options& o) {
     const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
                                                      : "loading " + o.scene);
     if (o.scene.empty()) return scene::make_demo_scene();
-    return scene::load_scene(o.scene);
+    return scene::load_scene(o.scene, o.load);
 }
 
 // llvmpipe's rasterizer threads: LP_NUM_THREADS when set, else (its default) one per hardware

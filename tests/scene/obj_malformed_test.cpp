@@ -102,7 +102,9 @@ TEST(ObjMalformed, CorpusGivesErrorsOrLoads) {
         {"truncated_v", "v 0 0 0\nv 1 0 0\nv 0 1\n", ErrorCode::bad_format},
         {"truncated_vn", kTri + "vn 0 1\n", ErrorCode::bad_format},
         {"truncated_vt_u_only", kTri + "vt 0.5\nf 1/2 2/2 3/2\n", ErrorCode::ok},  // legal
-        {"truncated_face_two_vertices", kTri + "f 1 2 3\nf 1 2", ErrorCode::ok},   // skipped
+        {"truncated_face_two_vertices", kTri + "f 1 2 3\nf 1 2", ErrorCode::bad_format},
+        {"face_one_vertex", kTri + "f 1\n", ErrorCode::bad_format},
+        {"face_no_vertex", kTri + "f \n", ErrorCode::bad_format},
         {"truncated_face_slash", kTri + "f 1 2 3/", ErrorCode::bad_format},
         {"truncated_face_double_slash", kTri + "f 1 2 3//", ErrorCode::bad_format},
         {"face_four_slashes", kTri + "f 1/1/1/1 2 3\n", ErrorCode::bad_format},
@@ -159,11 +161,6 @@ TEST(ObjMalformed, ToleratedFilesReadAsDocumented) {
     EXPECT_TRUE(empty.meshes.empty());
     EXPECT_TRUE(empty.instances.empty());
     EXPECT_EQ(empty.warnings.size(), 1u);
-
-    write_text(dir / "short.obj", kTri + "f 1 2 3\nf 1 2\n");
-    const Scene short_face = expect_loads(dir / "short.obj");
-    EXPECT_EQ(triangle_count(short_face), 1u);
-    EXPECT_FALSE(short_face.warnings.empty());
 
     // A missing MTL file is a warning; its materials' faces get the default material.
     write_text(dir / "nomtl.obj", "mtllib nowhere.mtl\n" + kTri + "usemtl A\nf 1 2 3\n");

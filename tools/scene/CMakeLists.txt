@@ -7,10 +7,12 @@ add_library(tessera_scene STATIC
   gltf_checks.cpp
   gltf_accessors.cpp
   gltf_nodes.cpp
+  gltf_uris.cpp
   save_glb.cpp
   load_obj.cpp
   obj_scan.cpp
   mtl_library.cpp
+  resource_paths.cpp
   demo_scene.cpp
   demo_figure.cpp
   sdf_mesher.cpp)

@@ -327,6 +327,19 @@ Status check_image_view(const JsonValue& root, size_t image_index, size_t view_i
     return Status::success();
 }
 
+// The spec's range (tinygltf takes 0 as "tightly packed", which the spec writes by leaving it out).
+Status check_byte_strides(const JsonValue& root) {
+    const auto* views = array_member(root, "bufferViews");
+    if (!views) return Status::success();
+    for (size_t i = 0; i < views->size(); ++i)
+        if (const JsonValue* stride = (*views)[i].find("byteStride"))
+            if (stride->number < 4 || stride->number > 252 || size_t(stride->number) % 4 != 0)
+                return bad("bufferViews[" + std::to_string(i) +
+                           "].byteStride must be a multiple of 4 from 4 to 252, not " +
+                           std::to_string(size_t(stride->number)));
+    return Status::success();
+}
+
 Status check_image_views(const JsonValue& root) {
     const auto* images = array_member(root, "images");
     if (!images) return Status::success();
@@ -393,6 +406,7 @@ Status check_gltf_json(const JsonValue& root) {
     if (root.kind != JsonValue::Kind::object) return bad("the JSON root is not an object");
     if (Status s = check_object(root, kRoot, ""); !s.ok()) return s;
     if (Status s = check_required_extensions(root); !s.ok()) return s;
+    if (Status s = check_byte_strides(root); !s.ok()) return s;
     return check_image_views(root);
 }
 

@@ -7,7 +7,9 @@
 // - "extras" nested deep enough to overflow the stack in tinygltf's recursive copy;
 // - an image bufferView past the end of its buffer (tinygltf hands out a pointer into the
 //   buffer without checking);
-// - required extensions, which tinygltf does not look at.
+// - required extensions, which tinygltf does not look at;
+// - a byteStride of 0, which tinygltf reads as "tightly packed" although the spec's range is
+//   4..252 (multiples of 4).
 // Messages do not name the file; load_gltf puts the path in front.
 #pragma once
 
@@ -38,8 +40,8 @@ struct GlbChunks {
 Result<GlbChunks> split_glb(std::span<const uint8_t> file);
 
 // The JSON types of every property the loader or tinygltf reads, fixed array lengths
-// (matrix 16, rotation 4, ...), required extensions (none are supported) and the byte ranges
-// of images stored in bufferViews.
+// (matrix 16, rotation 4, ...), required extensions (none are supported), byteStride ranges and
+// the byte ranges of images stored in bufferViews.
 Status check_gltf_json(const JsonValue& root);
 
 }  // namespace tessera::scene::gltf

@@ -17,6 +17,8 @@
 #include "scene/gltf_accessors.h"
 #include "scene/gltf_checks.h"
 #include "scene/gltf_nodes.h"
+#include "scene/gltf_uris.h"
+#include "scene/resource_paths.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
 
@@ -455,19 +457,31 @@ bool has_extension(const std::string& path, const char* ext) {
     return e == ext;
 }
 
-// The JSON checks run on their own parse, freed before tinygltf parses the text again.
-// Messages do not name the file.
-Status check_json(std::string_view json) {
-    Result<gltf::JsonValue> root = gltf::parse_json(json, gltf::kMaxJsonDepth);
-    if (!root.ok()) return root.status();
-    return gltf::check_gltf_json(*root);
+// A byte order mark, or (JSON starting with an ASCII character) a zero byte beside the first.
+bool looks_like_utf16(std::string_view text) {
+    if (text.size() < 2) return false;
+    const uint8_t a = uint8_t(text[0]), b = uint8_t(text[1]);
+    return (a == 0xFF && b == 0xFE) || (a == 0xFE && b == 0xFF) || ((a == 0) != (b == 0));
 }
 
-Status parse_with_tinygltf(const std::string& path, const std::string& base_dir,
+// The JSON checks run on their own parse, freed before tinygltf parses the text again.
+// Messages do not name the file.
+Status check_json(std::string_view json, const ResourceFolder& folder) {
+    if (looks_like_utf16(json))
+        return {ErrorCode::bad_format, "UTF-16 text is not supported (glTF JSON must be UTF-8)"};
+    Result<gltf::JsonValue> root = gltf::parse_json(json, gltf::kMaxJsonDepth);
+    if (!root.ok()) return root.status();
+    if (Status s = gltf::check_gltf_json(*root); !s.ok()) return s;
+    return gltf::check_resource_uris(*root, folder);
+}
+
+Status parse_with_tinygltf(const std::string& path, const ResourceFolder& folder,
                            const std::vector<uint8_t>& file, bool binary, tinygltf::Model& model,
                            ImageStash& stash, Scene& scene) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(stash_image, &stash);
+    loader.SetFsCallbacks(gltf::folder_file_callbacks(folder));
+    const std::string base_dir = folder.path().string();
     std::string err, warn;
     const unsigned size = unsigned(file.size());  // read_file stops at 2 GiB
     const bool ok =
@@ -488,7 +502,7 @@ Status parse_with_tinygltf(const std::string& path, const std::string& base_dir,
             path + ": " + (message.empty() ? "tinygltf could not load the file" : message)};
 }
 
-Result<Scene> load_gltf_file(const std::string& path) {
+Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options) {
     Result<std::vector<uint8_t>> file = io::read_file(path);
     if (!file.ok()) return Status(file.status().code(), path + ": " + file.status().message());
     // The content decides, not the extension: a .gltf may hold a GLB and a .glb JSON.
@@ -500,7 +514,8 @@ Result<Scene> load_gltf_file(const std::string& path) {
             return Status(chunks.status().code(), path + ": " + chunks.status().message());
         json = chunks->json;
     }
-    if (Status s = check_json(json); !s.ok()) {
+    const ResourceFolder folder(path, options.allow_outside_paths);
+    if (Status s = check_json(json, folder); !s.ok()) {
         const bool looks_binary = !binary && has_extension(path, ".glb");
         return Status(s.code(), path + ": " +
                                     (looks_binary ? "neither binary glTF (no \"glTF\" magic) nor "
@@ -509,11 +524,11 @@ Result<Scene> load_gltf_file(const std::string& path) {
                                     s.message());
     }
 
-    const std::string base_dir = std::filesystem::path(path).parent_path().string();
+    const std::string base_dir = folder.path().string();
     Scene scene;
     tinygltf::Model model;
     ImageStash stash;
-    if (Status s = parse_with_tinygltf(path, base_dir, *file, binary, model, stash, scene); !s.ok())
+    if (Status s = parse_with_tinygltf(path, folder, *file, binary, model, stash, scene); !s.ok())
         return s;
     file->clear();
     file->shrink_to_fit();
@@ -523,11 +538,13 @@ Result<Scene> load_gltf_file(const std::string& path) {
 
 }  // namespace
 
-Result<Scene> load_gltf(const std::string& path) {
+Result<Scene> load_gltf(const std::string& path) { return load_gltf(path, LoadOptions{}); }
+
+Result<Scene> load_gltf(const std::string& path, const LoadOptions& options) {
     // tinygltf and the standard library report some failures by throwing (std::vector::at on
     // an empty data URI, allocation failures); none may leave this function.
     try {
-        return load_gltf_file(path);
+        return load_gltf_file(path, options);
     } catch (const std::bad_alloc&) {
         return Status(ErrorCode::out_of_memory, path + ": out of memory");
     } catch (const std::exception& e) {

@@ -5,8 +5,7 @@
 // - One Mesh and one Instance (identity world, named after the file). One Primitive per
 //   (material, has-normals) pair, in the order of first use; faces keep their file order.
 // - Faces are fanned (v0, vi, vi+1) in the file's vertex order; tinyobjloader's own
-//   triangulation is off (it picks other diagonals). Faces with fewer than 3 vertices are skipped
-//   with a warning.
+//   triangulation is off (it picks other diagonals). A face with fewer than 3 vertices is an error.
 // - Vertices are the unique (v, vt, vn) index triples of a primitive, so shared corners stay
 //   shared. Texture v is flipped (v' = 1 - v); a face vertex without vt gets uv (0,0) exactly;
 //   a primitive in which no vertex has a vt has empty uvs (which reads as (0,0) too).
@@ -23,6 +22,8 @@
 // - A missing or unreadable MTL file is a warning, not an error: its materials are then unknown
 //   and their faces get the default material (tinyobjloader's behaviour; such files are common
 //   and their geometry is still worth drawing). A missing or undecodable texture is an error.
+// - mtllib and map_Kd paths must stay inside the OBJ's folder unless LoadOptions allows more
+//   (resource_paths.h); one that does not is an error, whether or not the file exists.
 // - Vertex colours, lines ('l'), points ('p'), skin weights ('vw') and tags ('t') are ignored.
 // - Errors: the file cannot be opened (io_error); NUL bytes or UTF-16 text; a coordinate that is
 //   missing, not a number, NaN, infinite or out of float range; an index that is 0, out of int
@@ -55,6 +56,7 @@
 #include "scene/mtl_library.h"
 #include "scene/obj_scan.h"
 #include "scene/obj_text.h"
+#include "scene/resource_paths.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
 
@@ -103,7 +105,8 @@ bool float_range(double x) { return std::isfinite(x) && std::fabs(x) <= double(F
 
 class ObjLoader {
   public:
-    explicit ObjLoader(const std::string& path) : path_(path) {}
+    ObjLoader(const std::string& path, const LoadOptions& options)
+        : path_(path), folder_(path, options.allow_outside_paths) {}
 
     Result<Scene> load() {
         std::string reason;
@@ -126,7 +129,7 @@ class ObjLoader {
         std::vector<tinyobj::shape_t> shapes;
         std::vector<tinyobj::material_t> materials;
         std::string warn, err;
-        MtlLibraryReader reader(obj_dir_);
+        MtlLibraryReader reader(obj_dir_, folder_);
         MemoryBuffer buffer(text.data(), text.data() + text.size());
         std::istream in(&buffer);
         const bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &reader,
@@ -137,6 +140,8 @@ class ObjLoader {
             if (message.empty()) message = "tinyobjloader cannot read it";
             return {ErrorCode::bad_format, path_ + ": " + message};
         }
+        if (!reader.refused.ok())
+            return {reader.refused.code(), path_ + ": " + reader.refused.message()};
         add_tinyobj_warnings(warn);
         add_tinyobj_warnings(err);
         for (const std::string& w : reader.warnings) scene_.warnings.push_back(path_ + ": " + w);
@@ -162,12 +167,8 @@ class ObjLoader {
         return out;
     }
 
-    void add_tinyobj_warnings(std::string warn) {
-        // Faces of fewer than 3 vertices are reported from the scan, with their lines (and this
-        // warning of tinyobjloader's ends in "\n.", which would run into the next one).
-        const std::string degenerate = "Degenerated face found\n.";
-        for (size_t at; (at = warn.find(degenerate)) != std::string::npos;)
-            warn.erase(at, degenerate.size());
+    // (Faces of fewer than 3 vertices, which tinyobjloader warns about, are errors of the scan.)
+    void add_tinyobj_warnings(const std::string& warn) {
         for (size_t b = 0; b < warn.size();) {
             size_t e = warn.find('\n', b);
             if (e == std::string::npos) e = warn.size();
@@ -360,11 +361,17 @@ class ObjLoader {
                         const fs::path& mtl_dir) {
         const fs::path relative(name);
         fs::path file = relative.is_absolute() ? relative : mtl_dir / relative;
+        fs::path from = mtl_dir;
         if (relative.is_relative() && mtl_dir != obj_dir_) {
             std::error_code ec;
-            if (!fs::exists(file, ec) && fs::exists(obj_dir_ / relative, ec))
+            if (!fs::exists(file, ec) && fs::exists(obj_dir_ / relative, ec)) {
                 file = obj_dir_ / relative;
+                from = obj_dir_;
+            }
         }
+        if (Status s = folder_.check(name, from); !s.ok())
+            return Result<int>(s.code(), path_ + ": material " + quoted(material) + ": texture " +
+                                             quoted(name) + " is refused: " + s.message());
         const std::string key = file.lexically_normal().string();
         if (auto it = image_of_.find(key); it != image_of_.end()) return it->second;
 
@@ -398,6 +405,7 @@ class ObjLoader {
     }
 
     std::string path_;
+    ResourceFolder folder_;
     fs::path obj_dir_;
     Scene scene_;
     std::map<std::string, int> image_of_;
@@ -405,9 +413,11 @@ class ObjLoader {
 
 }  // namespace
 
-Result<Scene> load_obj(const std::string& path) {
+Result<Scene> load_obj(const std::string& path) { return load_obj(path, LoadOptions{}); }
+
+Result<Scene> load_obj(const std::string& path, const LoadOptions& options) {
     try {
-        ObjLoader loader(path);
+        ObjLoader loader(path, options);
         return loader.load();
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, path + ": out of memory"};

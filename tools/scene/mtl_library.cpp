@@ -24,6 +24,12 @@ bool MtlLibraryReader::operator()(const std::string& mat_id,
     (void)warn;
     (void)err;
     const std::string name = with_forward_slashes(mat_id);
+    if (Status s = folder_.check(name, obj_dir_); !s.ok()) {
+        if (refused.ok())
+            refused = Status(s.code(),
+                             "material library " + quoted(mat_id) + " is refused: " + s.message());
+        return false;
+    }
     fs::path file(name);
     if (file.is_relative()) file = obj_dir_ / file;
     if (!loaded_.insert(file.lexically_normal().string()).second) return false;

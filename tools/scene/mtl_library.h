@@ -12,6 +12,9 @@
 #include <utility>
 #include <vector>
 
+#include "scene/resource_paths.h"
+#include "tessera/status.h"
+
 namespace tessera::scene::obj_detail {
 
 // Reads the MTL files named by mtllib with tinyobjloader's LoadMtl, relative to the OBJ's
@@ -25,9 +28,13 @@ namespace tessera::scene::obj_detail {
 // tinyobjloader stops at the first file of an mtllib line that its reader loads; this reader
 // reports every file as not loaded so that all of them are read (and drops the "Failed to load
 // material file(s)" warning that this causes).
+//
+// A library that `folder` refuses (resource_paths.h) is not read; the first refusal is kept
+// in `refused` for the loader to report as its error.
 class MtlLibraryReader final : public tinyobj::MaterialReader {
   public:
-    explicit MtlLibraryReader(std::filesystem::path obj_dir) : obj_dir_(std::move(obj_dir)) {}
+    MtlLibraryReader(std::filesystem::path obj_dir, const ResourceFolder& folder)
+        : obj_dir_(std::move(obj_dir)), folder_(folder) {}
 
     bool operator()(const std::string& mat_id, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* material_map, std::string* warn,
@@ -35,9 +42,11 @@ class MtlLibraryReader final : public tinyobj::MaterialReader {
 
     std::vector<std::filesystem::path> dirs;  // per material: the directory of its MTL file
     std::vector<std::string> warnings;        // without the OBJ's name
+    Status refused;                           // without the OBJ's name
 
   private:
     std::filesystem::path obj_dir_;
+    const ResourceFolder& folder_;
     std::set<std::string> loaded_;
 };
 

@@ -1,6 +1,7 @@
 // The line-by-line check of an OBJ file before tinyobjloader reads it (see obj_scan.h).
 #include "scene/obj_scan.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
@@ -64,6 +65,14 @@ Number tinyobj_number(const char* s, const char* e) {
     return exponent > 9999 ? Number::out_of_range : Number::ok;
 }
 
+// A token for a message, cut short: a line may be megabytes long.
+std::string quoted_token(const char* s, size_t length) {
+    constexpr size_t kMax = 40;
+    return length <= kMax
+               ? quoted(std::string(s, length))
+               : quoted(std::string(s, kMax)) + " (" + std::to_string(length) + " characters)";
+}
+
 struct MaxIndex {
     long value = 0;
     size_t line = 0;
@@ -93,10 +102,10 @@ Status check_numbers(const char* token, int count, int required, const std::stri
                 return Status::success();
             case Number::not_a_number:
                 return line_error(ErrorCode::bad_format, path, line,
-                                  quoted(std::string(token, end)) + " is not a number");
+                                  quoted_token(token, size_t(end - token)) + " is not a number");
             case Number::out_of_range:
                 return line_error(ErrorCode::bad_format, path, line,
-                                  quoted(std::string(token, end)) + " is out of range");
+                                  quoted_token(token, size_t(end - token)) + " is out of range");
         }
         token = end;
     }
@@ -108,15 +117,14 @@ Status check_index(const char* token, size_t defined, MaxIndex& max, const char*
                    const std::string& path, size_t line) {
     errno = 0;
     const long value = std::strtol(token, nullptr, 10);
-    const std::string text(token, std::strcspn(token, "/ \t\r"));
+    const std::string text = quoted_token(token, std::strcspn(token, "/ \t\r"));
     if (value == 0)
         return line_error(ErrorCode::bad_format, path, line,
-                          "face " + std::string(what) + " index " + quoted(text) +
+                          "face " + std::string(what) + " index " + text +
                               " is not a valid index (OBJ indices start at 1)");
     if (errno == ERANGE || value > INT_MAX || value < INT_MIN)
-        return line_error(
-            ErrorCode::out_of_range, path, line,
-            "face " + std::string(what) + " index " + quoted(text) + " is out of range");
+        return line_error(ErrorCode::out_of_range, path, line,
+                          "face " + std::string(what) + " index " + text + " is out of range");
     if (value < 0) {
         if (size_t(-value) > defined)
             return line_error(ErrorCode::out_of_range, path, line,
@@ -130,12 +138,30 @@ Status check_index(const char* token, size_t defined, MaxIndex& max, const char*
     return Status::success();
 }
 
+// UTF-16 without a byte order mark: the first characters are ASCII with a zero byte after (LE)
+// or before (BE) each.
+bool looks_like_utf16(const std::string& text) {
+    const size_t pairs = std::min<size_t>(text.size(), 64) / 2;
+    if (pairs < 2) return false;
+    bool le = true, be = true;
+    for (size_t i = 0; i < pairs; ++i) {
+        const char a = text[2 * i], b = text[2 * i + 1];
+        le = le && a != '\0' && uint8_t(a) < 0x80 && b == '\0';
+        be = be && a == '\0' && b != '\0' && uint8_t(b) < 0x80;
+    }
+    return le || be;
+}
+
 }  // namespace
 
 Status scan_obj(std::string& text, const std::string& path, ObjScan& scan) {
     if (text.size() >= 2 && ((uint8_t(text[0]) == 0xFE && uint8_t(text[1]) == 0xFF) ||
                              (uint8_t(text[0]) == 0xFF && uint8_t(text[1]) == 0xFE)))
         return {ErrorCode::bad_format, path + ": UTF-16 text is not supported (save it as UTF-8)"};
+    if (looks_like_utf16(text))
+        return {ErrorCode::bad_format, path +
+                                           ": UTF-16 text (without a byte order mark) is not "
+                                           "supported (save it as UTF-8)"};
     if (text.size() >= 3 && uint8_t(text[0]) == 0xEF && uint8_t(text[1]) == 0xBB &&
         uint8_t(text[2]) == 0xBF)
         text[0] = text[1] = text[2] = ' ';  // a UTF-8 byte order mark: skipped like spaces
@@ -210,16 +236,15 @@ Status scan_obj(std::string& text, const std::string& path, ObjScan& scan) {
                 ++count;
                 t += std::strspn(t, " \t\r");
             }
-            if (count >= 3) {
-                if (count > UINT32_MAX)
-                    return line_error(ErrorCode::bad_format, path, line, "too many vertices");
-                scan.face_sizes.push_back(uint32_t(count));
-            } else {
-                if (++scan.degenerate_faces <= 10)
-                    scan.warnings.push_back(path + ": line " + std::to_string(line) +
-                                            ": a face with " + std::to_string(count) +
-                                            " vertices is skipped");
-            }
+            // The format needs three; tinyobjloader would drop such a face with a warning, but a
+            // file that has one is broken (cut short, or lines written as faces).
+            if (count < 3)
+                return line_error(
+                    ErrorCode::bad_format, path, line,
+                    "a face needs at least 3 vertices, this one has " + std::to_string(count));
+            if (count > UINT32_MAX)
+                return line_error(ErrorCode::bad_format, path, line, "too many vertices");
+            scan.face_sizes.push_back(uint32_t(count));
             return Status::success();
         }
         if (std::strncmp(token, "mtllib", 6) == 0 && is_space(token[6])) {
@@ -232,9 +257,6 @@ Status scan_obj(std::string& text, const std::string& path, ObjScan& scan) {
     });
     if (!status.ok()) return status;
 
-    if (scan.degenerate_faces > 10)
-        scan.warnings.push_back(path + ": " + std::to_string(scan.degenerate_faces - 10) +
-                                " more faces with fewer than 3 vertices are skipped");
     if (scan.ignored_elements > 0)
         scan.warnings.push_back(path + ": " + std::to_string(scan.ignored_elements) +
                                 " line and point elements ('l', 'p') are ignored");

@@ -18,11 +18,10 @@
 namespace tessera::scene::obj_detail {
 
 struct ObjScan {
-    std::vector<uint32_t> face_sizes;  // vertex counts of the faces with 3 or more, in file order
+    std::vector<uint32_t> face_sizes;                 // vertex counts of the faces, in file order
     size_t vertices = 0, texcoords = 0, normals = 0;  // 'v', 'vt' and 'vn' lines
     size_t ignored_elements = 0;                      // 'l' and 'p' lines
     std::vector<std::string> warnings;
-    size_t degenerate_faces = 0;
 };
 
 // Checks the whole file as tinyobjloader will read it, records each face's vertex count, and

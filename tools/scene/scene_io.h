@@ -10,11 +10,23 @@
 
 namespace tessera::scene {
 
+struct LoadOptions {
+    // The files a scene refers to (glTF buffer and image URIs, OBJ mtllib, MTL map_Kd) may lie
+    // outside the scene file's folder; when false they must be relative paths that stay in it
+    // (resource_paths.h says exactly what is refused), and a reference that does not is an error
+    // naming it.
+    bool allow_outside_paths = false;
+};
+
 // By extension (case-insensitive): .gltf / .glb -> load_gltf, .obj -> load_obj.
+// Without options: LoadOptions{} (resources inside the scene's folder only).
 Result<Scene> load_scene(const std::string& path);
+Result<Scene> load_scene(const std::string& path, const LoadOptions& options);
 
 Result<Scene> load_gltf(const std::string& path);
+Result<Scene> load_gltf(const std::string& path, const LoadOptions& options);
 Result<Scene> load_obj(const std::string& path);
+Result<Scene> load_obj(const std::string& path, const LoadOptions& options);
 
 // Writes a .glb (written whole or not at all: temporary file, then rename).
 Status save_glb(const Scene& scene, const std::string& path);

@@ -35,7 +35,7 @@ Result<scene::Scene> load(const cli::Options& o) {
     const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
                                                      : "loading " + o.scene);
     if (o.scene.empty()) return scene::make_demo_scene();
-    return scene::load_scene(o.scene);
+    return scene::load_scene(o.scene, o.load);
 }
 
 // Renders the frames, timing each; the counters are per frame.

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "scene/resource_paths.h"
+
 namespace tessera::cli {
 namespace {
 
@@ -119,7 +121,7 @@ void apply(const std::string& name, const std::string& v, Options& o) {
     } else if (name == "--threads") {
         o.threads = to_int(v, name, 1, 256);
     } else if (name == "--tile-size") {
-        o.tile_size = to_int(v, name, 16, 256);
+        o.tile_size = to_int(v, name, 8, 256);
         if (o.tile_size & (o.tile_size - 1)) throw Bad{"--tile-size must be a power of two"};
     } else if (name == "--batch") {
         o.batch_triangles = to_int(v, name, 0, 1 << 21);
@@ -136,6 +138,13 @@ void apply(const std::string& name, const std::string& v, Options& o) {
     } else {
         throw Bad{"unknown option '" + name + "'"};
     }
+}
+
+// Shared options given without a value.
+bool is_flag(const std::string& name) { return name == scene::kAllowOutsidePathsOption; }
+
+void apply_flag(const std::string& name, Options& o) {
+    if (name == scene::kAllowOutsidePathsOption) o.load.allow_outside_paths = true;
 }
 
 bool is_path_option(const std::string& name) {
@@ -180,6 +189,11 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
             if (program && contains(program->omitted, name))
                 throw Bad{"unknown option '" + name + "'"};
             const ExtraOption* extra = find_extra(program, name);
+            if (!extra && is_flag(name)) {
+                if (eq != std::string::npos) throw Bad{name + " takes no value"};
+                apply_flag(name, o);
+                continue;
+            }
             if (extra && !extra->takes_value) {
                 if (eq != std::string::npos) throw Bad{name + " takes no value"};
             } else if (eq != std::string::npos) {
@@ -231,9 +245,12 @@ constexpr const char* kHelp =
     "  --save-scene FILE.glb    also write the scene as binary glTF 2.0\n"
     "  --stats FILE.json        write timing and counters as JSON (also printed on\n"
     "                           stdout as one line)\n"
+    "  --allow-outside-paths    let the scene read files outside its folder (buffers,\n"
+    "                           images, MTL files and textures named by absolute paths,\n"
+    "                           '..' or URI schemes); without it they are refused\n"
     "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
     "                           the single-threaded oracle)\n"
-    "  --tile-size N            fast pipeline tile size, a power of two in [16, 256]\n"
+    "  --tile-size N            fast pipeline tile size, a power of two in [8, 256]\n"
     "                           (default 64)\n"
     "  --batch N                fast pipeline triangles per batch, 0 = sized for the\n"
     "                           L2 cache (default 0)\n"

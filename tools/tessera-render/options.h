@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "render/scene_renderer.h"
+#include "scene/scene_io.h"
 
 namespace tessera::cli {
 
@@ -15,6 +16,7 @@ struct Options {
     std::string scene;  // empty: the built-in demo
     std::string out, save_scene, stats;
     render::RenderSettings render;
+    scene::LoadOptions load;                  // --allow-outside-paths
     int threads = 0;                          // 0: all hardware threads
     int tile_size = 64, batch_triangles = 0;  // the fast pipeline's knobs (0: sized for the L2)
     int frames = 1;

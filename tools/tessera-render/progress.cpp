@@ -35,10 +35,14 @@ void Progress::done() {
 }
 
 SlowStepNotice::SlowStepNotice(std::string text) {
+    if (isatty(2) != 1) return;
     waiter_ = std::thread([this, text = std::move(text)] {
         std::unique_lock lock(mutex_);
-        if (!finished_.wait_for(lock, kQuiet, [this] { return done_; }))
-            std::fprintf(stderr, "tessera-render: %s...\n", text.c_str());
+        if (!finished_.wait_for(lock, kQuiet, [this] { return done_; })) {
+            std::fprintf(stderr, "tessera-render: %s...", text.c_str());
+            std::fflush(stderr);
+            shown_ = true;
+        }
     });
 }
 
@@ -48,7 +52,8 @@ SlowStepNotice::~SlowStepNotice() {
         done_ = true;
     }
     finished_.notify_one();
-    waiter_.join();
+    if (waiter_.joinable()) waiter_.join();
+    if (shown_) std::fputs("\r\033[K", stderr);
 }
 
 }  // namespace tessera::cli

@@ -24,8 +24,10 @@ class Progress {
     bool terminal_ = false, shown_ = false;
 };
 
-// For one long call that cannot report progress itself (loading a file): prints "text..." on
-// stderr once the call has taken longer than a moment, and nothing if it ends before.
+// For one long call that cannot report progress itself (loading a file): on a terminal, shows
+// "text..." on stderr once the call has taken longer than a moment and erases it when the call
+// ends. Elsewhere it prints nothing, so that a command that fails writes exactly one line (its
+// error) to a pipe or a log.
 class SlowStepNotice {
   public:
     explicit SlowStepNotice(std::string text);
@@ -36,7 +38,7 @@ class SlowStepNotice {
   private:
     std::mutex mutex_;
     std::condition_variable finished_;
-    bool done_ = false;
+    bool done_ = false, shown_ = false;
     std::thread waiter_;
 };
 

@@ -453,7 +453,7 @@ int run_viewer(const ViewOptions& options) {
         const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
                                                          : "loading " + o.scene);
         return o.scene.empty() ? Result<scene::Scene>(scene::make_demo_scene())
-                               : scene::load_scene(o.scene);
+                               : scene::load_scene(o.scene, o.load);
     }();
     if (!scene.ok()) return fail(scene.status().message());
     for (const std::string& w : scene->warnings) warn(w);
