@@ -110,6 +110,12 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
 
+# libFuzzer targets (fuzz/README.md); clang only, built by scripts/fuzz.sh.
+option(TESSERA_BUILD_FUZZERS "Build the libFuzzer targets (clang, needs the tools)" OFF)
+if(TESSERA_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
 option(TESSERA_BUILD_BENCHMARKS "Build the benchmarks (needs libbenchmark-dev)" OFF)
 if(TESSERA_BUILD_BENCHMARKS AND TARGET tessera_scene_render)
   add_subdirectory(bench)

@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
-# Builds the fast pipeline's tests with ThreadSanitizer and runs them; the first data race
-# reported stops the run with a non-zero exit. Installs what it needs.
-# Usage: scripts/tsan.sh [gtest arguments, e.g. --gtest_filter=Order.*]
+# Builds the whole test suite with ThreadSanitizer and runs it; the first data race or lock-order
+# inversion reported fails the run. Installs what it needs. Extra arguments go to ctest
+# (e.g. -R Pipeline).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
-ensure_packages cmake make g++ libgtest-dev
+ensure_packages cmake make g++ libgtest-dev libstb-dev libtinygltf-dev libtinyobjloader-dev \
+    assimp-testmodels libsdl2-dev xvfb xauth
 
 build=build/tsan
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS=-fsanitize=thread -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread \
-    -DTESSERA_BUILD_TOOLS=OFF >/dev/null
-cmake --build "$build" -j"$(jobs)" --target test_pipeline
+# -O1: a shorter build than RelWithDebInfo, runs short enough for CI, reports still readable.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=thread" \
+    -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DTESSERA_WERROR=ON >/dev/null
+cmake --build "$build" -j"$(jobs)"
 # second_deadlock_stack: a lock-order report then shows both acquisitions, not just one.
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
-    "$build/tests/test_pipeline" "$@"
+# scripts/tsan.supp: the system GL driver tessera-view's window loads, not Tessera.
+export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp \
+${TSAN_OPTIONS:-}"
+ctest --test-dir "$build" --output-on-failure -j"$(jobs)" "$@"

@@ -17,6 +17,9 @@
 #include <new>
 #include <system_error>
 
+#include "jpeg_tables_check.h"
+#include "png_chunks_check.h"
+
 namespace tessera::io {
 
 namespace {
@@ -213,6 +216,16 @@ Result<ColorImage> load_image_from_memory(const void* data, size_t size, const s
     const bool known = header_size(bytes, size, claimed_w, claimed_h, format);
     if (known && (claimed_w > uint32_t(kMaxImageSize) || claimed_h > uint32_t(kMaxImageSize))) {
         return too_large(claimed_w, claimed_h);
+    }
+    // stb would decode these to uninitialised memory (jpeg_tables_check.h).
+    if (format && std::strcmp(format, "JPEG") == 0) {
+        if (const std::string why = detail::jpeg_undefined_data(bytes, size); !why.empty())
+            return {ErrorCode::bad_format, in_quotes(name) + " is a corrupt JPEG: " + why};
+    }
+    // stb would first allocate what a chunk claims (png_chunks_check.h).
+    if (format && std::strcmp(format, "PNG") == 0) {
+        if (const std::string why = detail::png_chunk_past_end(bytes, size); !why.empty())
+            return {ErrorCode::bad_format, in_quotes(name) + " is truncated: " + why};
     }
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(bytes, length, &width, &height, &channels)) {

@@ -195,12 +195,21 @@ TEST(Watertight, DenseGridMeshes) {
     const int w = 128, h = 64;
     const auto configs = big_mesh_configs();
     auto pipes = make_pipelines(configs);
+    // The finest grids have up to 90,000 triangles: batches of one or seven would be tens of
+    // thousands of batches, each a few thread hand-overs, which under ThreadSanitizer takes
+    // minutes and tests nothing the coarser grids do not. They get batches of 97 instead (still
+    // hundreds of batches, and not a divisor of a row's triangles).
+    std::vector<PipelineConfig> fine_configs = configs;
+    for (PipelineConfig& c : fine_configs)
+        if (c.batch_triangles != 0 && c.batch_triangles < 97) c.batch_triangles = 97;
+    auto fine_pipes = make_pipelines(fine_configs);
     // Cells of several pixels, of about one pixel, and of a fraction of a pixel.
     for (auto [columns, rows] :
          {std::pair{13, 7}, std::pair{40, 20}, std::pair{130, 66}, std::pair{300, 150}}) {
         const Mesh m = jittered_grid(uint32_t(columns * 31 + rows), w, h, columns, rows);
+        const bool fine = columns * rows > 5000;
         expect_every_pixel_once("grid " + std::to_string(columns) + "x" + std::to_string(rows),
-                                pipes, configs, w, h, m);
+                                fine ? fine_pipes : pipes, fine ? fine_configs : configs, w, h, m);
         if (HasFatalFailure()) return;
     }
 }
