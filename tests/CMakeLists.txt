@@ -16,7 +16,7 @@ function(tessera_test_module module)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240)
 endfunction()
 
-foreach(module simd math image texture clip raster reference pipeline)
+foreach(module simd math image texture clip raster bin reference pipeline)
   tessera_test_module(${module})
 endforeach()
 if(TESSERA_HAVE_IO)
@@ -36,7 +36,7 @@ if(TESSERA_HAVE_IO)
   add_test(NAME install.find_package_consumer
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test
-            "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}")
+            "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}" "${CMAKE_CXX_COMPILER}")
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240)
 endif()
 

@@ -31,14 +31,35 @@ namespace tessera {
 
 class Pipeline {
   public:
-    // Errors: threads < 0 or > 256, tile size not a power of two in [16, 256], batch < 0 or
-    // > 2^21.
+    // Errors: threads < 0 or > 256, tile size not a power of two in [8, 256], batch < 0 or
+    // > 2^21, a memory budget too small for the smallest draw (invalid_argument), or no memory
+    // or threads to start the pool (out_of_memory).
     static Result<Pipeline> create(const PipelineConfig& config = {});
     Pipeline(Pipeline&&) noexcept;
     Pipeline& operator=(Pipeline&&) noexcept;
     ~Pipeline();
 
-    // Same contract as reference::draw (errors, dropped triangles, DrawStats).
+    // Same contract as reference::draw (errors, dropped triangles, DrawStats), and:
+    //
+    // Memory budget (PipelineConfig::memory_budget_bytes, 0 = none). Before allocating anything
+    // the draw computes the buffers it sizes up front (required_memory_bytes) and, if they
+    // exceed the budget, returns out_of_memory naming both byte counts, drawing nothing. An
+    // automatic batch size (batch_triangles = 0) shrinks instead, to use at most half of what
+    // the budget leaves after the target's tile grid, the per-worker fixed buffers and one
+    // coverage segment (96 KiB) per worker; only a draw whose grid alone does not fit, or an
+    // explicit batch that does not, is refused. Bin entries and coverage masks grow with the
+    // geometry (the tiles and blocks the triangles touch) and cannot be known in advance:
+    // after each batch's binning and rasterization the held bytes are checked, and a draw
+    // that went over stops with out_of_memory before shading that batch (so a single-batch
+    // draw leaves the target untouched; a longer one keeps its earlier batches) and releases
+    // the buffers.
+    //
+    // Out of memory (std::bad_alloc in any worker, a shader's included) stops the draw with
+    // out_of_memory; the buffers are released. Any other exception thrown by the shader, in
+    // whichever worker thread, stops the draw: every worker finishes its part of the current
+    // phase, and the first exception is rethrown here, on the calling thread, as a loop over
+    // the triangles would throw it. The target may be partly drawn. After either the pipeline
+    // is usable and destroys cleanly.
     template <Shader S>
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
@@ -64,9 +85,20 @@ class Pipeline {
     std::span<const TileStats> tile_stats() const;
     int tile_columns() const;  // 0 while tile_stats() is empty
     int tile_rows() const;
-    // Bytes held by the pipeline's internal buffers (faces, bins, coverage masks, caches). They
-    // grow with the batch size, not with the draw: a draw of any length fits in the same bytes.
+    // Bytes held by the pipeline's internal buffers (faces, bins, coverage masks, caches, tile
+    // grid). They grow with the batch size, not with the draw: a draw of any length fits in the
+    // same bytes. Buffers are kept between draws; memory_budget_bytes bounds them.
     size_t internal_memory_bytes() const;
+    // Bytes a draw of `triangles` triangles with a shader of type S to a width x height target
+    // sizes before its first batch, with this pipeline's configuration: what the memory budget
+    // is checked against before allocating. A draw with no face clipped into several and no bin
+    // entry or mask holds exactly this much afterwards; others hold more (see draw).
+    // Errors: invalid_argument for a size outside 1x1 .. kMaxImageSize squared.
+    template <Shader S>
+    Result<size_t> required_memory_bytes(int width, int height, size_t triangles) const {
+        return detail::required_memory_bytes(*context_, width, height, triangles, S::varying_count,
+                                             detail::shading_stride<S::varying_count>());
+    }
 
   private:
     explicit Pipeline(std::unique_ptr<detail::PipelineContext> context);

@@ -1,14 +1,18 @@
 // How a Pipeline is set up, and what it counts.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace tessera {
 
 struct PipelineConfig {
     int threads = 0;          // worker threads including the caller; 0 = hardware threads
-    int tile_size = 64;       // pixels, a power of two from 16 to 256
+    int tile_size = 64;       // pixels, a power of two from 8 to 256
     int batch_triangles = 0;  // triangles per batch, at most 2^21; 0 = sized for the L2 cache
+    // Most bytes the pipeline's internal buffers may hold (Pipeline::internal_memory_bytes());
+    // 0 = no limit. See Pipeline::draw for how a draw keeps to it.
+    size_t memory_budget_bytes = 0;
 };
 
 // Counters accumulated over the draws since the last reset_counters().

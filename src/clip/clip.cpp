@@ -9,35 +9,65 @@ namespace {
 
 constexpr int kPlaneCount = 6;
 
-// Signed distance to plane i, >= 0 inside. In double: a vertex a million units away and one
-// near the eye differ by far more than float can resolve at the near plane.
-double plane_distance(int plane, const vec4& p, const ClipSpace& s) {
-    const double x = p.x, y = p.y, z = p.z, w = p.w;
+// Plane i as L . (x, y, z, w) = sign * p[axis] + weight * w.
+struct PlaneForm {
+    int axis;
+    double sign, weight;
+};
+PlaneForm plane_form(int plane, const ClipSpace& s) {
     switch (plane) {
         case 0:
-            return x + double(s.guard_x) * w;
+            return {0, 1.0, double(s.guard_x)};
         case 1:
-            return double(s.guard_x) * w - x;
+            return {0, -1.0, double(s.guard_x)};
         case 2:
-            return y + double(s.guard_y) * w;
+            return {1, 1.0, double(s.guard_y)};
         case 3:
-            return double(s.guard_y) * w - y;
+            return {1, -1.0, double(s.guard_y)};
         case 4:
-            return z + w;
+            return {2, 1.0, 1.0};
         default:
-            return w - z;
+            return {2, -1.0, 1.0};
     }
 }
 
-// The point where the edge from `in` (inside) to `out` (outside) crosses the plane. Always
-// interpolating from the inside end makes the two triangles that share an edge compute the
-// same point bit for bit, which keeps clipped meshes watertight. Double precision keeps the
-// new vertex accurate even when the edge is huge compared with where it is cut.
+// Signed distance to plane i, >= 0 inside. In double: a vertex a million units away and one
+// near the eye differ by far more than float can resolve at the near plane. The product of the
+// two floats is exact, so the distance is correctly rounded.
+double plane_distance(int plane, const vec4& p, const ClipSpace& s) {
+    const PlaneForm f = plane_form(plane, s);
+    return f.sign * double(p[f.axis]) + f.weight * double(p.w);
+}
+
+// The point where the edge from `in` (inside) to `out` (outside) crosses the plane.
+//
+// Not as in + (out - in) t: when both ends are huge (a vertex at 1e30, or a point an earlier
+// plane cut far along a guard-band plane) and the crossing is near the target, that difference
+// cancels and loses everything. Instead the crossing (d_in out - d_out in) / (d_in - d_out) is
+// written through the edge's Plucker coordinates m_jk = in_j out_k - in_k out_j, which are
+// 2x2 determinants of floats: their products are exact in double and each difference is
+// correctly rounded, so the point lies on the edge's line and on the plane to double precision
+// (before its rounding to float) however large the ends are. The formula is symmetric in the
+// two ends (swapping them negates numerator and denominator exactly), so triangles
+// sharing an edge cut it at the same point, bit for bit, which keeps clipped meshes watertight.
+// Varyings interpolate from the inside end, with t accurate because d_in and d_out are computed
+// to double precision and have opposite signs.
 void intersect(const ClipVertex& in, double d_in, const ClipVertex& out, double d_out,
-               int varying_count, ClipVertex& result) {
-    const double t = d_in / (d_in - d_out);
-    auto mix = [t](float a, float b) { return float(double(a) + (double(b) - double(a)) * t); };
-    for (int i = 0; i < 4; ++i) result.position[i] = mix(in.position[i], out.position[i]);
+               const PlaneForm& plane, int varying_count, ClipVertex& result) {
+    if (d_in == 0.0) {
+        result = in;
+        return;
+    }
+    const double denominator = d_in - d_out;
+    const vec4& a = in.position;
+    const vec4& b = out.position;
+    auto plucker = [&](int j, int k) { return double(a[j]) * b[k] - double(a[k]) * b[j]; };
+    for (int k = 0; k < 4; ++k) {
+        const double numerator = plane.sign * plucker(plane.axis, k) + plane.weight * plucker(3, k);
+        result.position[k] = float(numerator / denominator);
+    }
+    const double t = d_in / denominator;
+    auto mix = [t](float u, float v) { return float(double(u) + (double(v) - double(u)) * t); };
     for (int i = 0; i < varying_count; ++i)
         result.varyings[i] = mix(in.varyings[i], out.varyings[i]);
 }
@@ -87,10 +117,11 @@ ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVer
             if (n + int(p_in) + int(p_in != q_in) > kMaxClippedVertices) return ClipResult::outside;
             if (p_in) (*dst)[n++] = p;
             if (p_in != q_in) {
+                const PlaneForm form = plane_form(plane, space);
                 if (p_in)
-                    intersect(p, dp, q, dq, varying_count, (*dst)[n++]);
+                    intersect(p, dp, q, dq, form, varying_count, (*dst)[n++]);
                 else
-                    intersect(q, dq, p, dp, varying_count, (*dst)[n++]);
+                    intersect(q, dq, p, dp, form, varying_count, (*dst)[n++]);
             }
         }
         count = n;

@@ -23,8 +23,10 @@ Status allocate(std::vector<Pixel>& storage, int width, int height, const char* 
     try {
         storage.assign(size_t(width) * size_t(height), Pixel{});
     } catch (const std::bad_alloc&) {
-        return {ErrorCode::out_of_memory, std::string("cannot allocate ") + what + " of " +
-                                              std::to_string(width) + "x" + std::to_string(height)};
+        return {ErrorCode::out_of_memory,
+                std::string("cannot allocate ") + what + " of " + std::to_string(width) + "x" +
+                    std::to_string(height) + " (" +
+                    std::to_string(size_t(width) * size_t(height) * sizeof(Pixel)) + " bytes)"};
     }
     return Status::success();
 }

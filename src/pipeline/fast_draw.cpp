@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <string>
 
 #include "tessera/pipeline.h"
 
@@ -14,18 +15,110 @@ size_t default_batch_triangles(int workers, size_t bytes_per_triangle) {
     return std::clamp<size_t>(per_worker * size_t(workers), 256, 1 << 20);
 }
 
+size_t DrawMemoryPlan::cache_floats() const {
+    return size_t(kVertexCacheSize) * size_t(4 + varying_count);
+}
+
+size_t DrawMemoryPlan::grid_bytes() const {
+    const size_t n = size_t(tiles);
+    size_t bytes = n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageBuffer::Span>) +
+                        sizeof(uint32_t));
+    if (tile_stats) bytes += n * sizeof(TileStats);
+    return bytes;
+}
+
+size_t DrawMemoryPlan::worker_fixed_bytes() const {
+    const size_t n = size_t(tiles);
+    return n * (sizeof(std::vector<uint32_t>) + sizeof(uint32_t)) +
+           kVertexCacheSize * sizeof(uint32_t) + cache_floats() * sizeof(float);
+}
+
+size_t DrawMemoryPlan::bytes_per_triangle() const { return sizeof(RasterFace) + shading_stride; }
+
+size_t DrawMemoryPlan::fixed_bytes() const {
+    return grid_bytes() + size_t(workers) * worker_fixed_bytes();
+}
+
+DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
+                                size_t triangles, int varying_count, size_t shading_stride) {
+    DrawMemoryPlan plan;
+    plan.workers = int(context.workers.size());
+    const int shift = context.grid.tile_shift, size = context.grid.tile_size;
+    plan.tiles = ((width + size - 1) >> shift) * ((height + size - 1) >> shift);
+    plan.batch_triangles = batch;
+    plan.reserved_triangles = std::min(batch, triangles);
+    plan.varying_count = varying_count;
+    plan.shading_stride = shading_stride;
+    plan.tile_stats = context.tile_stats.enabled;
+    return plan;
+}
+
+Status choose_draw_plan(const PipelineContext& context, int width, int height, size_t triangles,
+                        int varying_count, size_t shading_stride, DrawMemoryPlan& plan) {
+    const size_t budget = context.config.memory_budget_bytes;
+    const int workers = int(context.workers.size());
+    size_t batch = size_t(context.config.batch_triangles);
+    plan = plan_draw_memory(context, width, height, std::max<size_t>(batch, 1), triangles,
+                            varying_count, shading_stride);
+    if (batch == 0) {
+        batch = default_batch_triangles(
+            workers, plan.bytes_per_triangle() + 3 * sizeof(float) * size_t(4 + varying_count));
+        // Under a budget the automatic batch shrinks to take at most half of what the fixed
+        // buffers and one coverage segment per worker (the least a rasterizing worker takes)
+        // leave, the other half kept for what else grows with the geometry (bin entries, more
+        // coverage masks, clipped faces).
+        const size_t reserve = plan.fixed_bytes() + size_t(workers) * kCoverageSegmentBytes;
+        if (budget != 0 && budget > reserve)
+            batch =
+                std::clamp<size_t>((budget - reserve) / 2 / plan.bytes_per_triangle(), 1, batch);
+        plan = plan_draw_memory(context, width, height, batch, triangles, varying_count,
+                                shading_stride);
+    }
+    if (budget != 0 && plan.total_bytes() > budget) {
+        return {ErrorCode::out_of_memory,
+                "draw: the pipeline's buffers need " + std::to_string(plan.total_bytes()) +
+                    " bytes (a " + std::to_string(width) + "x" + std::to_string(height) +
+                    " target in " + std::to_string(plan.tiles) + " tiles, batches of " +
+                    std::to_string(plan.reserved_triangles) + " triangles, " +
+                    std::to_string(workers) + " workers), over the memory budget of " +
+                    std::to_string(budget) + " bytes; nothing was drawn"};
+    }
+    return Status::success();
+}
+
+Result<size_t> required_memory_bytes(const PipelineContext& context, int width, int height,
+                                     size_t triangles, int varying_count, size_t shading_stride) {
+    if (Status s = check_image_size(width, height, "target"); !s.ok()) return s;
+    DrawMemoryPlan plan;
+    // Over the budget or not, the plan is what the draw would need.
+    (void)choose_draw_plan(context, width, height, triangles, varying_count, shading_stride, plan);
+    return plan.total_bytes();
+}
+
 void prepare_draw(PipelineContext& context, int width, int height, int varying_count,
-                  size_t shading_stride) {
+                  size_t shading_stride, size_t reserved_triangles) {
+    const DrawMemoryPlan plan = plan_draw_memory(context, width, height, reserved_triangles,
+                                                 reserved_triangles, varying_count, shading_stride);
     TileGrid& grid = context.grid;
     if (grid.width != width || grid.height != height) {
         begin_batch(context);  // clears bins indexed by the old grid
         grid.resize(width, height);
-        for (WorkerState& w : context.workers) w.bins.assign(size_t(grid.tile_count()), {});
+        // New vectors rather than assign(): the old grid's capacity is released.
+        for (WorkerState& w : context.workers) {
+            w.bins = std::vector<std::vector<uint32_t>>(size_t(plan.tiles));
+            w.binned_tiles = std::vector<uint32_t>();
+            w.binned_tiles.reserve(size_t(plan.tiles));  // a tile is listed once per batch
+        }
     }
-    for (WorkerState& w : context.workers) {
+    for (size_t i = 0; i < context.workers.size(); ++i) {
+        WorkerState& w = context.workers[i];
         w.shading_stride = shading_stride;
         w.cache_tags.assign(kVertexCacheSize, kNoVertex);
-        w.cache_data.resize(size_t(kVertexCacheSize) * size_t(4 + varying_count));
+        if (w.cache_data.size() != plan.cache_floats())
+            w.cache_data = std::vector<float>(plan.cache_floats());
+        const size_t slice = plan.slice(int(i));
+        w.faces.reserve(slice);
+        w.shading.reserve(slice * shading_stride);
     }
 }
 
@@ -48,16 +141,28 @@ void collect_batch_counters(PipelineContext& context, DrawStats& stats, double r
         c.fragments_discarded += w.discarded;
         stats.fragments_shaded += w.fragments;
         stats.fragments_discarded += w.discarded;
-        w.cache_lookups = w.cache_hits = w.binned = w.bin_entries = 0;
-        w.masks_tile = w.masks_block = w.masks_partial = w.fragments = w.discarded = 0;
-        w.vertex_ms = w.binning_ms = 0;
     }
+    clear_batch_counters(context);
     c.vertex_ms += vertex_ms;
     c.binning_ms += binning_ms;
     c.raster_ms += raster_ms;
     c.fragment_ms += fragment_ms;
     c.tiles_active += context.grid.queue_size.load();
     ++c.batches;
+}
+
+void clear_batch_counters(PipelineContext& context) {
+    for (WorkerState& w : context.workers) {
+        w.cache_lookups = w.cache_hits = w.binned = w.bin_entries = 0;
+        w.masks_tile = w.masks_block = w.masks_partial = w.fragments = w.discarded = 0;
+        w.vertex_ms = w.binning_ms = 0;
+    }
+}
+
+void abandon_batch(PipelineContext& context, bool release) {
+    begin_batch(context);
+    clear_batch_counters(context);
+    if (release) release_draw_buffers(context);
 }
 
 }  // namespace tessera::detail

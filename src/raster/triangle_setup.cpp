@@ -8,8 +8,8 @@ namespace tessera::detail {
 namespace {
 
 // Keeps lrint defined for any input; real post-clip values are far inside this range.
-int32_t snap(float fixed) {
-    constexpr float kLimit = float(1 << 24);
+int32_t snap(double fixed) {
+    constexpr double kLimit = double(1 << 24);
     if (!(fixed > -kLimit)) return -(1 << 24);  // also NaN
     if (fixed > kLimit) return 1 << 24;
     return int32_t(std::lrint(fixed));
@@ -37,14 +37,18 @@ int last_pixel_at_or_before(int64_t v) { return int((v - kPixelCentre) >> kSubPi
 }  // namespace
 
 WindowVertex to_window(const vec4& clip, int width, int height) {
-    const float inv_w = 1.0f / clip.w;
-    const float half_w = float(width) * float(kSubPixelScale / 2);
-    const float half_h = float(height) * float(kSubPixelScale / 2);
+    // x / w in double, not x * (1 / w) in float: for w below 2^-128 (denormal, or from a
+    // vertex scaled down as a whole) 1 / w overflows float, and 0 * inf would be NaN; for w
+    // near the float maximum 1 / w is denormal and loses bits. The quotients of a post-clip
+    // vertex are bounded by the guard band whatever w is.
+    const double w = clip.w;
+    const double half_w = double(width) * double(kSubPixelScale / 2);
+    const double half_h = double(height) * double(kSubPixelScale / 2);
     WindowVertex v;
-    v.x = snap(clip.x * inv_w * half_w + half_w);
-    v.y = snap(half_h - clip.y * inv_w * half_h);
-    v.z = clip.z * inv_w * 0.5f + 0.5f;
-    v.q = inv_w;
+    v.x = snap(double(clip.x) / w * half_w + half_w);
+    v.y = snap(half_h - double(clip.y) / w * half_h);
+    v.z = float(double(clip.z) / w * 0.5 + 0.5);
+    v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
     return v;
 }
 

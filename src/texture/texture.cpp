@@ -148,7 +148,8 @@ Result<Texture> Texture::create(TextureFormat format, int width, int height, con
         texture.levels_.push_back(std::move(level));
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory,
-                "cannot allocate a " + size_text(width, height) + " texture"};
+                "cannot allocate a " + size_text(width, height) + " texture (" +
+                    std::to_string(size_t(width) * size_t(height) * 4) + " bytes)"};
     }
     if (build_mips) {
         texture.build_mips();

@@ -1,6 +1,7 @@
 #include "tessera/detail/thread_pool.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace tessera::detail {
 
@@ -34,9 +35,18 @@ ThreadPool::~ThreadPool() {
     for (std::thread& t : threads_) t.join();
 }
 
+void ThreadPool::call(const std::function<void(int)>& fn, int worker) {
+    try {
+        fn(worker);
+    } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!error_) error_ = std::current_exception();
+    }
+}
+
 void ThreadPool::run(const std::function<void(int)>& fn) {
     if (workers_ == 1) {
-        fn(0);
+        fn(0);  // no other worker to wait for: an exception goes straight to the caller
         return;
     }
     {
@@ -46,7 +56,7 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
         generation_.fetch_add(1, std::memory_order_release);
     }
     wake_.notify_all();
-    fn(0);
+    call(fn, 0);
     for (int spin = 0; remaining_.load(std::memory_order_acquire) != 0; ++spin) {
         if (spin < spin_limit_) {
             cpu_relax();
@@ -56,6 +66,12 @@ void ThreadPool::run(const std::function<void(int)>& fn) {
             break;
         }
     }
+    std::exception_ptr error;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        error = std::exchange(error_, nullptr);
+    }
+    if (error) std::rethrow_exception(error);
 }
 
 void ThreadPool::worker_loop(int worker) {
@@ -78,7 +94,7 @@ void ThreadPool::worker_loop(int worker) {
             std::lock_guard<std::mutex> lock(mutex_);
             job = job_;
         }
-        (*job)(worker);
+        call(*job, worker);
         if (remaining_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
             std::lock_guard<std::mutex> lock(mutex_);
             done_.notify_all();

@@ -20,7 +20,8 @@ TEST(Create, RejectsConfigurationsOutsideTheDocumentedRanges) {
         {1, 0, 0},
         {1, 48, 0},
         {1, 512, 0},
-        {1, 8, 0},
+        {1, 4, 0},
+        {1, 7, 0},
         {1, 15, 0},
         {1, 17, 0},
         {1, 100, 0},
@@ -48,7 +49,7 @@ TEST(Create, AcceptsTheLargestBatch) {
 }
 
 TEST(Create, AcceptsTheDocumentedRangesAndReportsThem) {
-    for (int tile : {16, 32, 64, 128, 256}) {
+    for (int tile : {8, 16, 32, 64, 128, 256}) {
         Result<Pipeline> r = Pipeline::create({2, tile, 7});
         ASSERT_TRUE(r.ok()) << tile << ": " << r.status().message();
         EXPECT_EQ(r->tile_size(), tile);

@@ -78,6 +78,9 @@ class CoverageBuffer {
     size_t segment_ = 0, used_ = 0;
 };
 
+inline constexpr size_t kCoverageSegmentBytes =
+    CoverageBuffer::kSegmentMasks * sizeof(CoverageMask);
+
 // Everything one worker owns: nothing here is written by another thread. Aligned so that two
 // workers' counters never share a cache line.
 struct alignas(128) WorkerState {
@@ -150,6 +153,47 @@ struct PipelineContext {
 
     explicit PipelineContext(const PipelineConfig& c);
 };
+
+// The buffers a draw sizes before its first batch, from the target size, the batch and the
+// shader's varyings: the one description that both prepare_draw allocates from and the memory
+// budget is checked against. Per worker: bins (one vector per tile), the list of binned tiles,
+// the vertex cache, and face and shading buffers for one face per triangle of its slice of the
+// batch; shared: the tile grid (queue flags, mask spans, queue) and tile statistics. What grows
+// past this during a batch depends on the geometry: triangles clipped into several faces, bin
+// entries (faces x tiles touched), coverage masks and their spans.
+struct DrawMemoryPlan {
+    int workers = 0, tiles = 0;
+    size_t batch_triangles = 0;     // the batch size of the draw
+    size_t reserved_triangles = 0;  // faces reserved per batch: min(batch, the draw's triangles)
+    int varying_count = 0;
+    size_t shading_stride = 0;
+    bool tile_stats = false;
+
+    // Triangles of worker w's slice of a full batch (the draw's split of a batch).
+    size_t slice(int w) const {
+        const size_t n = reserved_triangles, k = size_t(workers);
+        return n * size_t(w + 1) / k - n * size_t(w) / k;
+    }
+    size_t cache_floats() const;
+    size_t grid_bytes() const;          // shared by the workers
+    size_t worker_fixed_bytes() const;  // per worker, whatever the batch
+    size_t bytes_per_triangle() const;  // faces and shading of one reserved triangle
+    size_t fixed_bytes() const;         // all but the faces: grid_bytes + workers x fixed
+    size_t total_bytes() const { return fixed_bytes() + reserved_triangles * bytes_per_triangle(); }
+};
+
+// The plan of a draw of `triangles` triangles in batches of `batch` to a width x height target.
+DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
+                                size_t triangles, int varying_count, size_t shading_stride);
+
+// Bytes the internal buffers hold now (capacities), what Pipeline::internal_memory_bytes()
+// reports and what the budget limits.
+size_t held_memory_bytes(const PipelineContext& context);
+
+// Frees every draw buffer (bins, faces, masks, caches, the tile grid): after an allocation
+// failure or a budget overrun, so that the pipeline holds nothing it may not, and the next draw
+// starts as on a new pipeline.
+void release_draw_buffers(PipelineContext& context);
 
 // Binning: puts the face (already in worker `w`'s face buffer at `index`) into the bins of
 // every tile its bounding box touches that the three edges do not reject, marking tiles it

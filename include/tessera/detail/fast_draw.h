@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <new>
+#include <optional>
 #include <span>
+#include <string>
 
 #include "tessera/detail/face_shading.h"
 #include "tessera/detail/fast_context.h"
@@ -27,13 +29,35 @@ inline constexpr uint32_t kNoVertex = ~0u;
 // of faces, bins and vertex cache fills about its L2 cache (seed Figure 4.1).
 size_t default_batch_triangles(int workers, size_t bytes_per_triangle);
 
-// Grows the grid and the workers' per-tile bins to the target and resets the vertex caches.
+// Bytes of one face's shading data: FaceShading<K> rounded up to 16 bytes.
+template <int K>
+constexpr size_t shading_stride() {
+    return (sizeof(FaceShading<K>) + 15) / 16 * 16;
+}
+
+// The draw's batch size (the configured one, or automatic: L2-sized, shrunk to fit the memory
+// budget) and its memory plan; out_of_memory when the plan exceeds the budget.
+Status choose_draw_plan(const PipelineContext& context, int width, int height, size_t triangles,
+                        int varying_count, size_t shading_stride, DrawMemoryPlan& plan);
+
+// Pipeline::required_memory_bytes: the total of the plan choose_draw_plan makes.
+Result<size_t> required_memory_bytes(const PipelineContext& context, int width, int height,
+                                     size_t triangles, int varying_count, size_t shading_stride);
+
+// Sizes the buffers as plan_draw_memory describes them: the grid and the workers' per-tile bins
+// for the target, the vertex caches (reset), and face and shading buffers for
+// `reserved_triangles` per batch. Throws std::bad_alloc.
 void prepare_draw(PipelineContext& context, int width, int height, int varying_count,
-                  size_t shading_stride);
+                  size_t shading_stride, size_t reserved_triangles = 0);
 
 // Adds a batch's per-worker counters to the pipeline's and the draw's.
 void collect_batch_counters(PipelineContext& context, DrawStats& stats, double raster_ms,
                             double fragment_ms);
+void clear_batch_counters(PipelineContext& context);
+
+// After a batch stopped by an exception or the budget: clears its bins, queue, masks and
+// counters so the pipeline is ready for the next draw; with `release`, frees the buffers too.
+void abandon_batch(PipelineContext& context, bool release);
 
 inline double elapsed_ms(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
@@ -137,48 +161,70 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
     ++context.counters.draws;
     if (indices.size() == 0) return stats;
 
-    const size_t stride = (sizeof(FaceShading<K>) + 15) / 16 * 16;
+    const size_t triangles = indices.size() / 3;
+    constexpr size_t stride = shading_stride<K>();
+    DrawMemoryPlan plan;
+    if (Status s = choose_draw_plan(context, width, height, triangles, K, stride, plan); !s.ok())
+        return s;
+    const size_t budget = context.config.memory_budget_bytes;
     TileStats* tile_stats = nullptr;  // null unless enabled
     try {
-        prepare_draw(context, width, height, K, stride);
+        // What earlier draws left (grown bins and masks) counts too: under a budget that
+        // cannot hold it and this draw's plan together, it is released first.
+        if (budget != 0 && held_memory_bytes(context) + plan.total_bytes() > budget)
+            release_draw_buffers(context);
+        prepare_draw(context, width, height, K, stride, plan.reserved_triangles);
         if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
     } catch (const std::bad_alloc&) {
-        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers");
+        abandon_batch(context, true);
+        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
+                                                    std::to_string(plan.total_bytes()) +
+                                                    " bytes); nothing was drawn");
     }
     const TargetShape shape{width, height, ClipSpace::for_target(width, height)};
     const int workers = context.pool.size();
-    const size_t triangles = indices.size() / 3;
-    const size_t batch =
-        context.config.batch_triangles > 0
-            ? size_t(context.config.batch_triangles)
-            : default_batch_triangles(workers, sizeof(RasterFace) + stride + 3 * 4 * (4 + K));
+    const size_t batch = plan.batch_triangles;
     context.last_batch_triangles = batch;
-    std::atomic<bool> out_of_memory{false};
     for (WorkerState& w : context.workers) w.stats = {};
 
-    for (size_t first = 0; first < triangles; first += batch) {
-        begin_batch(context);
-        const size_t count = std::min(batch, triangles - first);
-        context.pool.run([&](int w) {
-            const size_t begin = first + count * size_t(w) / size_t(workers);
-            const size_t end = first + count * size_t(w + 1) / size_t(workers);
-            // Face buffers and bins grow here; an allocation failure must not escape a worker.
-            try {
+    // What the target holds when a batch cannot finish.
+    auto drawn_so_far = [&](size_t first) {
+        return first == 0 ? std::string("nothing was drawn")
+                          : "the target holds the first " + std::to_string(first) +
+                                " triangles' fragments";
+    };
+    // Under a budget, after the phases that grow buffers with the geometry.
+    auto over_budget = [&](size_t first) -> std::optional<Status> {
+        if (budget == 0) return std::nullopt;
+        const size_t held = held_memory_bytes(context);
+        if (held <= budget) return std::nullopt;
+        abandon_batch(context, true);
+        return Status(ErrorCode::out_of_memory,
+                      "draw: the pipeline's buffers grew to " + std::to_string(held) +
+                          " bytes with this geometry (bin entries and coverage masks), over the "
+                          "memory budget of " +
+                          std::to_string(budget) + " bytes; " + drawn_so_far(first));
+    };
+
+    size_t first = 0;
+    try {
+        for (; first < triangles; first += batch) {
+            begin_batch(context);
+            const size_t count = std::min(batch, triangles - first);
+            context.pool.run([&](int w) {
+                const size_t begin = first + count * size_t(w) / size_t(workers);
+                const size_t end = first + count * size_t(w + 1) / size_t(workers);
                 vertex_and_bin(shader, vertices, indices, begin, end, state, shape,
                                context.workers[size_t(w)], context.grid,
                                context.workers[size_t(w)].stats);
-            } catch (const std::bad_alloc&) {
-                out_of_memory.store(true);
-            }
-        });
-        if (out_of_memory.load()) break;
+            });
+            if (std::optional<Status> s = over_budget(first)) return *s;
 
-        TileGrid& grid = context.grid;
-        const uint32_t active = grid.queue_size.load();
-        auto start = std::chrono::steady_clock::now();
-        context.pool.run([&](int w) {
-            WorkerState& worker = context.workers[size_t(w)];
-            try {
+            TileGrid& grid = context.grid;
+            const uint32_t active = grid.queue_size.load();
+            auto start = std::chrono::steady_clock::now();
+            context.pool.run([&](int w) {
+                WorkerState& worker = context.workers[size_t(w)];
                 if (!tile_stats) {
                     for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
                         rasterize_tile(grid.queue[i], context, worker);
@@ -189,41 +235,42 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
                         tile_stats[grid.queue[i]].raster_ms += elapsed_ms(tile_start);
                     }
                 }
-            } catch (const std::bad_alloc&) {
-                out_of_memory.store(true);
-            }
-        });
-        if (out_of_memory.load()) break;
-        const double raster_ms = elapsed_ms(start);
-
-        start = std::chrono::steady_clock::now();
-        grid.next_tile.store(0);
-        dispatch_fragment_state(state, target, [&]<DepthFunc Func, bool DW, bool CW>() {
-            context.pool.run([&](int w) {
-                TileShader<S, Func, DW, CW> tile_shader(shader, context, target);
-                WorkerState& worker = context.workers[size_t(w)];
-                if (!tile_stats) {
-                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                        tile_shader.shade(grid.queue[i], worker);
-                    return;
-                }
-                // The same, timing and counting each tile (one branch per worker and batch).
-                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
-                    const uint32_t tile = grid.queue[i];
-                    const auto tile_start = std::chrono::steady_clock::now();
-                    const uint64_t fragments = worker.fragments;
-                    tile_shader.shade(tile, worker);
-                    tile_stats[tile].shade_ms += elapsed_ms(tile_start);
-                    tile_stats[tile].fragments += worker.fragments - fragments;
-                }
             });
-        });
-        collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
-    }
-    if (out_of_memory.load()) {
-        begin_batch(context);  // leave no half-built batch behind for the next draw
+            if (std::optional<Status> s = over_budget(first)) return *s;
+            const double raster_ms = elapsed_ms(start);
+
+            start = std::chrono::steady_clock::now();
+            grid.next_tile.store(0);
+            dispatch_fragment_state(state, target, [&]<DepthFunc Func, bool DW, bool CW>() {
+                context.pool.run([&](int w) {
+                    TileShader<S, Func, DW, CW> tile_shader(shader, context, target);
+                    WorkerState& worker = context.workers[size_t(w)];
+                    if (!tile_stats) {
+                        for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
+                            tile_shader.shade(grid.queue[i], worker);
+                        return;
+                    }
+                    // The same, timing and counting each tile (one branch per worker and batch).
+                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
+                        const uint32_t tile = grid.queue[i];
+                        const auto tile_start = std::chrono::steady_clock::now();
+                        const uint64_t fragments = worker.fragments;
+                        tile_shader.shade(tile, worker);
+                        tile_stats[tile].shade_ms += elapsed_ms(tile_start);
+                        tile_stats[tile].fragments += worker.fragments - fragments;
+                    }
+                });
+            });
+            collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
+        }
+    } catch (const std::bad_alloc&) {
+        // Every worker has left the phase (the pool waits for all before rethrowing).
+        abandon_batch(context, true);
         return Status(ErrorCode::out_of_memory,
-                      "draw: out of memory in the pipeline's buffers; the target is partly drawn");
+                      "draw: out of memory in the pipeline's buffers; " + drawn_so_far(first));
+    } catch (...) {
+        abandon_batch(context, false);  // the shader's own exception goes on to the caller
+        throw;
     }
     // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
     for (const WorkerState& w : context.workers) stats += w.stats;

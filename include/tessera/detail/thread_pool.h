@@ -1,11 +1,15 @@
 // A pool of worker threads created once. run(fn) calls fn(worker) for every worker index in
 // [0, size()) at once and returns when all have finished; the calling thread is worker 0.
 // Workers spin briefly before sleeping, so back-to-back phases of a batch start quickly.
+// An exception thrown by fn in any worker ends that worker's part of the job only: run() still
+// waits for every worker to return, then rethrows the first exception on the calling thread, so
+// no worker is left inside fn and the pool stays ready for the next run().
 #pragma once
 
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -25,6 +29,7 @@ class ThreadPool {
 
   private:
     void worker_loop(int worker);
+    void call(const std::function<void(int)>& fn, int worker);
 
     int workers_;
     // Spinning only pays while every worker has a core of its own; with more workers than
@@ -35,6 +40,7 @@ class ThreadPool {
     std::atomic<uint64_t> generation_{0};
     std::atomic<int> remaining_{0};
     std::atomic<bool> stopping_{false};
+    std::exception_ptr error_;  // the first exception of the current run, under mutex_
     std::mutex mutex_;
     std::condition_variable wake_, done_;
 };

@@ -18,12 +18,13 @@ inline constexpr int kPixelCentre = kSubPixelScale / 2;    // pixel centres sit 
 struct WindowVertex {
     int32_t x, y;  // window position in 1/256 pixel, row 0 on top, y growing downward
     float z;       // window depth, z_ndc * 0.5 + 0.5
-    float q;       // 1 / w_clip, for perspective-correct interpolation
+    float q;       // 1 / w_clip, for perspective-correct interpolation (inf for w < 2^-128:
+                   // coverage is unaffected, but such a vertex's varyings do not fit float)
 };
 
 // The viewport transform of a clip-space position (w > 0) onto a width x height target:
 // x_win = (x/w * 0.5 + 0.5) * width, y_win = (0.5 - y/w * 0.5) * height (NDC +y is the top row),
-// rounded to the nearest 1/256 pixel (ties to even).
+// computed in double and rounded to the nearest 1/256 pixel (ties to even).
 WindowVertex to_window(const vec4& clip, int width, int height);
 
 // E(X, Y) = a X + b Y + c at a fixed-point sample position (X, Y). E is positive inside, zero on
