@@ -12,7 +12,6 @@
 #include "fuzz_support.h"
 #include "render_loaded_scene.h"
 #include "scene/scene_io.h"
-#include "tessera/io/image_io.h"
 
 namespace {
 
@@ -25,12 +24,7 @@ void write_resources(const std::string& dir) {
     std::memcpy(bin.data(), positions, sizeof positions);
     std::memcpy(bin.data() + sizeof positions, indices, sizeof indices);
     fuzz::write_file_or_die(dir + "/buf.bin", bin.data(), bin.size());
-
-    ColorImage image = std::move(ColorImage::create(4, 4).value());
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) image.at(x, y) = {uint8_t(x * 60), uint8_t(y * 60), 200, 255};
-    const std::vector<uint8_t> png = std::move(io::encode_png(image).value());
-    fuzz::write_file_or_die(dir + "/tex.png", png.data(), png.size());
+    fuzz::write_scene_texture(dir);
 }
 
 }  // namespace

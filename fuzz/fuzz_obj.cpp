@@ -11,26 +11,13 @@
 #include "fuzz_support.h"
 #include "render_loaded_scene.h"
 #include "scene/scene_io.h"
-#include "tessera/io/image_io.h"
-
-namespace {
 
 using namespace tessera;
-
-void write_texture(const std::string& dir) {
-    ColorImage image = std::move(ColorImage::create(4, 4).value());
-    for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) image.at(x, y) = {uint8_t(x * 60), uint8_t(y * 60), 200, 255};
-    const std::vector<uint8_t> png = std::move(io::encode_png(image).value());
-    fuzz::write_file_or_die(dir + "/tex.png", png.data(), png.size());
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::string dir = [] {
         const std::string d = fuzz::scratch_dir();
-        write_texture(d);
+        fuzz::write_scene_texture(d);
         return d;
     }();
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);

@@ -1,17 +1,32 @@
-// What tessera-render does with a scene after loading it, on a tiny frame: SceneRenderer::create
-// (flattening, textures with mips, cameras, targets) and one frame with the shadow pass, through
-// the fast pipeline and the reference one, which must agree on every triangle counter.
+// What the scene fuzz targets share: the texture their scenes may name, and what tessera-render
+// does with a scene after loading it, on a tiny frame: SceneRenderer::create (flattening,
+// textures with mips, cameras, targets) and one frame with the shadow pass, through the fast
+// pipeline and the reference one, which must agree on every triangle counter.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fuzz_support.h"
 #include "render/scene_renderer.h"
 #include "scene/scene.h"
+#include "tessera/io/image_io.h"
 
 namespace tessera::fuzz {
+
+// dir/tex.png, a 4x4 gradient: a texture that inputs can name by a relative path.
+inline void write_scene_texture(const std::string& dir) {
+    ColorImage image = std::move(ColorImage::create(4, 4).value());
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) image.at(x, y) = {uint8_t(x * 60), uint8_t(y * 60), 200, 255};
+    const std::vector<uint8_t> png = std::move(io::encode_png(image).value());
+    write_file_or_die(dir + "/tex.png", png.data(), png.size());
+}
 
 inline void render_loaded_scene(const scene::Scene& scene) {
     if (Status s = scene::validate(scene); !s.ok()) {
