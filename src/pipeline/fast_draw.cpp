@@ -43,8 +43,7 @@ DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int h
                                 size_t triangles, int varying_count, size_t shading_stride) {
     DrawMemoryPlan plan;
     plan.workers = int(context.workers.size());
-    const int shift = context.grid.tile_shift, size = context.grid.tile_size;
-    plan.tiles = ((width + size - 1) >> shift) * ((height + size - 1) >> shift);
+    plan.tiles = context.grid.columns_for(width) * context.grid.rows_for(height);
     plan.batch_triangles = batch;
     plan.reserved_triangles = std::min(batch, triangles);
     plan.varying_count = varying_count;

@@ -11,8 +11,8 @@ namespace detail {
 void TileGrid::resize(int target_width, int target_height) {
     width = target_width;
     height = target_height;
-    columns = (width + tile_size - 1) >> tile_shift;
-    rows = (height + tile_size - 1) >> tile_shift;
+    columns = columns_for(width);
+    rows = rows_for(height);
     const int n = tile_count();
     queued = std::make_unique<std::atomic<uint8_t>[]>(size_t(n));
     for (int i = 0; i < n; ++i) queued[i].store(0, std::memory_order_relaxed);

@@ -127,6 +127,8 @@ struct TileGrid {
 
     void resize(int target_width, int target_height);
     int tile_count() const { return columns * rows; }
+    int columns_for(int target_width) const { return (target_width + tile_size - 1) >> tile_shift; }
+    int rows_for(int target_height) const { return (target_height + tile_size - 1) >> tile_shift; }
 };
 
 // Opt-in per-tile statistics (Pipeline::set_tile_stats_enabled): one entry per tile of the grid
