@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TESSERA_BUILD_TESTS "Build the unit tests" ON)
-option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs libstb-dev)" ON)
+option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs tessera::io)" ON)
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
 
 include(cmake/TesseraSimd.cmake)  # sets TESSERA_SIMD_FLAGS and TESSERA_SIMD_WIDTH
@@ -63,21 +63,24 @@ set_target_properties(tessera PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(tessera PUBLIC Threads::Threads)
 
-# Image files (PNG/JPEG in, PNG out) through Debian's stb: a separate library so that the core
-# depends on nothing but the standard library.
-find_library(STB_LIBRARY NAMES stb)
-find_path(STB_INCLUDE_DIR NAMES stb_image.h PATH_SUFFIXES stb)
-if(STB_LIBRARY AND STB_INCLUDE_DIR)
-  add_library(tessera_io STATIC src/io/image_io.cpp)
+# Image files (PNG/JPEG in, PNG out): a separate library so that the core depends on nothing but
+# the standard library. Decoders made for untrusted input, from Debian: libspng (PNG in and out)
+# and libjpeg-turbo (JPEG in); docs/reliability.md says why these.
+find_library(SPNG_LIBRARY NAMES spng)
+find_path(SPNG_INCLUDE_DIR NAMES spng.h)
+find_library(JPEG_TURBO_LIBRARY NAMES jpeg)
+find_path(JPEG_TURBO_INCLUDE_DIR NAMES jpeglib.h)
+if(SPNG_LIBRARY AND SPNG_INCLUDE_DIR AND JPEG_TURBO_LIBRARY AND JPEG_TURBO_INCLUDE_DIR)
+  add_library(tessera_io STATIC src/io/image_io.cpp src/io/png_codec.cpp src/io/jpeg_codec.cpp)
   add_library(tessera::io ALIAS tessera_io)
-  target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${STB_LIBRARY})
-  target_include_directories(tessera_io PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${SPNG_LIBRARY} ${JPEG_TURBO_LIBRARY})
+  target_include_directories(tessera_io PRIVATE ${SPNG_INCLUDE_DIR} ${JPEG_TURBO_INCLUDE_DIR})
   target_compile_options(tessera_io PRIVATE ${TESSERA_WARNINGS})
   set_target_properties(tessera_io PROPERTIES EXPORT_NAME io)
   set(TESSERA_HAVE_IO ON)
 else()
-  message(WARNING "libstb-dev not found: image loading/saving and the tools are not built "
-                  "(apt-get install libstb-dev)")
+  message(WARNING "libspng-dev or libjpeg62-turbo-dev not found: image loading/saving and the "
+                  "tools are not built (apt-get install libspng-dev libjpeg62-turbo-dev)")
   set(TESSERA_HAVE_IO OFF)
 endif()
 
@@ -110,9 +113,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
 
-# libFuzzer targets (fuzz/README.md); clang only, built by scripts/fuzz.sh.
+# The fuzz targets (fuzz/README.md): replayed on their committed inputs by the test suite in
+# every build; as libFuzzer binaries (clang only, scripts/fuzz.sh) with TESSERA_BUILD_FUZZERS.
 option(TESSERA_BUILD_FUZZERS "Build the libFuzzer targets (clang, needs the tools)" OFF)
-if(TESSERA_BUILD_FUZZERS)
+if(TESSERA_BUILD_FUZZERS OR TESSERA_BUILD_TESTS)
   add_subdirectory(fuzz)
 endif()
 

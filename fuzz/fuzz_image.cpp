@@ -1,8 +1,8 @@
-// Image loader fuzzing: the bytes are an image file (PNG, JPEG or anything stb_image reads),
-// decoded by io::load_image_from_memory; an image of up to a megapixel (bigger ones only cost
-// time) must decode to the same pixels through io::load_image from a file, makes a Texture with
-// its mip chain whose every level has the halved size, and (up to 256x256) survives a PNG round
-// trip unchanged.
+// Image loader fuzzing: the bytes are an image file (PNG or JPEG; anything else must be
+// refused), decoded by io::load_image_from_memory; an image of up to a megapixel (bigger ones only
+// cost time) must decode to the same pixels through io::load_image from a file, makes a Texture
+// with its mip chain whose every level has the halved size, and (up to 256x256) survives a PNG
+// round trip unchanged.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -54,8 +54,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static const std::string path = fuzz::scratch_dir() + "/image";
     Result<ColorImage> from_memory = io::load_image_from_memory(data, size, "input");
     if (!from_memory.ok()) fuzz::require_explained(from_memory.status(), "load_image_from_memory");
-    // A few bytes can make a valid multi-megapixel image (an RLE TGA, say); the code below is
-    // the same for every size, so big ones only cost time (seconds under ASan).
+    // A few KiB can make a valid multi-megapixel image (deflate packs a flat PNG 1000:1); the code
+    // below is the same for every size, so big ones only cost time (seconds under ASan).
     if (from_memory.ok() &&
         size_t(from_memory->width()) * size_t(from_memory->height()) > 1024 * 1024)
         return 0;

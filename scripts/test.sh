@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
-# The README's test command, and CI's: builds and runs the whole test suite, then the same suite
-# under AddressSanitizer + UBSan and under ThreadSanitizer, then every fuzz target for a bounded
-# time. Installs what it needs.
-# Usage: scripts/test.sh [suite|asan|tsan|fuzz]...   (default: all four, in that order)
-#   TESSERA_FUZZ_SECONDS   seconds per fuzz target (default 60)
+# The README's test command, and CI's: builds and runs the whole test suite (which replays every
+# fuzz target's committed corpus and regressions), the same suite under AddressSanitizer + UBSan
+# and under ThreadSanitizer, the decoders' inputs under valgrind memcheck, then a short fuzz
+# run with a fixed seed and a fixed number of executions. Nothing in it depends on a random
+# seed or on the machine's speed: the same commit always gets the same verdict. Open-ended
+# fuzzing is scripts/fuzz.sh, by hand. Installs what it needs.
+# Usage: scripts/test.sh [suite|asan|tsan|memcheck|fuzz]...   (default: all five, in that order)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
 source scripts/lib/asan_build.sh
 
 phases=("$@")
-[ ${#phases[@]} -eq 0 ] && phases=(suite asan tsan fuzz)
+[ ${#phases[@]} -eq 0 ] && phases=(suite asan tsan memcheck fuzz)
 
 # Everything at once, so a machine without root sees one apt-get line for all phases.
-ensure_packages cmake make g++ libgtest-dev libstb-dev libtinygltf-dev libtinyobjloader-dev \
-    assimp-testmodels qemu-user libsdl2-dev xvfb xauth "${asan_packages[@]}"
+ensure_packages cmake make g++ libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev libtinyobjloader-dev \
+    assimp-testmodels qemu-user libsdl2-dev xvfb xauth valgrind "${asan_packages[@]}"
 
 suite() {
     local build=build/test
@@ -31,8 +33,11 @@ for phase in "${phases[@]}"; do
         suite) suite ;;
         asan) bash scripts/asan.sh ;;
         tsan) bash scripts/tsan.sh ;;
-        fuzz) bash scripts/fuzz.sh "${TESSERA_FUZZ_SECONDS:-60}" ;;
-        *) echo "unknown phase '$phase' (suite, asan, tsan or fuzz)" >&2; exit 2 ;;
+        memcheck) bash scripts/memcheck.sh ;;
+        # fuzz_pipeline draws on several threads, whose timing steers libFuzzer's coverage: it
+        # is replayed by the suite, and fuzzed open-endedly by hand only.
+        fuzz) bash scripts/fuzz.sh --seed 1 --runs 4000 fuzz_image fuzz_obj fuzz_gltf ;;
+        *) echo "unknown phase '$phase' (suite, asan, tsan, memcheck or fuzz)" >&2; exit 2 ;;
     esac
     summary+=("$phase $((SECONDS - start)) s")
 done

@@ -12,7 +12,8 @@ function(tessera_test_module module)
   target_link_libraries(test_${module} PRIVATE tessera GTest::gtest_main ${ARGN})
   target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(test_${module} PRIVATE ${TESSERA_WARNINGS})
-  target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+                             TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240)
 endfunction()
 
@@ -20,11 +21,22 @@ foreach(module simd math image texture clip raster bin reference pipeline)
   tessera_test_module(${module})
 endforeach()
 if(TESSERA_HAVE_IO)
-  tessera_test_module(io tessera_io)
+  # The tests make their JPEG inputs with libjpeg-turbo's encoder (io/jpeg_writer.h) and their
+  # PNG inputs with zlib (io/png_writer.h); the library itself writes PNG only.
+  find_library(TURBOJPEG_LIBRARY NAMES turbojpeg REQUIRED)
+  find_library(ZLIB_LIBRARY NAMES z REQUIRED)
+  tessera_test_module(io tessera_io ${TURBOJPEG_LIBRARY} ${ZLIB_LIBRARY})
+  if(TESSERA_MEMCHECK)  # scripts/memcheck.sh; fuzz/CMakeLists.txt has the fuzz inputs' twins
+    find_program(TESSERA_VALGRIND valgrind REQUIRED)
+    add_test(NAME memcheck.test_io
+             COMMAND ${TESSERA_VALGRIND} --tool=memcheck --error-exitcode=99 --track-origins=yes
+                     --leak-check=no --quiet $<TARGET_FILE:test_io>)
+    set_tests_properties(memcheck.test_io PROPERTIES LABELS memcheck TIMEOUT 1200)
+  endif()
 endif()
 if(TARGET tessera-render)
   tessera_test_module(tools tessera_io)
-  tessera_test_module(scene tessera_scene)
+  tessera_test_module(scene tessera_scene ${TURBOJPEG_LIBRARY})
   tessera_test_module(render tessera_scene_render)
 endif()
 if(TARGET tessera_view_core)

@@ -1,14 +1,14 @@
-// Inputs that fuzz_image (fuzz/) found mishandled, and their relatives built by hand.
+// Inputs that fuzz_image (fuzz/) found mishandled, their relatives built by hand, and the
+// property they broke: a decoded image is the file's own picture, the same on every decode,
+// whatever the heap held before.
 //
-// stb_image sizes its buffer for a PNG's compressed data from the length an IDAT chunk claims,
-// before reading it: a 172-byte file claiming a 1.2 GB chunk made it allocate 1.2 GB (twice,
-// file and memory, over the fuzzer's time limit under ASan). A chunk longer than the rest of
-// the file must be refused as truncated before stb runs.
-//
-// stb_image decodes a JPEG whose scans use a quantization or Huffman table the file never
-// defines, or that leaves a component out of every scan, into pixels of uninitialised memory
-// (its decoder state and planes come from malloc): a different picture on each load. Such
-// files must be refused as corrupt, and real JPEGs must still load.
+// With stb_image, a JPEG whose scans use a quantization or Huffman table it never defines, or
+// that leaves a component out of every scan, decoded to pixels of uninitialised memory; so did
+// a broken JPEG after 88 fill bytes (fuzz/regressions/fuzz_image/jpeg-fill-bytes-*), which
+// made load_image and load_image_from_memory disagree and failed CI at random. A 172-byte PNG
+// claiming a 1.2 GB IDAT chunk made stb allocate 1.2 GB. The decoders are now libjpeg-turbo and
+// libspng; these tests hold them to the same properties (and the memcheck tests replay every
+// file of fuzz/regressions/ under valgrind).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,20 +16,20 @@
 #include <string>
 #include <vector>
 
-#if __has_include(<stb_image_write.h>)
-#include <stb_image_write.h>
-#else
-#include <stb/stb_image_write.h>
-#endif
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
+#include "io/jpeg_writer.h"
 #include "tessera/io/image_io.h"
 
 namespace tessera {
 namespace {
 
-// fuzz/corpus/fuzz_image/regression-jpeg-undefined-quant-table: a 16x3 baseline JPEG whose
-// only DQT defines table 1 while component 1 uses table 0. Before the fix it "decoded", and
-// load_image and load_image_from_memory of the same bytes gave different pixels.
+// fuzz/regressions/fuzz_image/jpeg-undefined-quant-table: a 16x3 baseline JPEG whose only DQT
+// defines table 1 while component 1 uses table 0 (and whose APP0 segment is damaged).
 const std::vector<uint8_t> kUndefinedQuantTable = {
     0xff, 0xd8, 0xff, 0xe0, 0x00, 0x10, 0x4a, 0x12, 0x13, 0x12, 0x10, 0x13, 0x0f, 0x10, 0x10, 0x10,
     0xff, 0xdb, 0x00, 0x43, 0x01, 0x03, 0x03, 0x03, 0x04, 0x03, 0x04, 0x08, 0x04, 0x04, 0x08, 0x10,
@@ -50,8 +50,8 @@ const std::vector<uint8_t> kUndefinedQuantTable = {
     0x00, 0x0f, 0xff, 0xd9,
 };
 
-// fuzz/corpus/fuzz_image/regression-png-idat-claims-1gib: a 9x9 RGBA interlaced PNG whose
-// IDAT length field reads 0x4c06006e (1275461742) where 131 bytes follow.
+// fuzz/regressions/fuzz_image/png-idat-claims-1gib: a 9x9 RGBA interlaced PNG whose IDAT
+// length field reads 0x4c06006e (1275461742) where 131 bytes follow.
 const std::vector<uint8_t> kHugeIdatClaim = {
     0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52,
     0x00, 0x00, 0x00, 0x09, 0x00, 0x00, 0x00, 0x09, 0x08, 0x06, 0x00, 0x00, 0x01, 0x97, 0x96, 0x09,
@@ -66,19 +66,59 @@ const std::vector<uint8_t> kHugeIdatClaim = {
     0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82,
 };
 
-void append(void* context, void* data, int size) {
-    auto* out = static_cast<std::vector<uint8_t>*>(context);
-    const auto* p = static_cast<const uint8_t*>(data);
-    out->insert(out->end(), p, p + size);
-}
+namespace fs = std::filesystem;
 
-// A w x h colour JPEG written by stb_image_write (SOI, DQT, SOF0, DHT, SOS, data, EOI).
+// A w x h colour JPEG from libjpeg-turbo's encoder (SOI, APP0, DQT, SOF0, DHT, SOS, data, EOI).
 std::vector<uint8_t> real_jpeg(int w, int h) {
     std::vector<uint8_t> rgb(size_t(w) * size_t(h) * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 7);
-    std::vector<uint8_t> jpeg;
-    EXPECT_NE(stbi_write_jpg_to_func(append, &jpeg, w, h, 3, rgb.data(), 90), 0);
-    return jpeg;
+    return testing::encode_jpeg(rgb, w, h, 3);
+}
+
+std::vector<uint8_t> read_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Leaves the heap full of freed blocks of `pattern`, so that a decoder reading memory it never
+// wrote sees other bytes than before.
+void churn_heap(uint8_t pattern) {
+    for (size_t size : {size_t(64), size_t(300), size_t(4096), size_t(70000), size_t(1) << 20}) {
+        for (int i = 0; i < 8; ++i) {
+            void* p = std::malloc(size);
+            ASSERT_NE(p, nullptr);
+            std::memset(p, pattern, size);
+            std::free(p);
+        }
+    }
+}
+
+// The verdict on `bytes`, and the pixels when they decode, are the same through memory and
+// through a file, and the same again after the heap was filled with other bytes.
+void expect_same_verdict_every_time(const std::vector<uint8_t>& bytes, const fs::path& file,
+                                    const std::string& what) {
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    std::vector<Result<ColorImage>> results;
+    for (uint8_t pattern : {0x00, 0xff, 0x5a, 0xa5}) {
+        churn_heap(pattern);
+        results.push_back(io::load_image_from_memory(bytes.data(), bytes.size(), what));
+        churn_heap(uint8_t(~pattern));
+        results.push_back(io::load_image(file.string()));
+    }
+    const Result<ColorImage>& first = results[0];
+    for (const Result<ColorImage>& r : results) {
+        ASSERT_EQ(r.ok(), first.ok()) << what;
+        if (!r.ok()) {
+            EXPECT_EQ(r.status().code(), first.status().code()) << what;
+            EXPECT_FALSE(r.status().message().empty()) << what;
+            continue;
+        }
+        ASSERT_EQ(r->width(), first->width()) << what;
+        ASSERT_EQ(r->height(), first->height()) << what;
+        EXPECT_TRUE(std::equal(r->pixels().begin(), r->pixels().end(), first->pixels().begin()))
+            << what << ": other pixels on another decode";
+    }
 }
 
 // The offset of the first segment with this marker (its 0xFF byte), walking the segments
@@ -107,23 +147,96 @@ Status load(const std::vector<uint8_t>& bytes) {
     return io::load_image_from_memory(bytes.data(), bytes.size(), "test.jpg").status();
 }
 
+fs::path scratch_dir() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "io" /
+                         (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+const fs::path kRegressions = fs::path(TESSERA_SOURCE_DIR) / "fuzz" / "regressions" / "fuzz_image";
+const fs::path kCorpus = fs::path(TESSERA_SOURCE_DIR) / "fuzz" / "corpus" / "fuzz_image";
+
+// The two inputs of the failed CI run, from ../shared/repro: refused, through both paths, with
+// a message that says why, however often and after whatever else.
+TEST(ImageFuzzRegressions, FillBytesBeforeABrokenJpegAreRefused) {
+    const std::vector<uint8_t> bytes =
+        read_bytes(kRegressions / "jpeg-fill-bytes-decodes-differently");
+    ASSERT_EQ(bytes.size(), 360u);
+    expect_same_verdict_every_time(bytes, scratch_dir() / "fill.bin", "fill.bin");
+    const Status s = io::load_image_from_memory(bytes.data(), bytes.size(), "fill.bin").status();
+    EXPECT_EQ(s.code(), ErrorCode::bad_format);
+    EXPECT_EQ(s.message(), "'fill.bin' is not a PNG or JPEG file (it starts with ff ff ff ff)");
+}
+
+TEST(ImageFuzzRegressions, JpegThatStbDecodedToUninitialisedPixelsIsRefused) {
+    const std::vector<uint8_t> bytes = read_bytes(kRegressions / "jpeg-uninitialised-pixels");
+    ASSERT_EQ(bytes.size(), 272u);
+    expect_same_verdict_every_time(bytes, scratch_dir() / "u.jpg", "u.jpg");
+    const Status s = io::load_image_from_memory(bytes.data(), bytes.size(), "u.jpg").status();
+    EXPECT_EQ(s.code(), ErrorCode::bad_format);
+    EXPECT_EQ(s.message().rfind("'u.jpg' is a corrupt JPEG: ", 0), 0u) << s.message();
+}
+
+// Every committed input of the image fuzz target, regressions and seeds alike.
+TEST(ImageFuzzRegressions, EveryFuzzInputGetsOneVerdict) {
+    const fs::path dir = scratch_dir();
+    int files = 0;
+    for (const fs::path& folder : {kRegressions, kCorpus}) {
+        for (const fs::directory_entry& e : fs::directory_iterator(folder)) {
+            expect_same_verdict_every_time(read_bytes(e.path()), dir / "input",
+                                           e.path().filename().string());
+            ++files;
+        }
+    }
+    EXPECT_GE(files, 15);
+}
+
+// The JPEG with the same bytes after 1 to 200 fill bytes (0xFF), and after other leading
+// bytes: never a picture (the format is the signature at byte 0), one verdict every time.
+TEST(ImageFuzzRegressions, LeadingBytesBeforeAJpegNeverDecode) {
+    const fs::path dir = scratch_dir();
+    const std::vector<uint8_t> jpeg = real_jpeg(8, 8);
+    for (size_t fill : {size_t(1), size_t(2), size_t(88), size_t(200)}) {
+        for (uint8_t byte : {uint8_t(0xff), uint8_t(0x00), uint8_t(0xd8)}) {
+            std::vector<uint8_t> bytes(fill, byte);
+            bytes.insert(bytes.end(), jpeg.begin(), jpeg.end());
+            const std::string what = std::to_string(fill) + " bytes of " + std::to_string(byte);
+            expect_same_verdict_every_time(bytes, dir / "lead.jpg", what);
+            EXPECT_FALSE(io::load_image_from_memory(bytes.data(), bytes.size(), what).ok()) << what;
+        }
+    }
+}
+
 TEST(JpegFuzzRegressions, UndefinedQuantizationTableIsRefused) {
     const Status s = load(kUndefinedQuantTable);
     EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_EQ(s.message(),
-              "'test.jpg' is a corrupt JPEG: its scan uses quantization table 0, which it never "
-              "defines");
+    EXPECT_EQ(s.message().rfind("'test.jpg' is a corrupt JPEG: ", 0), 0u) << s.message();
+}
+
+// A real JPEG whose frame header points every component at quantization table 2, which the
+// file never defines.
+TEST(JpegFuzzRegressions, ComponentUsingAnUndefinedTableIsRefused) {
+    std::vector<uint8_t> jpeg = real_jpeg(8, 8);
+    const size_t sof = find_segment(jpeg, 0xc0);
+    ASSERT_NE(sof, std::string::npos);
+    const int components = jpeg[sof + 9];
+    ASSERT_EQ(components, 3);
+    for (int c = 0; c < components; ++c) jpeg[sof + 10 + size_t(c) * 3 + 2] = 2;
+    const Status s = load(jpeg);
+    EXPECT_EQ(s.code(), ErrorCode::bad_format);
+    EXPECT_EQ(s.message(), "'test.jpg' is a corrupt JPEG: Quantization table 0x02 was not defined");
 }
 
 TEST(JpegFuzzRegressions, RealJpegStillLoadsAndDecodesTheSameTwice) {
     const std::vector<uint8_t> jpeg = real_jpeg(13, 7);
     Result<ColorImage> a = io::load_image_from_memory(jpeg.data(), jpeg.size(), "a");
-    Result<ColorImage> b = io::load_image_from_memory(jpeg.data(), jpeg.size(), "b");
     ASSERT_TRUE(a.ok()) << a.status().message();
-    ASSERT_TRUE(b.ok());
     EXPECT_EQ(a->width(), 13);
     EXPECT_EQ(a->height(), 7);
-    EXPECT_TRUE(std::equal(a->pixels().begin(), a->pixels().end(), b->pixels().begin()));
+    expect_same_verdict_every_time(jpeg, scratch_dir() / "real.jpg", "real.jpg");
 }
 
 TEST(JpegFuzzRegressions, MissingQuantizationTablesAreRefused) {
@@ -132,22 +245,21 @@ TEST(JpegFuzzRegressions, MissingQuantizationTablesAreRefused) {
     remove_segments(jpeg, 0xdb);
     const Status s = load(jpeg);
     EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_NE(s.message().find("quantization table 0, which it never defines"), std::string::npos)
+    EXPECT_NE(s.message().find("Quantization table 0x00 was not defined"), std::string::npos)
         << s.message();
 }
 
-TEST(JpegFuzzRegressions, MissingHuffmanTablesAreRefused) {
+// Without its Huffman tables a baseline JPEG is decoded with the standard tables (Annex K),
+// as libjpeg-turbo does for Motion-JPEG frames: a defined picture, the same every time.
+TEST(JpegFuzzRegressions, MissingHuffmanTablesDecodeWithTheStandardTables) {
     std::vector<uint8_t> jpeg = real_jpeg(8, 8);
     ASSERT_NE(find_segment(jpeg, 0xc4), std::string::npos);
     remove_segments(jpeg, 0xc4);
-    const Status s = load(jpeg);
-    EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_NE(s.message().find("DC Huffman table 0, which it never defines"), std::string::npos)
-        << s.message();
+    expect_same_verdict_every_time(jpeg, scratch_dir() / "nohuff.jpg", "nohuff.jpg");
 }
 
 // The scan header rewritten to name only component 1 (Y): Cb and Cr are never decoded.
-TEST(JpegFuzzRegressions, ComponentInNoScanIsRefused) {
+TEST(JpegFuzzRegressions, ComponentInNoScanGetsOneVerdict) {
     std::vector<uint8_t> jpeg = real_jpeg(8, 8);
     const size_t sos = find_segment(jpeg, 0xda);
     ASSERT_NE(sos, std::string::npos);
@@ -158,30 +270,36 @@ TEST(JpegFuzzRegressions, ComponentInNoScanIsRefused) {
     jpeg.erase(jpeg.begin() + std::ptrdiff_t(sos),
                jpeg.begin() + std::ptrdiff_t(sos + segment_length(jpeg, sos)));
     jpeg.insert(jpeg.begin() + std::ptrdiff_t(sos), one_component.begin(), one_component.end());
-    const Status s = load(jpeg);
-    EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_NE(s.message().find("component 2 is in no scan"), std::string::npos) << s.message();
+    expect_same_verdict_every_time(jpeg, scratch_dir() / "onescan.jpg", "onescan.jpg");
+    EXPECT_FALSE(load(jpeg).ok()) << "the other components' data is read as damage";
+}
+
+// A JPEG cut anywhere: refused (libjpeg would pad it with grey), never a half-invented picture.
+TEST(JpegFuzzRegressions, TruncatedJpegIsRefused) {
+    const std::vector<uint8_t> jpeg = real_jpeg(32, 16);
+    for (size_t keep = 3; keep + 2 < jpeg.size(); keep += 7) {
+        const std::vector<uint8_t> cut(jpeg.begin(), jpeg.begin() + std::ptrdiff_t(keep));
+        const Status s = load(cut);
+        EXPECT_EQ(s.code(), ErrorCode::bad_format) << keep << " bytes: " << s.message();
+    }
 }
 
 TEST(PngFuzzRegressions, ChunkClaimingMoreThanTheFileHoldsIsRefused) {
     const Status s =
         io::load_image_from_memory(kHugeIdatClaim.data(), kHugeIdatClaim.size(), "t.png").status();
     EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_EQ(s.message(),
-              "'t.png' is truncated: its IDAT chunk claims 1275461742 bytes, but only 131 follow");
+    EXPECT_EQ(s.message().rfind("'t.png' is a corrupt PNG: ", 0), 0u) << s.message();
 }
 
-// The boundaries of the rule, on a PNG that encode_png writes: every chunk exactly filling the
-// file loads; an IDAT length one more than its data is refused; a file cut inside IEND's CRC
-// still loads (stb never reads the CRC, and the check must not be stricter than the decoder).
-TEST(PngFuzzRegressions, ChunkLengthsAreCheckedExactly) {
+// On a PNG that encode_png writes, the IDAT length changed: a claim past the end of the file is
+// refused; one byte more or less either is refused or (where the decoder has every row before
+// it reaches the damage) gives exactly the original pixels. A file cut inside IEND too.
+TEST(PngFuzzRegressions, DamagedChunkLengthsNeverChangeThePicture) {
     ColorImage image = ColorImage::create(5, 3).value();
     for (int y = 0; y < 3; ++y)
         for (int x = 0; x < 5; ++x) image.at(x, y) = {uint8_t(x * 50), uint8_t(y * 80), 7, 255};
     const std::vector<uint8_t> png = io::encode_png(image).value();
-    Result<ColorImage> whole = io::load_image_from_memory(png.data(), png.size(), "whole");
-    ASSERT_TRUE(whole.ok()) << whole.status().message();
-    EXPECT_TRUE(std::equal(whole->pixels().begin(), whole->pixels().end(), image.pixels().begin()));
+    const fs::path dir = scratch_dir();
 
     // Chunks by hand: 8-byte signature, then length (big-endian), type, data, CRC.
     size_t idat = 8;
@@ -189,18 +307,30 @@ TEST(PngFuzzRegressions, ChunkLengthsAreCheckedExactly) {
                        png.begin() + std::ptrdiff_t(idat + 8)) != "IDAT")
         idat += 12 + (size_t(png[idat]) << 24 | size_t(png[idat + 1]) << 16 |
                       size_t(png[idat + 2]) << 8 | size_t(png[idat + 3]));
-    std::vector<uint8_t> longer = png;
-    const size_t rest = png.size() - (idat + 8);  // the IDAT data and everything after it
-    const size_t claimed = rest + 1;
-    for (int b = 0; b < 4; ++b) longer[idat + size_t(b)] = uint8_t(claimed >> (24 - 8 * b));
-    const Status s = io::load_image_from_memory(longer.data(), longer.size(), "l.png").status();
-    EXPECT_EQ(s.code(), ErrorCode::bad_format);
-    EXPECT_EQ(s.message(), "'l.png' is truncated: its IDAT chunk claims " +
-                               std::to_string(rest + 1) + " bytes, but only " +
-                               std::to_string(rest) + " follow");
-
-    const std::vector<uint8_t> no_crc(png.begin(), png.end() - 4);
-    EXPECT_TRUE(io::load_image_from_memory(no_crc.data(), no_crc.size(), "n.png").ok());
+    const size_t length = size_t(png[idat]) << 24 | size_t(png[idat + 1]) << 16 |
+                          size_t(png[idat + 2]) << 8 | size_t(png[idat + 3]);
+    std::vector<std::vector<uint8_t>> damaged;
+    for (size_t claimed : {length + 1, length - 1, png.size() * 1000}) {
+        std::vector<uint8_t> changed = png;
+        for (int b = 0; b < 4; ++b) changed[idat + size_t(b)] = uint8_t(claimed >> (24 - 8 * b));
+        damaged.push_back(changed);
+    }
+    damaged.emplace_back(png.begin(), png.end() - 4);
+    for (size_t i = 0; i < damaged.size(); ++i) {
+        const std::vector<uint8_t>& bytes = damaged[i];
+        expect_same_verdict_every_time(bytes, dir / "d.png", "case " + std::to_string(i));
+        Result<ColorImage> r = io::load_image_from_memory(bytes.data(), bytes.size(), "l.png");
+        if (i == 2) {
+            ASSERT_FALSE(r.ok());
+            EXPECT_EQ(r.status().code(), ErrorCode::bad_format);
+            EXPECT_EQ(r.status().message().rfind("'l.png' is a corrupt PNG: ", 0), 0u)
+                << r.status().message();
+        }
+        if (r.ok()) {
+            EXPECT_TRUE(std::equal(r->pixels().begin(), r->pixels().end(), image.pixels().begin()))
+                << "case " << i;
+        }
+    }
 }
 
 }  // namespace

@@ -1,22 +1,21 @@
-// Loading and saving image files through stb.
+// Loading and saving image files: PNG through libspng, JPEG through libjpeg-turbo. Inputs are
+// made by encoders independent of the decoder under test (png_writer.h, jpeg_writer.h).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
-#if __has_include(<stb_image_write.h>)
-#include <stb_image_write.h>
-#else
-#include <stb/stb_image_write.h>
-#endif
-
+#include "io/jpeg_writer.h"
+#include "io/png_writer.h"
 #include "tessera/io/image_io.h"
 
 namespace tessera {
@@ -151,7 +150,7 @@ TEST(ImageIo, LoadsJpeg) {
         }
     }
     const std::string path = (dir / "gradient.jpg").string();
-    ASSERT_NE(stbi_write_jpg(path.c_str(), w, h, 3, rgb.data(), 95), 0);
+    write_bytes(path, testing::encode_jpeg(rgb, w, h, 3, {.quality = 95}));
     Result<ColorImage> image = io::load_image(path);
     ASSERT_TRUE(image.ok()) << image.status().message();
     ASSERT_EQ(image->width(), w);
@@ -169,6 +168,143 @@ TEST(ImageIo, LoadsJpeg) {
     EXPECT_LE(worst, 12);
     // Top row first: the green gradient grows downwards.
     EXPECT_LT(image->at(10, 2).g, image->at(10, h - 3).g);
+}
+
+// What the PNG specification says a sample of `bit_depth` bits is in 8 bits: low depths are
+// scaled up exactly (a 1-bit 1 is 255), 16-bit samples keep their high byte.
+uint8_t to_8_bits(uint16_t sample, int bit_depth) {
+    if (bit_depth == 16) return uint8_t(sample >> 8);
+    return uint8_t(sample * 255 / ((1 << bit_depth) - 1));
+}
+
+struct PngCase {
+    int colour_type, bit_depth;
+    bool interlaced, with_trns;
+};
+
+// Every colour type at every bit depth the PNG specification allows for it, plain and Adam7
+// interlaced, with and without tRNS: decoded to the RGBA8 the specification gives.
+TEST(ImageIo, EveryPngFormatDecodesAsTheSpecificationSays) {
+    std::vector<PngCase> cases;
+    const std::vector<std::pair<int, std::vector<int>>> depths = {
+        {0, {1, 2, 4, 8, 16}}, {2, {8, 16}}, {3, {1, 2, 4, 8}}, {4, {8, 16}}, {6, {8, 16}}};
+    for (const auto& [type, list] : depths)
+        for (int depth : list)
+            for (bool interlaced : {false, true})
+                for (bool trns : {false, true})
+                    if (!trns || type == 0 || type == 2 || type == 3)
+                        cases.push_back({type, depth, interlaced, trns});
+    for (const PngCase& c : cases) {
+        const std::string what = "type " + std::to_string(c.colour_type) + " depth " +
+                                 std::to_string(c.bit_depth) + (c.interlaced ? " interlaced" : "") +
+                                 (c.with_trns ? " tRNS" : "");
+        testing::PngSpec spec;
+        spec.width = 11;  // odd sizes leave partial bytes and empty interlace passes
+        spec.height = 7;
+        spec.bit_depth = c.bit_depth;
+        spec.colour_type = c.colour_type;
+        spec.interlaced = c.interlaced;
+        const int channels = testing::png_channels(c.colour_type);
+        const uint32_t top = (1u << c.bit_depth) - 1;
+        const uint32_t levels = c.colour_type == 3 ? std::min(top + 1, 6u) : top + 1;
+        std::vector<uint16_t> samples;
+        for (uint32_t i = 0; i < spec.width * spec.height * uint32_t(channels); ++i)
+            samples.push_back(uint16_t((i * 2654435761u >> 7) % levels));
+        if (c.colour_type == 3) {
+            for (uint32_t i = 0; i < levels; ++i)
+                spec.palette.push_back({uint8_t(40 * i), uint8_t(255 - 30 * i), uint8_t(7 * i)});
+        }
+        // The key: the first pixel's own colour, so some pixels match it.
+        // Alpha for the first entries (at most one per entry); the rest stay opaque.
+        if (c.with_trns && c.colour_type == 3) {
+            spec.trns = {0, 128, 255};
+            spec.trns.resize(std::min<size_t>(3, levels));
+        }
+        if (c.with_trns && c.colour_type != 3) {
+            for (int ch = 0; ch < channels; ++ch) {
+                spec.trns.push_back(uint8_t(samples[size_t(ch)] >> 8));
+                spec.trns.push_back(uint8_t(samples[size_t(ch)]));
+            }
+        }
+        const std::vector<uint8_t> png = testing::write_png(spec, samples);
+        Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), what);
+        ASSERT_TRUE(image.ok()) << what << ": " << image.status().message();
+        ASSERT_EQ(image->width(), 11) << what;
+        ASSERT_EQ(image->height(), 7) << what;
+        for (uint32_t i = 0; i < spec.width * spec.height; ++i) {
+            const uint16_t* px = &samples[size_t(i) * size_t(channels)];
+            Rgba8 want;
+            switch (c.colour_type) {
+                case 0:
+                case 4: {
+                    const uint8_t g = to_8_bits(px[0], c.bit_depth);
+                    want = {g, g, g,
+                            c.colour_type == 4 ? to_8_bits(px[1], c.bit_depth) : uint8_t(255)};
+                    if (c.with_trns && px[0] == samples[0]) want.a = 0;
+                    break;
+                }
+                case 2:
+                case 6:
+                    want = {to_8_bits(px[0], c.bit_depth), to_8_bits(px[1], c.bit_depth),
+                            to_8_bits(px[2], c.bit_depth),
+                            c.colour_type == 6 ? to_8_bits(px[3], c.bit_depth) : uint8_t(255)};
+                    if (c.with_trns && px[0] == samples[0] && px[1] == samples[1] &&
+                        px[2] == samples[2])
+                        want.a = 0;
+                    break;
+                default: {
+                    const auto& entry = spec.palette[px[0]];
+                    want = {entry[0], entry[1], entry[2],
+                            px[0] < spec.trns.size() ? spec.trns[px[0]] : uint8_t(255)};
+                }
+            }
+            ASSERT_EQ(image->pixels()[i], want) << what << ", pixel " << i;
+        }
+    }
+}
+
+// JPEGs as encoders write them: colour at 4:4:4 and 4:2:0, greyscale, progressive. Within the
+// error of a lossy code of a smooth image, opaque, top row first.
+TEST(ImageIo, JpegVariantsDecodeCloseToTheirSource) {
+    const int w = 37, h = 21;  // not a multiple of the 8x8 or 16x16 blocks
+    std::vector<uint8_t> rgb, grey;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            rgb.insert(rgb.end(), {uint8_t(x * 6), uint8_t(y * 11), uint8_t(200 - x * 2)});
+            grey.push_back(uint8_t(x * 3 + y * 5));
+        }
+    }
+    struct Variant {
+        const char* name;
+        int channels;
+        testing::JpegOptions options;
+        int tolerance;
+    };
+    const Variant variants[] = {{"444", 3, {95, false, TJSAMP_444}, 10},
+                                {"420", 3, {95, false, TJSAMP_420}, 16},
+                                {"progressive", 3, {95, true, TJSAMP_444}, 10},
+                                {"grey", 1, {95, false, TJSAMP_GRAY}, 6},
+                                {"grey progressive", 1, {95, true, TJSAMP_GRAY}, 6}};
+    for (const Variant& v : variants) {
+        const std::vector<uint8_t>& source = v.channels == 1 ? grey : rgb;
+        const std::vector<uint8_t> jpeg = testing::encode_jpeg(source, w, h, v.channels, v.options);
+        Result<ColorImage> image = io::load_image_from_memory(jpeg.data(), jpeg.size(), v.name);
+        ASSERT_TRUE(image.ok()) << v.name << ": " << image.status().message();
+        ASSERT_EQ(image->width(), w);
+        ASSERT_EQ(image->height(), h);
+        int worst = 0;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const Rgba8 p = image->at(x, y);
+                ASSERT_EQ(p.a, 255);
+                const uint8_t* q = &source[(size_t(y) * w + x) * size_t(v.channels)];
+                const int r = q[0], g = v.channels == 1 ? q[0] : q[1],
+                          b = v.channels == 1 ? q[0] : q[2];
+                worst = std::max({worst, std::abs(p.r - r), std::abs(p.g - g), std::abs(p.b - b)});
+            }
+        }
+        EXPECT_LE(worst, v.tolerance) << v.name;
+    }
 }
 
 TEST(ImageIo, MissingFile) {
@@ -208,7 +344,9 @@ TEST(ImageIo, GarbageFile) {
     Result<ColorImage> image = io::load_image(path.string());
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
-    expect_message_has(image.status(), "'" + path.string() + "' is not an image stb can read: ");
+    expect_message_has(
+        image.status(),
+        "'" + path.string() + "' is not a PNG or JPEG file (it starts with 00 25 4a 6f)");
 }
 
 TEST(ImageIo, TruncatedFiles) {
@@ -220,7 +358,8 @@ TEST(ImageIo, TruncatedFiles) {
         const fs::path path = dir / ("cut" + std::to_string(keep) + ".png");
         write_bytes(path, std::vector<uint8_t>(png->begin(), png->begin() + long(keep)));
         Result<ColorImage> image = io::load_image(path.string());
-        if (keep == png->size() - 12 && image.ok()) continue;  // stb may not need IEND
+        // The image data is complete without IEND; a decoder may or may not insist on it.
+        if (keep == png->size() - 12 && image.ok()) continue;
         ASSERT_FALSE(image.ok()) << keep << " bytes";
         EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
         expect_message_has(image.status(), "'" + path.string() + "'");
@@ -228,15 +367,17 @@ TEST(ImageIo, TruncatedFiles) {
 }
 
 TEST(ImageIo, HugeHeaderIsRefusedBeforeDecoding) {
-    for (bool good_crc : {true, false}) {
-        const std::vector<uint8_t> png = png_header(100000, 100000, good_crc);
-        Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), "x.png");
-        ASSERT_FALSE(image.ok());
-        EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
-        EXPECT_EQ(image.status().message(), "'x.png' is 100000x100000, larger than 8192x8192");
-    }
-    const std::vector<uint8_t> png = png_header(9000, 9000, true);
+    std::vector<uint8_t> png = png_header(100000, 100000, true);
     Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), "x.png");
+    ASSERT_FALSE(image.ok());
+    EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
+    EXPECT_EQ(image.status().message(), "'x.png' is 100000x100000, larger than 8192x8192");
+    png = png_header(100000, 100000, false);  // and with a CRC that does not match
+    image = io::load_image_from_memory(png.data(), png.size(), "x.png");
+    ASSERT_FALSE(image.ok());
+    EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
+    png = png_header(9000, 9000, true);
+    image = io::load_image_from_memory(png.data(), png.size(), "x.png");
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.status().message(), "'x.png' is 9000x9000, larger than 8192x8192");
     // Wider than the limit only in one direction.
@@ -246,15 +387,44 @@ TEST(ImageIo, HugeHeaderIsRefusedBeforeDecoding) {
     EXPECT_EQ(image.status().message(), "'wide.png' is 8193x1, larger than 8192x8192");
 }
 
+// A real JPEG whose frame header is rewritten to claim 20000 x 30000: the size is refused from
+// the header, before a decoder allocates for it.
 TEST(ImageIo, HugeJpegHeaderIsRefusedBeforeDecoding) {
-    // SOI, an APP0 segment to skip, then a baseline SOF claiming 20000 x 30000.
-    const std::vector<uint8_t> jpeg = {0xff, 0xd8, 0xff, 0xe0, 0x00, 0x04, 0x00, 0x00, 0xff,
-                                       0xc0, 0x00, 0x11, 0x08, 0x75, 0x30, 0x4e, 0x20, 0x03,
-                                       0x01, 0x22, 0x00, 0x02, 0x11, 0x01, 0x03, 0x11, 0x01};
+    std::vector<uint8_t> jpeg = testing::encode_jpeg(std::vector<uint8_t>(8 * 8 * 3, 100), 8, 8, 3);
+    size_t sof = 2;
+    while (sof + 9 < jpeg.size() && !(jpeg[sof] == 0xff && jpeg[sof + 1] == 0xc0))
+        sof += 2 + (size_t(jpeg[sof + 2]) << 8 | jpeg[sof + 3]);
+    ASSERT_LT(sof + 9, jpeg.size());
+    const uint8_t size[4] = {0x75, 0x30, 0x4e, 0x20};  // height 30000, width 20000
+    std::copy(size, size + 4, jpeg.begin() + std::ptrdiff_t(sof + 5));
     Result<ColorImage> image = io::load_image_from_memory(jpeg.data(), jpeg.size(), "big.jpg");
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
     EXPECT_EQ(image.status().message(), "'big.jpg' is 20000x30000, larger than 8192x8192");
+}
+
+// A flipped bit in any chunk's data or CRC (the signature aside): refused as corrupt, or, where
+// the decoder never needs the damaged part (after the last row, an ancillary chunk), exactly
+// the picture that was written.
+TEST(ImageIo, EveryDamagedByteOfAPngIsRefusedOrHarmless) {
+    const ColorImage image = distinct_image(9, 6);
+    const std::vector<uint8_t> png = io::encode_png(image).value();
+    int refused = 0;
+    for (size_t at = 8; at < png.size(); ++at) {
+        std::vector<uint8_t> damaged = png;
+        damaged[at] ^= 0x10;
+        Result<ColorImage> back = io::load_image_from_memory(damaged.data(), damaged.size(), "d");
+        if (!back.ok()) {
+            EXPECT_EQ(back.status().code(), ErrorCode::bad_format) << at;
+            ++refused;
+            continue;
+        }
+        ASSERT_EQ(back->width(), 9) << at;
+        ASSERT_EQ(back->height(), 6) << at;
+        expect_same_pixels(image, *back);
+    }
+    // Every byte of IHDR and of the image data is covered by a CRC that is checked.
+    EXPECT_GE(refused, int(png.size()) - 8 - 12) << refused << " of " << png.size() - 8;
 }
 
 TEST(ImageIo, CorruptPngHeaderSaysWhatItLooksLike) {
@@ -263,8 +433,7 @@ TEST(ImageIo, CorruptPngHeaderSaysWhatItLooksLike) {
     Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), "odd.png");
     ASSERT_FALSE(image.ok());
     EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
-    expect_message_has(image.status(), "'odd.png' is not an image stb can read: ");
-    expect_message_has(image.status(), "PNG");
+    expect_message_has(image.status(), "'odd.png' is a corrupt PNG: ");
 }
 
 TEST(ImageIo, HeaderWithoutPixelsFailsCleanly) {

@@ -6,13 +6,8 @@
 #include <string>
 #include <vector>
 
-#if __has_include(<stb_image_write.h>)
-#include <stb_image_write.h>
-#else
-#include <stb/stb_image_write.h>
-#endif
-
 #include "gltf_writer.h"
+#include "io/jpeg_writer.h"
 #include "scene/scene_io.h"
 
 namespace tessera::scene {
@@ -516,17 +511,12 @@ TEST(GltfLoad, MaterialsSamplersAndDoubleSided) {
         for (int x = 0; x < 2; ++x) EXPECT_EQ(scene.images[0].pixels.at(x, y), want.at(x, y));
 }
 
-void append_bytes(void* context, void* data, int size) {
-    auto& out = *static_cast<std::vector<uint8_t>*>(context);
-    out.insert(out.end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
-}
-
 TEST(GltfLoad, ExternalJpegTextureAndUnusedBrokenImages) {
     const fs::path dir = scratch_dir();
     std::vector<uint8_t> rgb(4 * 4 * 3, 0);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 17);
-    std::vector<uint8_t> jpeg;
-    ASSERT_NE(stbi_write_jpg_to_func(append_bytes, &jpeg, 4, 4, 3, rgb.data(), 90), 0);
+    const std::vector<uint8_t> jpeg = testing::encode_jpeg(rgb, 4, 4, 3);
+    ASSERT_FALSE(jpeg.empty());
     write_bytes(dir / "tex.jpg", jpeg);
     write_text(dir / "broken.png", "this is not an image");
     write_text(dir / "jpg.gltf", material_file(R"(

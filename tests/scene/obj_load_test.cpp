@@ -308,8 +308,8 @@ TEST(ObjLoad, MaterialsKdAndMapKd) {
         for (int x = 0; x < 3; ++x) EXPECT_EQ(img.pixels.at(x, y), image.at(x, y));
 }
 
-// A 2x1 24-bit BMP: stb decodes it, but a glTF can only embed PNG or JPEG, so the file's bytes
-// are not kept (the image is to be re-encoded when saved).
+// A 2x1 24-bit BMP: a real image file, but not one of the formats the render contract names
+// (PNG and JPEG), so it is refused with a message naming the texture and the format.
 std::vector<uint8_t> tiny_bmp() {
     std::vector<uint8_t> b = {
         'B', 'M', 62, 0,    0,    0,  0, 0,    0,    0, 54, 0, 0, 0,  // file header
@@ -319,22 +319,21 @@ std::vector<uint8_t> tiny_bmp() {
     return b;
 }
 
-TEST(ObjLoad, TextureInAnotherFormatKeepsNoEncodedBytes) {
+TEST(ObjLoad, TextureInAnotherFormatIsRefused) {
     const fs::path dir = scratch_dir();
     const std::vector<uint8_t> bmp = tiny_bmp();
     std::ofstream(dir / "t.bmp", std::ios::binary)
         .write(reinterpret_cast<const char*>(bmp.data()), std::streamsize(bmp.size()));
     write_text(dir / "m.mtl", "newmtl A\nKd 1 1 1\nmap_Kd t.bmp\n");
     write_text(dir / "b.obj", triangles_with({"A"}));
-    const Scene scene = load_ok(dir / "b.obj");
-    ASSERT_EQ(scene.images.size(), 1u);
-    const SceneImage& img = scene.images[0];
-    EXPECT_TRUE(img.encoded.empty());
-    EXPECT_TRUE(img.mime_type.empty());
-    ASSERT_EQ(img.pixels.width(), 2);
-    ASSERT_EQ(img.pixels.height(), 1);
-    EXPECT_EQ(img.pixels.at(0, 0), (Rgba8{30, 20, 10, 255}));
-    EXPECT_EQ(img.pixels.at(1, 0), (Rgba8{60, 50, 40, 255}));
+    Result<Scene> scene = load_obj((dir / "b.obj").string());
+    ASSERT_FALSE(scene.ok());
+    EXPECT_EQ(scene.status().code(), ErrorCode::bad_format);
+    const std::string& message = scene.status().message();
+    EXPECT_NE(message.find("texture 't.bmp'"), std::string::npos) << message;
+    EXPECT_NE(message.find("is not a PNG or JPEG file (it starts with 42 4d 3e 00)"),
+              std::string::npos)
+        << message;
 }
 
 TEST(ObjLoad, NoMaterialIsTheDefault) {

@@ -355,14 +355,6 @@ bool has_glb_magic(std::span<const uint8_t> file) {
     return file.size() >= 4 && std::memcmp(file.data(), "glTF", 4) == 0;
 }
 
-const char* image_mime_type(std::span<const uint8_t> bytes) {
-    static constexpr uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    static constexpr uint8_t kJpeg[3] = {0xFF, 0xD8, 0xFF};
-    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kPng, 8) == 0) return "image/png";
-    if (bytes.size() >= 3 && std::memcmp(bytes.data(), kJpeg, 3) == 0) return "image/jpeg";
-    return nullptr;
-}
-
 Result<GlbChunks> split_glb(std::span<const uint8_t> file) {
     if (file.size() < 12)
         return bad("truncated binary glTF: " + std::to_string(file.size()) +

@@ -28,8 +28,6 @@ inline constexpr int kMaxJsonDepth = 64;
 
 bool has_glb_magic(std::span<const uint8_t> file);
 
-// "image/png" or "image/jpeg" by the file's magic bytes; nullptr for anything else.
-const char* image_mime_type(std::span<const uint8_t> bytes);
 
 struct GlbChunks {
     std::string_view json;

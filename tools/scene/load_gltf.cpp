@@ -431,7 +431,7 @@ class SceneBuilder {
             "image " + std::to_string(index) + (name.empty() ? "" : " (" + name + ")");
         Result<std::span<const uint8_t>> bytes = encoded_image(index, label);
         if (!bytes.ok()) return bytes.status();
-        const char* mime = gltf::image_mime_type(*bytes);
+        const char* mime = io::image_mime_type(*bytes);
         if (!mime) return error(label + " is not a PNG or JPEG image");
         Result<ColorImage> pixels = io::load_image_from_memory(bytes->data(), bytes->size(), label);
         if (!pixels.ok()) return with_path(pixels.status());

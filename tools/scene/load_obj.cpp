@@ -41,7 +41,6 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <istream>
@@ -72,14 +71,6 @@ using obj_detail::quoted;
 using obj_detail::regular_file;
 using obj_detail::scan_obj;
 using obj_detail::with_forward_slashes;
-
-bool is_png(const std::vector<uint8_t>& b) {
-    static const uint8_t magic[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
-    return b.size() >= 8 && std::memcmp(b.data(), magic, 8) == 0;
-}
-bool is_jpeg(const std::vector<uint8_t>& b) {
-    return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF;
-}
 
 struct VertexKey {
     int v, vt, vn;
@@ -390,13 +381,8 @@ class ObjLoader {
             return Result<int>(pixels.status().code(), where + pixels.status().message());
         SceneImage image;
         image.pixels = std::move(*pixels);
-        if (is_png(*bytes)) {
-            image.mime_type = "image/png";
-            image.encoded = std::move(*bytes);
-        } else if (is_jpeg(*bytes)) {
-            image.mime_type = "image/jpeg";
-            image.encoded = std::move(*bytes);
-        }  // another format stb decodes: no encoded bytes, to be re-encoded when saved
+        image.mime_type = io::image_mime_type(*bytes);  // load_image reads nothing else
+        image.encoded = std::move(*bytes);
         image.name = name;
         const int index = int(scene_.images.size());
         scene_.images.push_back(std::move(image));

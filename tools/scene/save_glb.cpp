@@ -314,7 +314,7 @@ class GlbWriter {
     }
 
     Result<const char*> add_image(const SceneImage& image, size_t& view) {
-        if (const char* mime = gltf::image_mime_type(image.encoded)) {
+        if (const char* mime = io::image_mime_type(image.encoded)) {
             view = builder_.add_view(image.encoded, 0);
             return mime;
         }

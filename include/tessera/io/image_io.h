@@ -1,7 +1,12 @@
-// Image files: PNG, JPEG and the other formats stb_image reads, in as RGBA8; PNG out.
+// Image files: PNG and JPEG in, as RGBA8; PNG out.
 //
 // Images are RGBA8 with the top row first, as everywhere in Tessera. Nothing here throws or
-// aborts: every failure comes back as a Status naming the file and the problem.
+// aborts: every failure comes back as a Status naming the file and the problem. The decoders
+// (libspng, libjpeg-turbo) are made for untrusted input: a file is decoded whole, every pixel of
+// a returned image comes from the file, and data that is truncated or corrupt anywhere (a bad
+// CRC or zlib stream, entropy-coded data that ends early) is refused rather than patched.
+// Greyscale, palette, 16-bit and interlaced PNGs, and greyscale, colour and progressive JPEGs,
+// are read; PNG transparency (tRNS) becomes alpha, JPEGs are opaque; gamma is not applied.
 #pragma once
 
 #include <cstddef>
@@ -15,15 +20,20 @@
 
 namespace tessera::io {
 
-// Reads and decodes an image file. Errors: io_error when the file cannot be opened or read;
-// bad_format when it is empty, not an image stb_image can decode, or larger than
-// kMaxImageSize in either direction (checked from the header before anything is decoded).
+// Reads and decodes an image file; the format is the signature at its first byte. Errors:
+// io_error when the file cannot be opened or read; bad_format when it is empty, neither a PNG
+// nor a JPEG, corrupt or truncated, a CMYK JPEG, or larger than kMaxImageSize in either
+// direction (checked from the header before the image is allocated); out_of_memory.
 Result<ColorImage> load_image(const std::string& path);
 
 // Decodes an image held in memory (an image embedded in another file, say); `name` stands for
 // it in error messages. Errors as for load_image; a null `data` with a non-zero size is
 // invalid_argument.
 Result<ColorImage> load_image_from_memory(const void* data, size_t size, const std::string& name);
+
+// "image/png" or "image/jpeg" when `bytes` start with that format's signature (the formats the
+// loaders read); nullptr otherwise.
+const char* image_mime_type(std::span<const uint8_t> bytes);
 
 // Writes `image` as an RGBA8 PNG. The file is written in full to a temporary file in the same
 // directory and then renamed over `path`, so a failure never leaves a half-written file and

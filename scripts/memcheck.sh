@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The image and scene fuzz targets' committed inputs (fuzz/corpus/ and fuzz/regressions/) and
+# the image library's tests under valgrind memcheck: any use of an uninitialised value, or any
+# invalid read or write, fails. This is how a decoder handing back pixels it never wrote is
+# caught (the fuzz_image CI failure of issue 20); MSan cannot be used here, since Debian's
+# libspng, libjpeg-turbo and zlib are not built with it.
+# valgrind 3.19 cannot run AVX-512 code, so this build is scalar (build/memcheck).
+# Usage: scripts/memcheck.sh [ctest args]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/lib/packages.sh
+ensure_packages cmake make g++ valgrind libgtest-dev libspng-dev libjpeg62-turbo-dev \
+    libturbojpeg0-dev libtinygltf-dev libtinyobjloader-dev
+
+build=build/memcheck
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
+    -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON >/dev/null
+cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_gltf replay_fuzz_obj \
+    test_io
+ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"

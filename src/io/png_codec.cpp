@@ -1,0 +1,112 @@
+// PNG through libspng (Debian's libspng0): a decoder written for untrusted input (fuzzed in
+// OSS-Fuzz, bounded chunk sizes, checked CRCs and zlib streams) that decodes into the caller's
+// buffer, so a refused file never leaves a half-filled image behind.
+#include <spng.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+
+#include "image_codecs.h"
+
+namespace tessera::io::detail {
+
+namespace {
+
+struct ContextDeleter {
+    void operator()(spng_ctx* ctx) const { spng_ctx_free(ctx); }
+};
+using Context = std::unique_ptr<spng_ctx, ContextDeleter>;
+
+// Ancillary chunks (text, ICC profiles, EXIF) are never used; these bound what spng keeps of
+// them, so that a small file cannot claim gigabytes of metadata.
+constexpr size_t kMaxChunkBytes = size_t(16) << 20;
+constexpr size_t kMaxChunkCacheBytes = size_t(64) << 20;
+
+std::string reason(int error) {
+    if (error == SPNG_EMEM) return "out of memory";
+    // spng's own words, which name the chunk or field at fault ("IDAT stream error", ...).
+    return spng_strerror(error);
+}
+
+Status failure(int error, const std::string& what) {
+    return {error == SPNG_EMEM ? ErrorCode::out_of_memory : ErrorCode::bad_format,
+            what + ": " + reason(error)};
+}
+
+}  // namespace
+
+bool has_png_signature(const uint8_t* data, size_t size) {
+    static const uint8_t signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    return size >= 8 && std::memcmp(data, signature, 8) == 0;
+}
+
+Result<ColorImage> decode_png(const uint8_t* data, size_t size, const std::string& name) {
+    Context ctx(spng_ctx_new(0));
+    if (!ctx)
+        return {ErrorCode::out_of_memory, "cannot decode " + in_quotes(name) + ": out of memory"};
+    const std::string corrupt = in_quotes(name) + " is a corrupt PNG";
+    if (int e = spng_set_chunk_limits(ctx.get(), kMaxChunkBytes, kMaxChunkCacheBytes))
+        return failure(e, corrupt);
+    if (int e = spng_set_png_buffer(ctx.get(), data, size)) return failure(e, corrupt);
+    spng_ihdr ihdr{};
+    if (int e = spng_get_ihdr(ctx.get(), &ihdr)) return failure(e, corrupt);
+    if (ihdr.width > uint32_t(kMaxImageSize) || ihdr.height > uint32_t(kMaxImageSize))
+        return too_large(name, ihdr.width, ihdr.height);
+
+    Result<ColorImage> image = ColorImage::create(int(ihdr.width), int(ihdr.height));
+    if (!image.ok()) return image.status();
+    const size_t bytes = image->pixels().size() * sizeof(Rgba8);
+    size_t needed = 0;
+    if (int e = spng_decoded_image_size(ctx.get(), SPNG_FMT_RGBA8, &needed))
+        return failure(e, corrupt);
+    if (needed != bytes) {
+        return {ErrorCode::bad_format, corrupt + ": it decodes to " + std::to_string(needed) +
+                                           " bytes where " + std::to_string(bytes) +
+                                           " were expected"};
+    }
+    // tRNS applied, as every viewer does; no gamma correction (textures are used as stored).
+    if (int e = spng_decode_image(ctx.get(), image->pixels().data(), bytes, SPNG_FMT_RGBA8,
+                                  SPNG_DECODE_TRNS))
+        return failure(e, corrupt);
+    // The rest of the file up to IEND: spng stops reading the image data at its last row, and
+    // only here checks the data's CRC (and everything after it), so damage is still refused.
+    if (int e = spng_decode_chunks(ctx.get())) return failure(e, corrupt);
+    return image;
+}
+
+Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
+    const std::string what = "cannot encode a " + std::to_string(image.width()) + "x" +
+                             std::to_string(image.height()) + " image as PNG";
+    Context ctx(spng_ctx_new(SPNG_CTX_ENCODER));
+    if (!ctx) return {ErrorCode::out_of_memory, what + ": out of memory"};
+    spng_ihdr ihdr{};
+    ihdr.width = uint32_t(image.width());
+    ihdr.height = uint32_t(image.height());
+    ihdr.bit_depth = 8;
+    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;
+    int e = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
+    if (!e) e = spng_set_ihdr(ctx.get(), &ihdr);
+    if (!e) {
+        e = spng_encode_image(ctx.get(), image.pixels().data(),
+                              image.pixels().size() * sizeof(Rgba8), SPNG_FMT_PNG,
+                              SPNG_ENCODE_FINALIZE);
+    }
+    if (e)
+        return {e == SPNG_EMEM ? ErrorCode::out_of_memory : ErrorCode::invalid_argument,
+                what + ": " + reason(e)};
+    size_t length = 0;
+    void* buffer = spng_get_png_buffer(ctx.get(), &length, &e);
+    if (!buffer) return {ErrorCode::out_of_memory, what + ": " + reason(e ? e : SPNG_EMEM)};
+    // spng hands the buffer over; it was made with malloc.
+    std::unique_ptr<void, decltype(&std::free)> owned(buffer, &std::free);
+    try {
+        const auto* p = static_cast<const uint8_t*>(buffer);
+        return std::vector<uint8_t>(p, p + length);
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory, what + ": out of memory"};
+    }
+}
+
+}  // namespace tessera::io::detail
