@@ -331,10 +331,13 @@ TEST(RenderBadFiles, BadAndOversizedTextures) {
         {"truncated.png", std::vector<uint8_t>(png.begin(), png.begin() + long(png.size() / 2)),
          "truncated.png"},
         {"huge.png", png_header(100000, 100000), "100000x100000"},
-        {"wide.png", png_header(1u << 31, 1), "2147483648x1"},
+        {"wide.png", png_header(1u << 31, 1), "invalid image width"},  // over PNG's 2^31 - 1
         {"garbage.jpg", {0xFF, 0xD8, 0xFF, 0x01, 0x02, 0x03, 0x04, 0x05, 0x06}, "garbage.jpg"},
         {"truncated.jpg", jpeg_header(8, 8), "truncated.jpg"},
-        {"huge.jpg", huge_jpeg, "60000x60000"},
+        // libjpeg takes a size only from a whole header (up to the first scan), and this one
+        // ends after the frame header; ImageIo.HugeJpegHeaderIsRefusedBeforeDecoding has the
+        // size refused from a whole one.
+        {"huge.jpg", huge_jpeg, "Premature end of JPEG file"},
         {"empty.png", {}, "empty"},
     };
     std::vector<BadFile> files;
