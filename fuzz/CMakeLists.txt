@@ -3,20 +3,26 @@
 #
 # Every build replays the committed inputs: each target is also linked with replay_main.cpp as
 # replay_<target>, and the test suite runs it on fuzz/corpus/<target>/ and on every file of
-# fuzz/regressions/<target>/ (label "fuzz"); with TESSERA_MEMCHECK, under valgrind memcheck too
-# (label "memcheck"). With TESSERA_BUILD_FUZZERS (clang; scripts/fuzz.sh configures it: the
+# fuzz/regressions/<target>/, each with a fixed number of seeded variants (label "fuzz"); with
+# TESSERA_MEMCHECK, under valgrind memcheck too (label "memcheck"). Nothing in these depends on
+# time or coverage: the same commit runs the same inputs on every machine. With TESSERA_BUILD_FUZZERS (clang; scripts/fuzz.sh configures it: the
 # libraries compiled with -fsanitize=fuzzer-no-link,address,undefined) the targets are also
 # linked with libFuzzer as <target>.
+# Seeded variants per committed input: 5-20 s per target under ASan on the project's machine.
 set(TESSERA_FUZZ_TARGETS fuzz_pipeline)
 set(TESSERA_FUZZ_LIBS_fuzz_pipeline tessera)
+set(TESSERA_FUZZ_VARIANTS_fuzz_pipeline 400)
 if(TESSERA_HAVE_IO)
   list(APPEND TESSERA_FUZZ_TARGETS fuzz_image)
   set(TESSERA_FUZZ_LIBS_fuzz_image tessera_io)
+  set(TESSERA_FUZZ_VARIANTS_fuzz_image 1000)
 endif()
 if(TARGET tessera_scene_render)
   list(APPEND TESSERA_FUZZ_TARGETS fuzz_gltf fuzz_obj)
   set(TESSERA_FUZZ_LIBS_fuzz_gltf tessera_scene_render)
   set(TESSERA_FUZZ_LIBS_fuzz_obj tessera_scene_render)
+  set(TESSERA_FUZZ_VARIANTS_fuzz_gltf 800)
+  set(TESSERA_FUZZ_VARIANTS_fuzz_obj 1000)
 else()
   message(STATUS "fuzz_gltf and fuzz_obj need the tools (TESSERA_BUILD_TOOLS, libtinygltf-dev, "
                  "libtinyobjloader-dev, libspng-dev, libturbojpeg0-dev); not built")
@@ -73,13 +79,15 @@ foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
     # The targets' scratch files go to a folder of the build's, never elsewhere.
     set(scratch ${CMAKE_CURRENT_BINARY_DIR}/tmp/${name})
     file(MAKE_DIRECTORY ${scratch} ${scratch}-memcheck)
-    add_test(NAME fuzz_replay.${name} COMMAND replay_${name} ${inputs})
+    add_test(NAME fuzz_replay.${name}
+             COMMAND replay_${name} --seed 1 --mutations ${TESSERA_FUZZ_VARIANTS_${name}} ${inputs})
     set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS fuzz TIMEOUT 600
                          ENVIRONMENT "TMPDIR=${scratch}")
     if(TESSERA_MEMCHECK AND NOT name STREQUAL "fuzz_pipeline")
       add_test(NAME memcheck.${name}
                COMMAND ${TESSERA_VALGRIND} --tool=memcheck --error-exitcode=99 --track-origins=yes
-                       --leak-check=no --quiet $<TARGET_FILE:replay_${name}> ${inputs})
+                       --leak-check=no --quiet $<TARGET_FILE:replay_${name}> --seed 1
+                       --mutations 25 ${inputs})
       set_tests_properties(memcheck.${name} PROPERTIES LABELS memcheck TIMEOUT 1200
                            ENVIRONMENT "TMPDIR=${scratch}-memcheck")
     endif()

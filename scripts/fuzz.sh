@@ -4,12 +4,12 @@
 # Fails on any crash, leak, sanitizer report, timeout, memory blow-up or pipeline mismatch, and
 # prints the input that caused it (copy it to fuzz/regressions/<target>/, fuzz/README.md).
 #
-# Usage: scripts/fuzz.sh [--merge] [--seed S --runs N | seconds-per-target (default 60)] [target...]
+# Open-ended fuzzing, by hand: coverage-guided, with a random seed, so two runs try different
+# inputs; CI does not run it (its verdict would depend on luck). CI replays the committed inputs
+# and seeded variants of them instead (fuzz/CMakeLists.txt, label "fuzz").
+#
+# Usage: scripts/fuzz.sh [--merge] [seconds-per-target (default 60)] [target...]
 #   targets: fuzz_gltf fuzz_obj fuzz_image fuzz_pipeline (default: all of them)
-#   seconds: open-ended fuzzing with a random seed, for long runs by hand; not for CI.
-#   --seed S --runs N: exactly N executions from seed S, no time limit: the same commit always
-#            runs the same inputs (the targets that draw on one thread are deterministic), so
-#            the verdict is the same on every run. scripts/test.sh's fuzz phase uses this.
 #   --merge: afterwards, add the new inputs that reach new code to fuzz/corpus/<target>/
 #            (minimised by libFuzzer's -merge=1); without it the repository is not touched.
 # Up to $FUZZ_PARALLEL targets (default: the number of cores, at most 2) run at a time. The
@@ -21,30 +21,15 @@ source scripts/lib/packages.sh
 source scripts/lib/asan_build.sh
 ensure_packages "${asan_packages[@]}"
 
-merge=0 seed="" runs=""
-while [ $# -gt 0 ]; do
-    case "$1" in
-        --merge) merge=1 ;;
-        --seed) seed=${2:?--seed needs a number}; shift ;;
-        --runs) runs=${2:?--runs needs a number}; shift ;;
-        *) break ;;
-    esac
+merge=0
+if [ "${1:-}" = "--merge" ]; then
+    merge=1
     shift
-done
+fi
 seconds=60
 if [[ "${1:-}" =~ ^[0-9]+$ ]]; then
     seconds=$1
     shift
-fi
-if [ -n "$runs" ] || [ -n "$seed" ]; then
-    [[ "$runs" =~ ^[0-9]+$ && "$seed" =~ ^[0-9]+$ ]] || {
-        echo "--seed and --runs go together, each with a number" >&2
-        exit 2
-    }
-    # A time limit per input only for a real hang: a slow machine must not change the verdict.
-    limits=(-seed="$seed" -runs="$runs" -timeout=300)
-else
-    limits=(-max_total_time="$seconds" -timeout=10)
 fi
 all_targets=(fuzz_gltf fuzz_obj fuzz_image fuzz_pipeline)
 targets=("$@")
@@ -79,8 +64,8 @@ run_target() {
     local t0 rc=0
     t0=$(date +%s)
     # The targets' scratch files go under $work/tmp: a crash leaves nothing behind elsewhere.
-    TMPDIR="$work/tmp" "$build/fuzz/$t" "$work/corpus" "${limits[@]}" \
-        -max_len="$(max_len "$t")" -rss_limit_mb=2048 -print_final_stats=1 \
+    TMPDIR="$work/tmp" "$build/fuzz/$t" "$work/corpus" -max_total_time="$seconds" \
+        -max_len="$(max_len "$t")" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
         -artifact_prefix="$work/artifacts/" >"$work/log.txt" 2>&1 || rc=$?
     echo "$rc $(($(date +%s) - t0))" >"$work/result"
 }
