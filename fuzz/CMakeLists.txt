@@ -87,7 +87,7 @@ foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
       add_test(NAME memcheck.${name}
                COMMAND ${TESSERA_VALGRIND} --tool=memcheck --error-exitcode=99 --track-origins=yes
                        --leak-check=no --quiet $<TARGET_FILE:replay_${name}> --seed 1
-                       --mutations 25 ${inputs})
+                       --mutations 200 ${inputs})
       set_tests_properties(memcheck.${name} PROPERTIES LABELS memcheck TIMEOUT 1200
                            ENVIRONMENT "TMPDIR=${scratch}-memcheck")
     endif()
