@@ -14,6 +14,7 @@
 #include "gl_frame.h"
 #include "options.h"
 #include "progress.h"
+#include "run_outputs.h"
 #include "scene/demo_scene.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
@@ -81,10 +82,8 @@ int run(const cli::Options& o) {
     for (const std::string& w : scene->warnings) warn(w);
     if (Status s = scene::validate(*scene); !s.ok())
         return fail((o.scene.empty() ? "demo scene" : o.scene) + ": " + s.message());
-    if (!o.save_scene.empty()) {
-        if (Status s = scene::save_glb(*scene, o.save_scene); !s.ok()) return fail(s.message());
-        std::fprintf(stderr, "tessera-gl-render: wrote %s\n", o.save_scene.c_str());
-    }
+    cli::RunOutputs outputs;
+    if (Status s = outputs.stage_scene(o, *scene); !s.ok()) return fail(s.message());
 
     // Mesa reads these when EGL initialises: software rendering (llvmpipe) unless the
     // environment says otherwise, and --threads as llvmpipe's thread count.
@@ -131,7 +130,7 @@ int run(const cli::Options& o) {
     if (!o.out.empty()) {
         Result<ColorImage> image = frame.read_color();
         if (!image.ok()) return fail(image.status().message());
-        if (Status s = io::save_png(*image, o.out); !s.ok()) return fail(s.message());
+        if (Status s = outputs.stage_image(o, *image); !s.ok()) return fail(s.message());
     }
     cli::RunInfo info;
     info.options = &o;
@@ -141,10 +140,8 @@ int run(const cli::Options& o) {
     info.load_ms = load_ms;
     info.pipeline_name = "llvmpipe";
     std::fputs(cli::summary(info, times).c_str(), stderr);
-    if (!o.out.empty()) std::fprintf(stderr, "tessera-gl-render: wrote %s\n", o.out.c_str());
-    if (!o.stats.empty()) {
-        if (Status s = cli::write_stats(o.stats, info, times); !s.ok()) return fail(s.message());
-    }
+    if (Status s = outputs.stage_stats(o, info, times); !s.ok()) return fail(s.message());
+    if (Status s = outputs.commit(*scene, "tessera-gl-render"); !s.ok()) return fail(s.message());
     if (o.out.empty() && o.stats.empty() && o.save_scene.empty())
         std::fprintf(stderr, "tessera-gl-render: no --out given, so no image was written\n");
     return 0;

@@ -521,8 +521,8 @@ TEST(ImageIo, NewFileGetsTheUsualPermissions) {
 }
 
 TEST(ImageIo, FailedSaveKeepsTheOldFile) {
-    // The target is a directory: everything up to the rename works, the rename fails, and
-    // neither the directory nor a temporary file may be left changed.
+    // The target is a directory: refused before anything is written, and neither the directory
+    // nor a temporary file may be left changed.
     const fs::path dir = scratch_dir();
     const fs::path target = dir / "taken.png";
     fs::create_directory(target);

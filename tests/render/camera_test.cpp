@@ -163,3 +163,63 @@ TEST(Camera, LightCameraFollowsTheContract) {
 }
 
 }  // namespace
+
+namespace {
+
+// Where a world point lands in normalized device coordinates.
+vec3 ndc(const render::ViewCamera& cam, const vec3& p) {
+    return apply(cam.projection * cam.view, p);
+}
+
+// A scene around 5e18 (its squared lengths overflow float): the automatic camera frames it as it
+// frames the same scene at scale 1, instead of failing as "up direction is zero or parallel".
+TEST(Camera, HugeScenesAreFramedAsSmallOnesAre) {
+    const SceneBounds small{{1.0f, 2.0f, -3.0f}, 5.0f};
+    const float k = 1e19f;  // distances around 1e20: squares and 2 * near * far overflow float
+    const SceneBounds huge{small.center * k, small.radius * k};
+    auto a = render::choose_view_camera({}, small, {}, 200, 100);
+    auto b = render::choose_view_camera({}, huge, {}, 200, 100);
+    ASSERT_TRUE(a.ok()) << a.status().message();
+    ASSERT_TRUE(b.ok()) << b.status().message();
+    for (const vec3& offset : {vec3(0.0f), vec3(3.0f, 0.0f, 0.0f), vec3(0.0f, -4.0f, 1.0f)}) {
+        const vec3 pa = ndc(*a, small.center + offset), pb = ndc(*b, huge.center + offset * k);
+        expect_near(pa, pb, 1e-4f);
+    }
+}
+
+// An explicit eye far out: the direction checks are made in double, so an eye of 1e20 is
+// judged by its direction, not by a squared length that overflowed.
+TEST(Camera, FarEyeIsJudgedByDirection) {
+    CameraOptions o;
+    o.eye = vec3(1e20f, 1e20f, 0.0f);
+    o.target = vec3(0.0f);
+    o.up = vec3(0.0f, 0.0f, 1.0f);
+    o.near_z = 1e19f;
+    o.far_z = 1e21f;
+    auto cam = render::choose_view_camera({}, {{0, 0, 0}, 1e19f}, o, 10, 10);
+    ASSERT_TRUE(cam.ok()) << cam.status().message();
+    const vec3 c = ndc(*cam, vec3(0.0f));
+    EXPECT_NEAR(c.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(c.y, 0.0f, 1e-5f);
+    // Truly parallel is still refused.
+    o.up = vec3(1.0f, 1.0f, 0.0f);
+    auto parallel = render::choose_view_camera({}, {{0, 0, 0}, 1e19f}, o, 10, 10);
+    ASSERT_FALSE(parallel.ok());
+    EXPECT_NE(parallel.status().message().find("parallel"), std::string::npos);
+}
+
+// A light direction whose length overflows float lights the scene as its unit vector does.
+TEST(Camera, HugeLightDirectionIsItsDirection) {
+    const vec3 d = render::usable_direction(vec3(-1e30f, -1e30f, 0.0f));
+    expect_near(d, vec3(-0.70710678f, -0.70710678f, 0.0f), 1e-6f);
+    const vec3 same = render::usable_direction(vec3(-0.4f, -1.0f, -0.3f));
+    EXPECT_EQ(same.x, -0.4f);  // a direction float can normalise is kept as it is
+    EXPECT_EQ(same.y, -1.0f);
+    const SceneBounds b{{0, 0, 0}, 2.0f};
+    const mat4 huge = render::light_view_projection(b, vec3(-1e30f, -1e30f, 0.0f));
+    const mat4 unit = render::light_view_projection(b, vec3(-1.0f, -1.0f, 0.0f));
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) EXPECT_NEAR(huge(r, c), unit(r, c), 1e-5f) << r << "," << c;
+}
+
+}  // namespace

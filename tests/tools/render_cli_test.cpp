@@ -96,6 +96,25 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
     }
 }
 
+// The message says what is wrong: an unknown option last on the line is unknown (it used to be
+// "needs a value"), a known one there needs its value, and an empty scene name is refused (it
+// used to render the demo).
+TEST(RenderCli, UsageMessagesNameTheRealMistake) {
+    struct Case {
+        const char* args;
+        const char* message;
+    };
+    for (const Case& c : {Case{"--size 8x8 --bogus", "unknown option '--bogus'"},
+                          Case{"--bogus --size 8x8", "unknown option '--bogus'"},
+                          Case{"--size 8x8 --eye", "--eye needs a value"},
+                          Case{"--size 8x8 ''", "the scene file name is empty"},
+                          Case{"--size 8x8 -- ''", "the scene file name is empty"}}) {
+        const CommandResult r = run(c.args);
+        EXPECT_EQ(r.status, 2) << c.args << ": " << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << ": " << r.output;
+    }
+}
+
 TEST(RenderCli, UnwritableOutputIsAnErrorNotACrash) {
     const CommandResult r = run("--size 16x16 --out /nonexistent-dir/x.png");
     EXPECT_EQ(r.status, 1) << r.output;
@@ -201,6 +220,23 @@ TEST(RenderCli, AFailedRunLeavesTheOldImageAlone) {
     EXPECT_EQ(
         run(scratch("nothing-here.obj").string() + " --size 8x8 --out " + png.string()).status, 1);
     EXPECT_EQ(read_text(png), before);
+}
+
+}  // namespace
+
+namespace {
+
+// A --light-dir whose length overflows float lights the demo as its direction does (it used to
+// pass the zero check and lose the light).
+TEST(RenderCli, HugeLightDirectionIsItsDirection) {
+    const fs::path huge = scratch("light_huge.png"), unit = scratch("light_unit.png");
+    const std::string common = " --size 96x54 --shadow-map 128 --out ";
+    const CommandResult a = run("--light-dir -1e30,-1e30,0" + common + huge.string());
+    ASSERT_EQ(a.status, 0) << a.output;
+    ASSERT_EQ(run("--light-dir -1,-1,0" + common + unit.string()).status, 0);
+    const int differences = count_differences(load(huge), load(unit));
+    EXPECT_GE(differences, 0);
+    EXPECT_LE(differences, 96 * 54 / 200) << "more than 0.5% of the pixels differ";
 }
 
 }  // namespace

@@ -9,6 +9,54 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 float radians(float degrees) { return degrees * kPi / 180.0f; }
 
+// Camera geometry in double, scaled before squaring: a scene or an --eye around 1e20, or a
+// --light-dir of -1e30,..., has lengths whose squares overflow float (and 1e30 ones overflow
+// double too without the scaling), which used to read as "zero or parallel".
+struct Direction {
+    double x = 0, y = 0, z = 0;
+};
+
+Direction difference(const vec3& to, const vec3& from) {
+    return {double(to.x) - double(from.x), double(to.y) - double(from.y),
+            double(to.z) - double(from.z)};
+}
+
+double length(const Direction& d) {
+    const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+    if (!(m > 0.0)) return 0.0;
+    const double x = d.x / m, y = d.y / m, z = d.z / m;
+    return m * std::sqrt(x * x + y * y + z * z);
+}
+
+Direction unit(const Direction& d) {
+    const double l = length(d);
+    if (!(l > 0.0)) return {};
+    return {d.x / l, d.y / l, d.z / l};
+}
+
+Direction cross(const Direction& a, const Direction& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+// The view matrix of look_at, from an eye and unit directions computed in double. The same as
+// mat4::look_at where that one's float arithmetic does not overflow.
+mat4 view_matrix(const vec3& eye, const Direction& forward, const Direction& up) {
+    const Direction f = unit(forward);
+    const Direction s = unit(cross(f, up));
+    const Direction u = cross(s, f);
+    const auto dot_eye = [&](const Direction& d) {
+        return d.x * double(eye.x) + d.y * double(eye.y) + d.z * double(eye.z);
+    };
+    mat4 m = mat4::identity();
+    m(0, 0) = float(s.x), m(0, 1) = float(s.y), m(0, 2) = float(s.z);
+    m(1, 0) = float(u.x), m(1, 1) = float(u.y), m(1, 2) = float(u.z);
+    m(2, 0) = float(-f.x), m(2, 1) = float(-f.y), m(2, 2) = float(-f.z);
+    m(0, 3) = float(-dot_eye(s));
+    m(1, 3) = float(-dot_eye(u));
+    m(2, 3) = float(dot_eye(f));
+    return m;
+}
+
 // The contract's default clip planes for a camera at distance dist from C.
 void default_clip_planes(const SceneBounds& b, float dist, float& near_z, float& far_z) {
     near_z = std::max(dist - 2.0f * b.radius, 0.01f * b.radius);
@@ -21,6 +69,17 @@ Status check_clip_planes(float near_z, float far_z) {
     if (!(far_z > near_z) || !std::isfinite(far_z))
         return {ErrorCode::invalid_argument, "the far plane must be farther than the near plane"};
     return Status::success();
+}
+
+// mat4::perspective, with the depth terms in double where float's 2fn overflows (clip planes
+// beyond about 1e19).
+mat4 projection_matrix(float fovy, float aspect, float n, float f) {
+    mat4 m = mat4::perspective(fovy, aspect, n, f);
+    if (!std::isfinite(m(2, 3)) || !std::isfinite(m(2, 2))) {
+        m(2, 2) = float((double(f) + n) / (double(n) - f));
+        m(2, 3) = float(2.0 * double(f) * n / (double(n) - f));
+    }
+    return m;
 }
 
 }  // namespace
@@ -39,7 +98,7 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
         cam.eye = vec3(c.world.col[3].x, c.world.col[3].y, c.world.col[3].z);
         cam.view = inverse(c.world);
         if (!options.fov_degrees) cam.fov_degrees = c.yfov_radians * 180.0f / kPi;
-        const float dist = length(cam.eye - bounds.center);
+        const float dist = float(length(difference(cam.eye, bounds.center)));
         float auto_near, auto_far;
         default_clip_planes(bounds, dist, auto_near, auto_far);
         cam.near_z = options.near_z.value_or(c.znear);
@@ -51,18 +110,24 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
         float dist;
         if (options.eye) {
             cam.eye = *options.eye;
-            dist = length(cam.eye - bounds.center);
+            dist = float(length(difference(cam.eye, bounds.center)));
         } else {
             dist = 1.1f * bounds.radius / std::sin(radians(cam.fov_degrees) * 0.5f);
             cam.eye = bounds.center + normalize(vec3(0.4f, 0.3f, 1.0f)) * dist;
         }
-        const vec3 forward = target - cam.eye;
-        if (!(length(forward) > 0.0f))
+        const Direction forward = unit(difference(target, cam.eye));
+        const Direction up_d = unit(difference(up, vec3(0.0f)));
+        if (!(length(forward) > 0.0))
             return {ErrorCode::invalid_argument, "the camera's eye and target are the same point"};
-        if (!(length(cross(forward, up)) > 1e-6f * length(forward) * length(up)))
+        if (!(length(cross(forward, up_d)) > 1e-6))
             return {ErrorCode::invalid_argument,
                     "the camera's up direction is zero or parallel to its view direction"};
-        cam.view = mat4::look_at(cam.eye, target, up);
+        // mat4::look_at where its float arithmetic holds (every picture as before), else the
+        // same matrix from double.
+        const float span = length(target - cam.eye);
+        cam.view = std::isfinite(span) && span > 0.0f && std::isfinite(length(up))
+                       ? mat4::look_at(cam.eye, target, up)
+                       : view_matrix(cam.eye, forward, up_d);
         float auto_near, auto_far;
         default_clip_planes(bounds, dist, auto_near, auto_far);
         cam.near_z = options.near_z.value_or(auto_near);
@@ -71,12 +136,18 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
     if (!(cam.fov_degrees > 0.0f && cam.fov_degrees < 180.0f))
         return {ErrorCode::invalid_argument, "the field of view must be in (0, 180) degrees"};
     if (Status s = check_clip_planes(cam.near_z, cam.far_z); !s.ok()) return s;
-    cam.projection = mat4::perspective(radians(cam.fov_degrees), aspect, cam.near_z, cam.far_z);
+    cam.projection = projection_matrix(radians(cam.fov_degrees), aspect, cam.near_z, cam.far_z);
     return cam;
 }
 
+vec3 usable_direction(const vec3& v) {
+    if (std::isfinite(length(v))) return v;
+    const Direction d = unit(difference(v, vec3(0.0f)));
+    return {float(d.x), float(d.y), float(d.z)};
+}
+
 mat4 light_view_projection(const SceneBounds& b, const vec3& light_dir) {
-    const vec3 d = normalize(light_dir);
+    const vec3 d = normalize(usable_direction(light_dir));
     const vec3 up = std::fabs(d.y) > 0.99f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 1.0f, 0.0f);
     const float r = b.radius;
     return mat4::orthographic(-r, r, -r, r, r, 3.0f * r) *

@@ -41,4 +41,9 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
 // light_dir must not be zero.
 mat4 light_view_projection(const SceneBounds& bounds, const vec3& light_dir);
 
+// `v` itself when float can normalise it; otherwise (a length that overflows float, as for
+// -1e30,-1e30,0) the unit vector in its direction, computed in double. Not zero for a non-zero
+// finite `v`.
+vec3 usable_direction(const vec3& v);
+
 }  // namespace tessera::render

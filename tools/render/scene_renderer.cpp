@@ -39,6 +39,7 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
     if (Status s = check_settings(settings); !s.ok()) return s;
     SceneRenderer r;
     r.settings_ = settings;
+    r.settings_.light_dir = usable_direction(settings.light_dir);  // the shaders normalise it
     try {
         r.flat_ = flatten_scene(scene);
         r.materials_ = scene.materials;

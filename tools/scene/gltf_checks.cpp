@@ -394,8 +394,20 @@ Result<GlbChunks> split_glb(std::span<const uint8_t> file) {
     return chunks;
 }
 
+// Before the schema: a glTF 1.0 file fails it everywhere, and should hear why.
+Status check_version(const JsonValue& root) {
+    const JsonValue* asset = root.find("asset");
+    const JsonValue* version = asset ? asset->find("version") : nullptr;
+    if (!version || version->kind != JsonValue::Kind::string) return Status::success();
+    const std::string& v = version->string;
+    if (v.rfind("2.", 0) == 0 && v.size() > 2) return Status::success();
+    return bad("glTF " + v.substr(0, 32) +
+               " is not supported (asset.version); only glTF 2.0 is read");
+}
+
 Status check_gltf_json(const JsonValue& root) {
     if (root.kind != JsonValue::Kind::object) return bad("the JSON root is not an object");
+    if (Status s = check_version(root); !s.ok()) return s;
     if (Status s = check_object(root, kRoot, ""); !s.ok()) return s;
     if (Status s = check_required_extensions(root); !s.ok()) return s;
     if (Status s = check_byte_strides(root); !s.ok()) return s;

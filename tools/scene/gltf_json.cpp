@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <system_error>
+#include <unordered_set>
 
 namespace tessera::scene::gltf {
 
@@ -152,11 +153,28 @@ class Parser {
             ++pos_;
             return true;
         }
+        std::unordered_set<std::string> keys;  // only for large objects
         for (;;) {
             skip_whitespace();
             if (peek() != '"') return fail("expected a string as object key");
+            const size_t key_at = pos_;
             std::string key;
             if (!parse_string(key)) return false;
+            // JSON leaves repeated names to the reader, and readers differ (this one and the
+            // checks would see the first, tinygltf's nlohmann::json the last): refused, so
+            // that what is checked is what is drawn.
+            bool repeated = false;
+            if (out.object.size() < 16) {
+                for (const JsonMember& m : out.object) repeated = repeated || m.key == key;
+            } else {
+                if (keys.empty())
+                    for (const JsonMember& m : out.object) keys.insert(m.key);
+                repeated = !keys.insert(key).second;
+            }
+            if (repeated) {
+                pos_ = key_at;
+                return fail("the key \"" + key.substr(0, 64) + "\" appears twice in one object");
+            }
             skip_whitespace();
             if (peek() != ':') return fail("expected ':' after an object key");
             ++pos_;

@@ -26,7 +26,7 @@ struct JsonValue {
     std::vector<JsonValue> array;
     std::vector<JsonMember> object;  // in file order
 
-    // The member `key` of an object (the first one if repeated), or nullptr.
+    // The member `key` of an object, or nullptr (parse_json refuses repeated keys).
     const JsonValue* find(std::string_view key) const;
 };
 

@@ -1,7 +1,11 @@
 #include "scene/gltf_uris.h"
 
+#include <sys/stat.h>
+
 #include <string>
 #include <vector>
+
+#include "tessera/io/files.h"
 
 namespace tessera::scene::gltf {
 namespace {
@@ -21,19 +25,38 @@ Status check_uris_of(const JsonValue& root, const char* array, const char* kind,
     return Status::success();
 }
 
-const ResourceFolder& folder_of(void* user) { return *static_cast<const ResourceFolder*>(user); }
+FileAccess& access_of(void* user) { return *static_cast<FileAccess*>(user); }
 
-bool file_exists_inside(const std::string& path, void* user) {
-    return folder_of(user).holds(path) && tinygltf::FileExists(path, nullptr);
+bool allowed(const FileAccess& access, const std::string& path) {
+    return access.folder.allows_outside() || access.folder.holds(path);
 }
 
-bool read_file_inside(std::vector<unsigned char>* out, std::string* err, const std::string& path,
-                      void* user) {
-    if (!folder_of(user).holds(path)) {
+// tinygltf's own opens the file with fopen, which blocks on a FIFO.
+bool file_exists(const std::string& path, void* user) {
+    struct stat st;
+    return allowed(access_of(user), path) && ::stat(path.c_str(), &st) == 0;
+}
+
+bool read_file(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+               void* user) {
+    FileAccess& access = access_of(user);
+    if (!allowed(access, path)) {
         if (err) *err += path + " is outside the scene's folder\n";
         return false;
     }
-    return tinygltf::ReadWholeFile(out, err, path, nullptr);
+    Result<std::vector<uint8_t>> bytes = io::read_file(path);
+    if (!bytes.ok()) {
+        if (err) *err += bytes.status().message() + "\n";
+        return false;
+    }
+    try {
+        access.files_read.push_back(path);
+    } catch (const std::bad_alloc&) {
+        if (err) *err += "out of memory while reading " + path + "\n";
+        return false;
+    }
+    *out = std::move(*bytes);
+    return true;
 }
 
 }  // namespace
@@ -44,15 +67,9 @@ Status check_resource_uris(const JsonValue& root, const ResourceFolder& folder) 
     return check_uris_of(root, "images", "image", folder);
 }
 
-tinygltf::FsCallbacks folder_file_callbacks(const ResourceFolder& folder) {
-    tinygltf::FsCallbacks fs{&tinygltf::FileExists, &tinygltf::ExpandFilePath,
-                             &tinygltf::ReadWholeFile, &tinygltf::WriteWholeFile, nullptr};
-    if (!folder.allows_outside()) {
-        fs.FileExists = file_exists_inside;
-        fs.ReadWholeFile = read_file_inside;
-        fs.user_data = const_cast<ResourceFolder*>(&folder);
-    }
-    return fs;
+tinygltf::FsCallbacks folder_file_callbacks(FileAccess& access) {
+    return {&file_exists, &tinygltf::ExpandFilePath, &read_file, &tinygltf::WriteWholeFile,
+            &access};
 }
 
 }  // namespace tessera::scene::gltf

@@ -6,6 +6,9 @@
 
 #include <tiny_gltf.h>
 
+#include <string>
+#include <vector>
+
 #include "scene/gltf_json.h"
 #include "scene/resource_paths.h"
 #include "tessera/status.h"
@@ -17,8 +20,17 @@ namespace tessera::scene::gltf {
 // name the file.
 Status check_resource_uris(const JsonValue& root, const ResourceFolder& folder);
 
-// tinygltf's file callbacks, refusing any file outside `folder` (which must outlive the
-// loader they are installed in). When the folder allows outside paths, tinygltf's own.
-tinygltf::FsCallbacks folder_file_callbacks(const ResourceFolder& folder);
+// What the file callbacks work with: the folder files must stay inside (unless it allows
+// outside paths), and the files they read, for Scene::source_files.
+struct FileAccess {
+    const ResourceFolder& folder;
+    std::vector<std::string> files_read;
+};
+
+// tinygltf's file callbacks, for `access` (which must outlive the loader they are installed
+// in): files outside the folder are refused, and files are read through io::read_file, so only
+// regular files are opened (a FIFO or a device as a buffer or image URI is an error, never a
+// wait or an endless read) and a directory is "a directory". Existence is a stat, never an open.
+tinygltf::FsCallbacks folder_file_callbacks(FileAccess& access);
 
 }  // namespace tessera::scene::gltf

@@ -480,7 +480,8 @@ Status parse_with_tinygltf(const std::string& path, const ResourceFolder& folder
                            ImageStash& stash, Scene& scene) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(stash_image, &stash);
-    loader.SetFsCallbacks(gltf::folder_file_callbacks(folder));
+    gltf::FileAccess access{folder, {}};
+    loader.SetFsCallbacks(gltf::folder_file_callbacks(access));
     const std::string base_dir = folder.path().string();
     std::string err, warn;
     const unsigned size = unsigned(file.size());  // read_file stops at 2 GiB
@@ -490,6 +491,8 @@ Status parse_with_tinygltf(const std::string& path, const ResourceFolder& folder
             : loader.LoadASCIIFromString(
                   &model, &err, &warn, reinterpret_cast<const char*>(file.data()), size, base_dir);
     for (const std::string& line : lines_of(warn)) scene.warnings.push_back(path + ": " + line);
+    scene.source_files.insert(scene.source_files.end(), access.files_read.begin(),
+                              access.files_read.end());
     if (ok) {
         for (const std::string& line : lines_of(err)) scene.warnings.push_back(path + ": " + line);
         return Status::success();
@@ -526,6 +529,7 @@ Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options
 
     const std::string base_dir = folder.path().string();
     Scene scene;
+    scene.source_files.push_back(path);
     tinygltf::Model model;
     ImageStash stash;
     if (Status s = parse_with_tinygltf(path, folder, *file, binary, model, stash, scene); !s.ok())

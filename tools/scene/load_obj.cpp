@@ -110,6 +110,7 @@ class ObjLoader {
                 return {bytes.status().code(), path_ + ": " + bytes.status().message()};
             text.assign(bytes->begin(), bytes->end());
         }
+        scene_.source_files.push_back(path_);
         obj_dir_ = fs::path(path_).parent_path();
         if (obj_dir_.empty()) obj_dir_ = ".";
 
@@ -136,6 +137,8 @@ class ObjLoader {
         add_tinyobj_warnings(warn);
         add_tinyobj_warnings(err);
         for (const std::string& w : reader.warnings) scene_.warnings.push_back(path_ + ": " + w);
+        scene_.source_files.insert(scene_.source_files.end(), reader.files_read.begin(),
+                                   reader.files_read.end());
         for (std::string& w : scan.warnings) scene_.warnings.push_back(std::move(w));
         if (reader.dirs.size() != materials.size()) reader.dirs.resize(materials.size(), obj_dir_);
 
@@ -379,6 +382,7 @@ class ObjLoader {
             io::load_image_from_memory(bytes->data(), bytes->size(), file.string());
         if (!pixels.ok())
             return Result<int>(pixels.status().code(), where + pixels.status().message());
+        scene_.source_files.push_back(file.string());
         SceneImage image;
         image.pixels = std::move(*pixels);
         image.mime_type = io::image_mime_type(*bytes);  // load_image reads nothing else

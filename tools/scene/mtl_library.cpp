@@ -44,6 +44,7 @@ bool MtlLibraryReader::operator()(const std::string& mat_id,
                            "): faces using its materials get the default material");
         return false;
     }
+    files_read.push_back(file.string());
     std::string text(bytes->begin(), bytes->end());
     bytes = Result<std::vector<uint8_t>>(std::vector<uint8_t>());
 

@@ -42,6 +42,7 @@ class MtlLibraryReader final : public tinyobj::MaterialReader {
 
     std::vector<std::filesystem::path> dirs;  // per material: the directory of its MTL file
     std::vector<std::string> warnings;        // without the OBJ's name
+    std::vector<std::string> files_read;      // the MTL files read, for Scene::source_files
     Status refused;                           // without the OBJ's name
 
   private:

@@ -518,21 +518,25 @@ class GlbWriter {
 
 }  // namespace
 
-Status save_glb(const Scene& scene, const std::string& path) {
+Result<std::vector<uint8_t>> encode_glb(const Scene& scene, const std::string& path) {
     try {
         if (Status s = validate(scene); !s.ok())
-            return {ErrorCode::invalid_argument,
-                    path + ": cannot save an invalid scene: " + s.message()};
-        Result<std::vector<uint8_t>> bytes = GlbWriter(scene, path).write();
-        if (!bytes.ok()) return bytes.status();
-        if (Status s = io::write_file(path, *bytes); !s.ok())
-            return {s.code(), path + ": " + s.message()};
-        return Status::success();
+            return Status{ErrorCode::invalid_argument,
+                          path + ": cannot save an invalid scene: " + s.message()};
+        return GlbWriter(scene, path).write();
     } catch (const std::bad_alloc&) {
-        return {ErrorCode::out_of_memory, path + ": out of memory while writing the scene"};
+        return Status{ErrorCode::out_of_memory, path + ": out of memory while writing the scene"};
     } catch (const std::exception& e) {
-        return {ErrorCode::io_error, path + ": " + e.what()};
+        return Status{ErrorCode::io_error, path + ": " + e.what()};
     }
+}
+
+Status save_glb(const Scene& scene, const std::string& path) {
+    Result<std::vector<uint8_t>> bytes = encode_glb(scene, path);
+    if (!bytes.ok()) return bytes.status();
+    if (Status s = io::write_file(path, *bytes); !s.ok())
+        return {s.code(), path + ": " + s.message()};
+    return Status::success();
 }
 
 }  // namespace tessera::scene

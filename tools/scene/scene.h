@@ -69,6 +69,9 @@ struct Scene {
     std::vector<Instance> instances;
     std::optional<Camera> camera;
     std::vector<std::string> warnings;  // things skipped while loading, one line each
+    // Every file loading read (the scene file, its buffers, images, MTL files), so that a run
+    // never writes an output over one of its own inputs.
+    std::vector<std::string> source_files;
 };
 
 // Checks the invariants above (indices in range, attribute sizes, material/image/mesh indices,

@@ -28,7 +28,10 @@ Result<Scene> load_gltf(const std::string& path, const LoadOptions& options);
 Result<Scene> load_obj(const std::string& path);
 Result<Scene> load_obj(const std::string& path, const LoadOptions& options);
 
-// Writes a .glb (written whole or not at all: temporary file, then rename).
+// Writes a .glb (written whole or not at all: io::write_file).
 Status save_glb(const Scene& scene, const std::string& path);
+
+// The bytes of that .glb; `path` is for messages only.
+Result<std::vector<uint8_t>> encode_glb(const Scene& scene, const std::string& path);
 
 }  // namespace tessera::scene

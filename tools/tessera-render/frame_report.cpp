@@ -185,15 +185,4 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
     return s;
 }
 
-Status write_stats(const std::string& path, const RunInfo& run, const FrameTimes& times) {
-    const std::string json = stats_json(run, times);
-    const std::string file = json + "\n";
-    if (Status s =
-            io::write_file(path, {reinterpret_cast<const uint8_t*>(file.data()), file.size()});
-        !s.ok())
-        return s;
-    std::printf("%s\n", json.c_str());
-    return Status::success();
-}
-
 }  // namespace tessera::cli

@@ -34,8 +34,4 @@ std::string stats_json(const RunInfo& run, const FrameTimes& times);
 // A few lines for people.
 std::string summary(const RunInfo& run, const FrameTimes& times);
 
-// Writes stats_json as the file `path` (whole or not at all) and prints it as one line on
-// stdout, as --stats promises.
-Status write_stats(const std::string& path, const RunInfo& run, const FrameTimes& times);
-
 }  // namespace tessera::cli

@@ -9,6 +9,7 @@
 #include "options.h"
 #include "progress.h"
 #include "render/scene_renderer.h"
+#include "run_outputs.h"
 #include "scene/demo_scene.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
@@ -62,10 +63,8 @@ int run(const cli::Options& o) {
     for (const std::string& w : scene->warnings) warn(w);
     if (Status s = scene::validate(*scene); !s.ok())
         return fail((o.scene.empty() ? "demo scene" : o.scene) + ": " + s.message());
-    if (!o.save_scene.empty()) {
-        if (Status s = scene::save_glb(*scene, o.save_scene); !s.ok()) return fail(s.message());
-        std::fprintf(stderr, "tessera-render: wrote %s\n", o.save_scene.c_str());
-    }
+    cli::RunOutputs outputs;
+    if (Status s = outputs.stage_scene(o, *scene); !s.ok()) return fail(s.message());
 
     Result<render::SceneRenderer> renderer = [&] {
         const cli::SlowStepNotice notice("preparing the scene for drawing");
@@ -85,9 +84,7 @@ int run(const cli::Options& o) {
     if (Status s = render_frames(o, *renderer, pipeline ? &*pipeline : nullptr, times); !s.ok())
         return fail(s.message());
 
-    if (!o.out.empty()) {
-        if (Status s = io::save_png(renderer->color(), o.out); !s.ok()) return fail(s.message());
-    }
+    if (Status s = outputs.stage_image(o, renderer->color()); !s.ok()) return fail(s.message());
     cli::RunInfo info;
     info.options = &o;
     info.scene_name = o.scene.empty() ? "demo" : o.scene;
@@ -95,10 +92,8 @@ int run(const cli::Options& o) {
     info.triangles_in = renderer->triangle_count();
     info.load_ms = load_ms;
     std::fputs(cli::summary(info, times).c_str(), stderr);
-    if (!o.out.empty()) std::fprintf(stderr, "tessera-render: wrote %s\n", o.out.c_str());
-    if (!o.stats.empty()) {
-        if (Status s = cli::write_stats(o.stats, info, times); !s.ok()) return fail(s.message());
-    }
+    if (Status s = outputs.stage_stats(o, info, times); !s.ok()) return fail(s.message());
+    if (Status s = outputs.commit(*scene, "tessera-render"); !s.ok()) return fail(s.message());
     if (o.out.empty() && o.stats.empty() && o.save_scene.empty())
         std::fprintf(stderr, "tessera-render: no --out given, so no image was written\n");
     return 0;

@@ -84,7 +84,8 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         cam.target = to_vec3(v, name);
     } else if (name == "--up") {
         cam.up = to_vec3(v, name);
-        if (!(length(*cam.up) > 0.0f)) throw Bad{"--up must not be the zero vector"};
+        if (cam.up->x == 0.0f && cam.up->y == 0.0f && cam.up->z == 0.0f)
+            throw Bad{"--up must not be the zero vector"};
     } else if (name == "--fov") {
         const float fov = to_float(v, name);
         if (!(fov > 0.0f && fov < 180.0f)) throw Bad{"--fov must be in (0, 180) degrees"};
@@ -102,7 +103,8 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         r.shading = to_choice(v, name, kModes);
     } else if (name == "--light-dir") {
         r.light_dir = to_vec3(v, name);
-        if (!(length(r.light_dir) > 0.0f)) throw Bad{"--light-dir must not be the zero vector"};
+        if (r.light_dir.x == 0.0f && r.light_dir.y == 0.0f && r.light_dir.z == 0.0f)
+            throw Bad{"--light-dir must not be the zero vector"};
     } else if (name == "--shadow-map") {
         r.shadow_map_size = to_int(v, name, 0, kMaxImageSize);
     } else if (name == "--background") {
@@ -176,6 +178,8 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
             }
             if (arg.rfind("--", 0) != 0 || arg == "--") {
                 if (arg == "--" && i + 1 < argc) arg = argv[++i];
+                // An empty name is a mistake (an unset variable, say), not a wish for the demo.
+                if (arg.empty()) throw Bad{"the scene file name is empty"};
                 if (!o.scene.empty())
                     throw Bad{"only one scene file can be given ('" + o.scene + "' and '" + arg +
                               "')"};
@@ -199,7 +203,18 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
             } else if (eq != std::string::npos) {
                 value = arg.substr(eq + 1);
             } else {
-                if (i + 1 >= argc) throw Bad{arg + " needs a value"};
+                if (i + 1 >= argc) {
+                    // Last on the line: an unknown option is unknown, not short of a value.
+                    if (!extra) {
+                        Options probe;
+                        try {
+                            apply(name, "", probe);
+                        } catch (const Bad& bad) {
+                            if (bad.message.rfind("unknown option", 0) == 0) throw;
+                        }
+                    }
+                    throw Bad{arg + " needs a value"};
+                }
                 value = argv[++i];
             }
             if (extra) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tessera/image.h"
+#include "tessera/io/files.h"  // read_file, write_file, OutputFiles
 #include "tessera/status.h"
 
 namespace tessera::io {
@@ -35,21 +36,11 @@ Result<ColorImage> load_image_from_memory(const void* data, size_t size, const s
 // loaders read); nullptr otherwise.
 const char* image_mime_type(std::span<const uint8_t> bytes);
 
-// Writes `image` as an RGBA8 PNG. The file is written in full to a temporary file in the same
-// directory and then renamed over `path`, so a failure never leaves a half-written file and
-// never damages an existing one (the temporary file is removed). A new file gets permissions
-// 0666 less the umask; a replaced file keeps its permissions. A symbolic link at `path` is
-// replaced by the file, not followed.
+// Writes `image` as an RGBA8 PNG, whole or not at all, as write_file does (files.h: where it
+// lands for a symbolic link, a device or a FIFO; permissions).
 Status save_png(const ColorImage& image, const std::string& path);
 
 // The bytes of an RGBA8 PNG of `image`.
 Result<std::vector<uint8_t>> encode_png(const ColorImage& image);
-
-// A whole file's bytes (up to 2 GiB). Errors: io_error naming the file and the reason.
-Result<std::vector<uint8_t>> read_file(const std::string& path);
-
-// Writes `bytes` as the file `path`, whole or not at all, as save_png does (temporary file in
-// the same directory, fsync, rename; permissions and symbolic links as for save_png).
-Status write_file(const std::string& path, std::span<const uint8_t> bytes);
 
 }  // namespace tessera::io
