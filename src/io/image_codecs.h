@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tessera/image.h"
+#include "tessera/io/image_io.h"
 #include "tessera/status.h"
 
 namespace tessera::io::detail {
@@ -21,6 +22,10 @@ bool has_jpeg_signature(const uint8_t* data, size_t size);
 // direction from the header, before anything large is allocated.
 Result<ColorImage> decode_png(const uint8_t* data, size_t size, const std::string& name);
 Result<ColorImage> decode_jpeg(const uint8_t* data, size_t size, const std::string& name);
+
+// The size from the header alone (nothing large is allocated); errors as for decoding.
+Result<ImageSize> png_size(const uint8_t* data, size_t size, const std::string& name);
+Result<ImageSize> jpeg_size(const uint8_t* data, size_t size, const std::string& name);
 
 Result<std::vector<uint8_t>> encode_png(const ColorImage& image);
 

@@ -24,21 +24,39 @@ std::string leading_bytes(const uint8_t* p, size_t n) {
     return text;
 }
 
-}  // namespace
-
-Result<ColorImage> load_image_from_memory(const void* data, size_t size, const std::string& name) {
+// Empty data, a null pointer, and data that is neither format: what both entry points refuse.
+Status check_data(const void* data, size_t size, const std::string& name) {
     if (size == 0) return {ErrorCode::bad_format, in_quotes(name) + " is empty"};
     if (data == nullptr) {
         return {ErrorCode::invalid_argument, "the data of " + in_quotes(name) +
                                                  " is a null pointer (" + std::to_string(size) +
                                                  " bytes)"};
     }
-    // The format is the signature at byte 0, nothing else: no sniffing past leading bytes.
+    return Status::success();
+}
+
+Status unknown_format(const uint8_t* bytes, size_t size, const std::string& name) {
+    return {ErrorCode::bad_format, in_quotes(name) + " is not a PNG or JPEG file (it starts with " +
+                                       leading_bytes(bytes, size) + ")"};
+}
+
+}  // namespace
+
+// The format is the signature at byte 0, nothing else: no sniffing past leading bytes.
+Result<ColorImage> load_image_from_memory(const void* data, size_t size, const std::string& name) {
+    if (Status s = check_data(data, size, name); !s.ok()) return s;
     const auto* bytes = static_cast<const uint8_t*>(data);
     if (detail::has_png_signature(bytes, size)) return detail::decode_png(bytes, size, name);
     if (detail::has_jpeg_signature(bytes, size)) return detail::decode_jpeg(bytes, size, name);
-    return {ErrorCode::bad_format, in_quotes(name) + " is not a PNG or JPEG file (it starts with " +
-                                       leading_bytes(bytes, size) + ")"};
+    return unknown_format(bytes, size, name);
+}
+
+Result<ImageSize> read_image_size(const void* data, size_t size, const std::string& name) {
+    if (Status s = check_data(data, size, name); !s.ok()) return s;
+    const auto* bytes = static_cast<const uint8_t*>(data);
+    if (detail::has_png_signature(bytes, size)) return detail::png_size(bytes, size, name);
+    if (detail::has_jpeg_signature(bytes, size)) return detail::jpeg_size(bytes, size, name);
+    return unknown_format(bytes, size, name);
 }
 
 const char* image_mime_type(std::span<const uint8_t> bytes) {

@@ -115,6 +115,18 @@ bool has_jpeg_signature(const uint8_t* data, size_t size) {
     return size >= 3 && data[0] == 0xff && data[1] == 0xd8 && data[2] == 0xff;
 }
 
+Result<ImageSize> jpeg_size(const uint8_t* data, size_t size, const std::string& name) {
+    Decoder d;
+    start(d);
+    DecoderCleanup cleanup{d};
+    if (!read_header(d, data, size))
+        return Status{ErrorCode::bad_format, in_quotes(name) + " is a corrupt JPEG: " + d.message};
+    const JDIMENSION width = d.info.image_width, height = d.info.image_height;
+    if (width > JDIMENSION(kMaxImageSize) || height > JDIMENSION(kMaxImageSize))
+        return too_large(name, width, height);
+    return ImageSize{int(width), int(height)};
+}
+
 Result<ColorImage> decode_jpeg(const uint8_t* data, size_t size, const std::string& name) {
     Decoder d;
     start(d);

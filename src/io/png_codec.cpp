@@ -42,6 +42,19 @@ bool has_png_signature(const uint8_t* data, size_t size) {
     return size >= 8 && std::memcmp(data, signature, 8) == 0;
 }
 
+Result<ImageSize> png_size(const uint8_t* data, size_t size, const std::string& name) {
+    Context ctx(spng_ctx_new(0));
+    if (!ctx)
+        return {ErrorCode::out_of_memory, "cannot decode " + in_quotes(name) + ": out of memory"};
+    const std::string corrupt = in_quotes(name) + " is a corrupt PNG";
+    if (int e = spng_set_png_buffer(ctx.get(), data, size)) return failure(e, corrupt);
+    spng_ihdr ihdr{};
+    if (int e = spng_get_ihdr(ctx.get(), &ihdr)) return failure(e, corrupt);
+    if (ihdr.width > uint32_t(kMaxImageSize) || ihdr.height > uint32_t(kMaxImageSize))
+        return too_large(name, ihdr.width, ihdr.height);
+    return ImageSize{int(ihdr.width), int(ihdr.height)};
+}
+
 Result<ColorImage> decode_png(const uint8_t* data, size_t size, const std::string& name) {
     Context ctx(spng_ctx_new(0));
     if (!ctx)

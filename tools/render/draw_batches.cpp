@@ -108,4 +108,18 @@ FlatScene flatten_scene(const scene::Scene& scene) {
     return flat;
 }
 
+FlatSceneSize flat_scene_size(const scene::Scene& scene) {
+    FlatSceneSize size;
+    for (const scene::Instance& instance : scene.instances) {
+        for (const scene::Primitive& p : scene.meshes[size_t(instance.mesh)].primitives) {
+            // append_primitive: flat-shaded triangles get three vertices each.
+            const uint64_t vertices = p.normals.empty() ? p.indices.size() : p.positions.size();
+            size.bytes += vertices * sizeof(RenderVertex) + p.indices.size() * sizeof(uint32_t);
+            size.triangles += p.indices.size() / 3;
+        }
+    }
+    size.bytes += size.bytes / 2;  // push_back's doubling leaves up to half again unused
+    return size;
+}
+
 }  // namespace tessera::render

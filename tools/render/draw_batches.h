@@ -38,4 +38,12 @@ struct FlatScene {
 // every renderer that draws a FlatScene (the GL peer too) draws the same order.
 FlatScene flatten_scene(const scene::Scene& scene);
 
+// What flatten_scene will allocate for `scene`, from its sizes alone (room for the vectors'
+// growth included), and how many triangles that is: to refuse a scene before flattening it.
+struct FlatSceneSize {
+    uint64_t bytes = 0;
+    uint64_t triangles = 0;
+};
+FlatSceneSize flat_scene_size(const scene::Scene& scene);
+
 }  // namespace tessera::render

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "scene/memory_budget.h"
 #include "tessera/reference.h"
 
 namespace tessera::render {
@@ -16,6 +17,27 @@ Status check_settings(const RenderSettings& s) {
     if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || !(length(d) > 0.0f))
         return {ErrorCode::invalid_argument, "the light direction must be a non-zero vector"};
     return Status::success();
+}
+
+// Everything create() allocates, counted from sizes before any of it is: a scene instanced
+// into 1e9 triangles is refused with a message, not found out by the allocator (or a
+// container's OOM killer) half-way.
+Status check_memory(const scene::Scene& scene, const RenderSettings& s) {
+    scene::MemoryBudget budget(s.memory_budget_bytes);
+    const FlatSceneSize flat = flat_scene_size(scene);
+    if (Status st =
+            budget.charge(flat.bytes, "drawing the scene's " + std::to_string(flat.triangles) +
+                                          " triangles (after instancing)");
+        !st.ok())
+        return st;
+    uint64_t textures = 0;
+    for (const scene::SceneImage& image : scene.images)  // a mip chain adds a third
+        textures += uint64_t(image.pixels.width()) * uint64_t(image.pixels.height()) * 4 * 4 / 3;
+    if (Status st = budget.charge(textures, "the scene's textures with their mipmaps"); !st.ok())
+        return st;
+    const uint64_t targets = uint64_t(s.width) * uint64_t(s.height) * 8 +
+                             uint64_t(s.shadow_map_size) * uint64_t(s.shadow_map_size) * 4;
+    return budget.charge(targets, "the colour, depth and shadow targets");
 }
 
 }  // namespace
@@ -37,6 +59,7 @@ const char* shading_name(Shading s) {
 Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
                                             const RenderSettings& settings) {
     if (Status s = check_settings(settings); !s.ok()) return s;
+    if (Status s = check_memory(scene, settings); !s.ok()) return s;
     SceneRenderer r;
     r.settings_ = settings;
     r.settings_.light_dir = usable_direction(settings.light_dir);  // the shaders normalise it

@@ -28,6 +28,9 @@ struct RenderSettings {
     bool cull_back_faces = true;  // doubleSided materials are never culled
     Filter filter = Filter::trilinear;
     CameraOptions camera;
+    // What the renderer may allocate (flattened geometry, textures with mipmaps, targets),
+    // checked before anything is; 0: scene::default_memory_budget(), UINT64_MAX: no limit.
+    uint64_t memory_budget_bytes = 0;
 };
 
 struct FrameStats {

@@ -13,6 +13,7 @@ add_library(tessera_scene STATIC
   obj_scan.cpp
   mtl_library.cpp
   resource_paths.cpp
+  memory_budget.cpp
   demo_scene.cpp
   demo_figure.cpp
   sdf_mesher.cpp)

@@ -28,7 +28,6 @@ inline constexpr int kMaxJsonDepth = 64;
 
 bool has_glb_magic(std::span<const uint8_t> file);
 
-
 struct GlbChunks {
     std::string_view json;
     std::span<const uint8_t> bin;  // empty when the file has no BIN chunk

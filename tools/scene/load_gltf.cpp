@@ -18,6 +18,7 @@
 #include "scene/gltf_checks.h"
 #include "scene/gltf_nodes.h"
 #include "scene/gltf_uris.h"
+#include "scene/memory_budget.h"
 #include "scene/resource_paths.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
@@ -129,8 +130,13 @@ std::optional<Wrap> wrap_mode(int gl_wrap) {
 class SceneBuilder {
   public:
     SceneBuilder(const std::string& path, const std::string& base_dir, const tinygltf::Model& model,
-                 const ImageStash& stash, Scene& scene)
-        : path_(path), base_dir_(base_dir), model_(model), stash_(stash), scene_(scene) {}
+                 const ImageStash& stash, uint64_t memory_budget, Scene& scene)
+        : path_(path),
+          base_dir_(base_dir),
+          model_(model),
+          stash_(stash),
+          budget_(memory_budget),
+          scene_(scene) {}
 
     Status build() {
         if (Status s = check_buffer_views(); !s.ok()) return s;
@@ -138,6 +144,16 @@ class SceneBuilder {
             warn("\"scene\" is set but there are no scenes; the root nodes are drawn");
         for (const std::string& extension : model_.extensionsUsed)
             warn("the extension " + extension + " is not supported and is ignored");
+        // Drawn as they are stored: the bind pose, the base shape.
+        if (!model_.skins.empty())
+            warn(std::to_string(model_.skins.size()) +
+                 " skin(s) ignored: skinned meshes are drawn in their bind pose");
+        size_t morphed = 0;
+        for (const tinygltf::Mesh& m : model_.meshes)
+            for (const tinygltf::Primitive& p : m.primitives) morphed += !p.targets.empty();
+        if (morphed)
+            warn("morph targets ignored on " + std::to_string(morphed) +
+                 " primitive(s): drawn with their base shape");
         Result<std::vector<gltf::VisitedNode>> nodes = gltf::walk_scene(model_);
         if (!nodes.ok()) return with_path(nodes.status());
         std::map<int, int> mesh_of_instance;  // glTF mesh -> Scene mesh
@@ -394,6 +410,20 @@ class SceneBuilder {
         std::map<int, int> image_map;  // glTF image -> Scene image
         for (const Material& m : scene_.materials)
             if (m.base_color_image >= 0) image_map[m.base_color_image] = -1;
+        // Every image's size from its header first: nothing is decoded when they will not fit.
+        for (const auto& [gltf_image, unused] : image_map) {
+            const std::string label = image_label(gltf_image);
+            Result<std::span<const uint8_t>> bytes = encoded_image(gltf_image, label);
+            if (!bytes.ok()) return bytes.status();
+            Result<io::ImageSize> size = io::read_image_size(bytes->data(), bytes->size(), label);
+            if (!size.ok()) return with_path(size.status());
+            const std::string what = path_ + ": " + label + ", " + std::to_string(size->width) +
+                                     "x" + std::to_string(size->height) + ",";
+            if (Status s = budget_.charge(
+                    loaded_image_bytes(size->width, size->height, bytes->size()), what);
+                !s.ok())
+                return s;
+        }
         for (auto& [gltf_image, scene_image] : image_map) {
             Result<SceneImage> image = convert_image(gltf_image);
             if (!image.ok()) return image.status();
@@ -424,11 +454,16 @@ class SceneBuilder {
                      ErrorCode::io_error);
     }
 
+    std::string image_label(int index) const {
+        const tinygltf::Image& image = model_.images[size_t(index)];
+        const std::string name = image.name.empty() ? image.uri : image.name;
+        return "image " + std::to_string(index) + (name.empty() ? "" : " (" + name + ")");
+    }
+
     Result<SceneImage> convert_image(int index) {
         const tinygltf::Image& image = model_.images[size_t(index)];
         const std::string name = image.name.empty() ? image.uri : image.name;
-        const std::string label =
-            "image " + std::to_string(index) + (name.empty() ? "" : " (" + name + ")");
+        const std::string label = image_label(index);
         Result<std::span<const uint8_t>> bytes = encoded_image(index, label);
         if (!bytes.ok()) return bytes.status();
         const char* mime = io::image_mime_type(*bytes);
@@ -447,6 +482,7 @@ class SceneBuilder {
     const std::string& base_dir_;
     const tinygltf::Model& model_;
     const ImageStash& stash_;
+    MemoryBudget budget_;
     Scene& scene_;
 };
 
@@ -536,7 +572,10 @@ Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options
         return s;
     file->clear();
     file->shrink_to_fit();
-    if (Status s = SceneBuilder(path, base_dir, model, stash, scene).build(); !s.ok()) return s;
+    if (Status s =
+            SceneBuilder(path, base_dir, model, stash, options.memory_budget_bytes, scene).build();
+        !s.ok())
+        return s;
     return scene;
 }
 
@@ -548,7 +587,9 @@ Result<Scene> load_gltf(const std::string& path, const LoadOptions& options) {
     // tinygltf and the standard library report some failures by throwing (std::vector::at on
     // an empty data URI, allocation failures); none may leave this function.
     try {
-        return load_gltf_file(path, options);
+        Result<Scene> scene = load_gltf_file(path, options);
+        if (scene.ok()) tidy_warnings(scene->warnings);
+        return scene;
     } catch (const std::bad_alloc&) {
         return Status(ErrorCode::out_of_memory, path + ": out of memory");
     } catch (const std::exception& e) {

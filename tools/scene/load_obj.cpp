@@ -52,6 +52,7 @@
 #include <utility>
 #include <vector>
 
+#include "scene/memory_budget.h"
 #include "scene/mtl_library.h"
 #include "scene/obj_scan.h"
 #include "scene/obj_text.h"
@@ -97,7 +98,9 @@ bool float_range(double x) { return std::isfinite(x) && std::fabs(x) <= double(F
 class ObjLoader {
   public:
     ObjLoader(const std::string& path, const LoadOptions& options)
-        : path_(path), folder_(path, options.allow_outside_paths) {}
+        : path_(path),
+          folder_(path, options.allow_outside_paths),
+          budget_(options.memory_budget_bytes) {}
 
     Result<Scene> load() {
         std::string reason;
@@ -378,6 +381,15 @@ class ObjLoader {
         Result<std::vector<uint8_t>> bytes = io::read_file(file.string());
         if (!bytes.ok())
             return Result<int>(bytes.status().code(), where + bytes.status().message());
+        Result<io::ImageSize> size =
+            io::read_image_size(bytes->data(), bytes->size(), file.string());
+        if (!size.ok()) return Result<int>(size.status().code(), where + size.status().message());
+        if (Status s = budget_.charge(loaded_image_bytes(size->width, size->height, bytes->size()),
+                                      where.substr(0, where.size() - 2) + ", " +
+                                          std::to_string(size->width) + "x" +
+                                          std::to_string(size->height) + ",");
+            !s.ok())
+            return Result<int>(s);
         Result<ColorImage> pixels =
             io::load_image_from_memory(bytes->data(), bytes->size(), file.string());
         if (!pixels.ok())
@@ -396,6 +408,7 @@ class ObjLoader {
 
     std::string path_;
     ResourceFolder folder_;
+    MemoryBudget budget_;
     fs::path obj_dir_;
     Scene scene_;
     std::map<std::string, int> image_of_;
@@ -408,7 +421,9 @@ Result<Scene> load_obj(const std::string& path) { return load_obj(path, LoadOpti
 Result<Scene> load_obj(const std::string& path, const LoadOptions& options) {
     try {
         ObjLoader loader(path, options);
-        return loader.load();
+        Result<Scene> scene = loader.load();
+        if (scene.ok()) tidy_warnings(scene->warnings);
+        return scene;
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, path + ": out of memory"};
     } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace tessera::scene {
@@ -89,6 +90,25 @@ Status validate(const Scene& scene) {
             return invalid("camera: zfar must be a number greater than znear");
     }
     return Status::success();
+}
+
+void tidy_warnings(std::vector<std::string>& warnings) {
+    constexpr size_t kMaxBytes = 512, kMaxLines = 100;
+    for (std::string& w : warnings) {
+        for (char& c : w)
+            if (c == '\n' || c == '\r') c = ' ';
+        if (w.size() <= kMaxBytes) continue;
+        const size_t length = w.size();
+        size_t cut = kMaxBytes - 40;
+        while (cut > 0 && (uint8_t(w[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+        w.resize(cut);
+        w += "... (" + std::to_string(length) + " bytes in all)";
+    }
+    if (warnings.size() > kMaxLines) {
+        const size_t more = warnings.size() - (kMaxLines - 1);
+        warnings.resize(kMaxLines - 1);
+        warnings.push_back("... and " + std::to_string(more) + " more warnings");
+    }
 }
 
 }  // namespace tessera::scene

@@ -68,11 +68,16 @@ struct Scene {
     std::vector<Mesh> meshes;
     std::vector<Instance> instances;
     std::optional<Camera> camera;
-    std::vector<std::string> warnings;  // things skipped while loading, one line each
+    std::vector<std::string> warnings;  // things skipped while loading (tidy_warnings)
     // Every file loading read (the scene file, its buffers, images, MTL files), so that a run
     // never writes an output over one of its own inputs.
     std::vector<std::string> source_files;
 };
+
+// Makes `warnings` fit a terminal whatever the file holds (a 10 MB material name, a million
+// unknown materials): one line each, at most 512 bytes (cut at a character boundary, with the
+// length in all), at most 100 lines (the last says how many more there were).
+void tidy_warnings(std::vector<std::string>& warnings);
 
 // Checks the invariants above (indices in range, attribute sizes, material/image/mesh indices,
 // finite values), so that the renderer can trust a scene from any source.

@@ -16,7 +16,16 @@ struct LoadOptions {
     // (resource_paths.h says exactly what is refused), and a reference that does not is an error
     // naming it.
     bool allow_outside_paths = false;
+    // What the decoded images (and their files' bytes, kept for saving) may take, checked from
+    // the images' headers before any is decoded (memory_budget.h); 0: default_memory_budget(),
+    // UINT64_MAX: no limit. Over it, loading is out_of_memory naming the file and both sizes.
+    uint64_t memory_budget_bytes = 0;
 };
+
+// What a loaded image costs: its RGBA8 pixels and the file's bytes.
+inline uint64_t loaded_image_bytes(int width, int height, size_t file_bytes) {
+    return uint64_t(width) * uint64_t(height) * 4 + file_bytes;
+}
 
 // By extension (case-insensitive): .gltf / .glb -> load_gltf, .obj -> load_obj.
 // Without options: LoadOptions{} (resources inside the scene's folder only).

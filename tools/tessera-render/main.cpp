@@ -70,13 +70,20 @@ int run(const cli::Options& o) {
         const cli::SlowStepNotice notice("preparing the scene for drawing");
         return render::SceneRenderer::create(*scene, o.render);
     }();
-    if (!renderer.ok()) return fail(renderer.status().message());
+    if (!renderer.ok()) {
+        // The renderer knows sizes, not files: say which scene does not fit.
+        const bool memory = renderer.status().code() == ErrorCode::out_of_memory;
+        return fail((memory ? (o.scene.empty() ? "demo scene" : o.scene) + ": " : "") +
+                    renderer.status().message());
+    }
     for (const std::string& w : renderer->camera().warnings) warn(w);
     const double load_ms = ms_since(load_start);
 
     std::optional<Pipeline> pipeline;
     if (!o.reference) {
-        Result<Pipeline> p = Pipeline::create({o.threads, o.tile_size, o.batch_triangles});
+        PipelineConfig config{o.threads, o.tile_size, o.batch_triangles};
+        config.memory_budget_bytes = size_t(o.memory_limit);
+        Result<Pipeline> p = Pipeline::create(config);
         if (!p.ok()) return fail(p.status().message());
         pipeline.emplace(std::move(p.value()));
     }

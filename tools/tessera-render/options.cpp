@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "scene/memory_budget.h"
 #include "scene/resource_paths.h"
 
 namespace tessera::cli {
@@ -133,6 +134,13 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         o.save_scene = v;
     } else if (name == "--stats") {
         o.stats = v;
+    } else if (name == "--memory-limit") {
+        const std::optional<uint64_t> bytes = scene::parse_byte_size(v);
+        if (!bytes)
+            throw Bad{"--memory-limit wants a size such as 2G, 512M or 1000000, got '" + v + "'"};
+        o.load.memory_budget_bytes = *bytes;
+        o.render.memory_budget_bytes = *bytes;
+        o.memory_limit = *bytes;
     } else if (name == "--pipeline") {
         static constexpr std::pair<const char*, bool> kPipelines[] = {{"fast", false},
                                                                       {"reference", true}};
@@ -263,6 +271,10 @@ constexpr const char* kHelp =
     "  --allow-outside-paths    let the scene read files outside its folder (buffers,\n"
     "                           images, MTL files and textures named by absolute paths,\n"
     "                           '..' or URI schemes); without it they are refused\n"
+    "  --memory-limit SIZE      memory the scene may take (images, geometry, targets,\n"
+    "                           the pipeline's buffers), e.g. 2G or 512M; a scene that\n"
+    "                           needs more is refused (default: 3/4 of the memory\n"
+    "                           available, cgroup limits included)\n"
     "  --pipeline fast|reference  the pipeline that draws (default fast; reference is\n"
     "                           the single-threaded oracle)\n"
     "  --tile-size N            fast pipeline tile size, a power of two in [8, 256]\n"

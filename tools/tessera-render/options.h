@@ -20,7 +20,8 @@ struct Options {
     int threads = 0;                          // 0: all hardware threads
     int tile_size = 64, batch_triangles = 0;  // the fast pipeline's knobs (0: sized for the L2)
     int frames = 1;
-    bool reference = false;  // --pipeline reference
+    bool reference = false;     // --pipeline reference
+    uint64_t memory_limit = 0;  // --memory-limit (also set in `load` and `render`); 0: default
 };
 
 // A usage error: the message for stderr, and exit status 2.

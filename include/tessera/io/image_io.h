@@ -32,6 +32,14 @@ Result<ColorImage> load_image(const std::string& path);
 // invalid_argument.
 Result<ColorImage> load_image_from_memory(const void* data, size_t size, const std::string& name);
 
+struct ImageSize {
+    int width = 0, height = 0;
+};
+
+// The size a PNG or JPEG says it has, from its header alone, without decoding (to know what
+// decoding will cost first). Errors as for load_image_from_memory, for the header.
+Result<ImageSize> read_image_size(const void* data, size_t size, const std::string& name);
+
 // "image/png" or "image/jpeg" when `bytes` start with that format's signature (the formats the
 // loaders read); nullptr otherwise.
 const char* image_mime_type(std::span<const uint8_t> bytes);
