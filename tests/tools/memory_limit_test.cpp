@@ -153,10 +153,12 @@ TEST(MemoryLimit, ASceneOverACgroupLimitIsRefusedNotKilled) {
     const fs::path scene = write_big_scene(dir);
     MemoryCgroup cgroup(512ull << 20);
     if (!cgroup.made()) GTEST_SKIP() << "cannot make a memory cgroup here (needs root)";
-    // The shell moves itself into the cgroup, then becomes tessera-render.
-    const CommandResult r = run_command("sh -c 'echo $$ > " + cgroup.procs().string() +
-                                        " && exec " + TESSERA_RENDER_PATH + " " + scene.string() +
-                                        " --size 16x16 --shadow-map 16' 2>&1");
+    // The shell moves itself into the cgroup (exit 77 when it may not), then becomes
+    // tessera-render.
+    const CommandResult r = run_command(
+        "sh -c 'echo $$ > " + cgroup.procs().string() + " 2>/dev/null || exit 77; exec " +
+        TESSERA_RENDER_PATH + " " + scene.string() + " --size 16x16 --shadow-map 16' 2>&1");
+    if (r.status == 77) GTEST_SKIP() << "cannot move a process into the cgroup here";
     EXPECT_EQ(r.status, 1) << r.output;  // not killed (-1), not 0
     EXPECT_NE(r.output.find(scene.string() + ": image"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("more than the memory budget"), std::string::npos) << r.output;
