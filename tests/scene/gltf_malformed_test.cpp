@@ -266,6 +266,36 @@ TEST(GltfMalformed, TheBaseFileLoads) {
     EXPECT_EQ(scene->images.size(), 1u);
 }
 
+// What nothing drawn depends on is no reason to refuse a file (issue 16): an unused bufferView
+// past the end of its buffer is a warning, and a name that is not a string is ignored, as
+// tinygltf ignores it.
+TEST(GltfMalformed, FlawsNothingDrawnDependsOnAreTolerated) {
+    const fs::path dir = scratch_dir();
+    write_base_files(dir);
+    std::string json = replaced(kBaseJson, R"({"buffer": 0, "byteOffset": 60, "byteLength": 6}])",
+                                R"({"buffer": 0, "byteOffset": 60, "byteLength": 6},
+                  {"buffer": 0, "byteOffset": 50, "byteLength": 600}])");
+    json =
+        replaced(json, R"("scenes": [{"nodes": [0]}])", R"("scenes": [{"nodes": [0], "name": 7}])");
+    json = replaced(json, R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": 0, "name": [1, 2]}])");
+    write_text(dir / "tolerated.gltf", json);
+    const Result<Scene> scene = load_gltf((dir / "tolerated.gltf").string());
+    ASSERT_TRUE(scene.ok()) << scene.status().message();
+    std::string warnings;
+    for (const std::string& w : scene->warnings) warnings += w + "\n";
+    EXPECT_NE(warnings.find("bufferView 2 (bytes 50 + 600) reaches past the end of buffer 0"),
+              std::string::npos)
+        << warnings;
+    // The same view read by the drawn primitive is still an error.
+    json = replaced(json, R"("indices": 2)", R"("indices": 3)");
+    json =
+        replaced(json, R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}])",
+                 R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"},
+    {"bufferView": 2, "componentType": 5123, "count": 3, "type": "SCALAR"}])");
+    write_text(dir / "used.gltf", json);
+    expect_failure(dir / "used.gltf", ErrorCode::bad_format, "bufferView 2");
+}
+
 TEST(GltfMalformed, EachMutationOfTheJsonFails) {
     const fs::path dir = scratch_dir();
     write_base_files(dir);
@@ -425,15 +455,24 @@ TEST(GltfMalformed, AssimpBrokenSamples) {
     expect_failure(kSamples / "MissingBin/BoxTextured.gltf", kIo, "BoxTextured0.bin");
     expect_failure(kSamples / "RecursiveNodes/RecursiveNodes.gltf", kBad, "cycle");
     expect_failure(kSamples / "SchemaFailures/sceneWrongType.gltf", kBad, "scene");
-    expect_failure(kSamples / "IncorrectVertexArrays/Cube.gltf", kBad, "past the end of buffer");
     expect_failure(kSamples / "draco/2CylinderEngine.gltf", kBad, "KHR_draco_mesh_compression");
     expect_failure(kSamples / "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", kBad,
                    "infinity");
     expect_failure(kSamples / "wrongTypes/badArray.gltf", kBad, "primitives");
     expect_failure(kSamples / "wrongTypes/badNumber.gltf", kBad, "normalTexture");
     expect_failure(kSamples / "wrongTypes/badObject.gltf", kBad, "pbrMetallicRoughness");
-    expect_failure(kSamples / "wrongTypes/badString.gltf", kBad, "name");
     expect_failure(kSamples / "wrongTypes/badUint.gltf", kBad, "index");
+    // Flaws in what nothing drawn uses: the broken bufferViews of IncorrectVertexArrays feed
+    // accessors no primitive reads (warned about), badString's non-string is a name (ignored,
+    // as tinygltf ignores it).
+    const Result<Scene> cube = load_gltf((kSamples / "IncorrectVertexArrays/Cube.gltf").string());
+    ASSERT_TRUE(cube.ok()) << cube.status().message();
+    ASSERT_FALSE(cube->warnings.empty());
+    EXPECT_NE(cube->warnings.front().find("bufferView 2 (bytes 504 + 432) reaches past the end"),
+              std::string::npos)
+        << cube->warnings.front();
+    const Result<Scene> bad_name = load_gltf((kSamples / "wrongTypes/badString.gltf").string());
+    EXPECT_TRUE(bad_name.ok()) << bad_name.status().message();
     // An extension object of the wrong type in an extension that is only used, not required:
     // ignored like the extension itself.
     const Result<Scene> bad_extension =

@@ -33,6 +33,8 @@ enum class Type {
     strings,      // array of strings
     objects,      // array of objects, each checked against `shape` when given
     integer_map,  // object whose members are all integers (primitive attributes)
+    label,        // a "name": anything; tinygltf keeps a string and ignores the rest, and nothing
+                  // drawn depends on it, so a number there is no reason to refuse the file
 };
 
 struct Shape;
@@ -79,17 +81,17 @@ constexpr Property kAccessorProperties[] = {{"bufferView", Type::integer},
                                             {"min", Type::numbers},
                                             {"max", Type::numbers},
                                             {"sparse", Type::object, false, &kSparse},
-                                            {"name", Type::string}};
+                                            {"name", Type::label}};
 constexpr Shape kAccessor{kAccessorProperties};
 
 constexpr Property kBufferViewProperties[] = {
     {"buffer", Type::integer, true},     {"byteOffset", Type::integer},
     {"byteLength", Type::integer, true}, {"byteStride", Type::integer},
-    {"target", Type::integer},           {"name", Type::string}};
+    {"target", Type::integer},           {"name", Type::label}};
 constexpr Shape kBufferView{kBufferViewProperties};
 
 constexpr Property kBufferProperties[] = {
-    {"byteLength", Type::integer, true}, {"uri", Type::string}, {"name", Type::string}};
+    {"byteLength", Type::integer, true}, {"uri", Type::string}, {"name", Type::label}};
 constexpr Shape kBuffer{kBufferProperties};
 
 constexpr Property kPrimitiveProperties[] = {{"attributes", Type::integer_map, true},
@@ -101,7 +103,7 @@ constexpr Shape kPrimitive{kPrimitiveProperties};
 
 constexpr Property kMeshProperties[] = {{"primitives", Type::objects, true, &kPrimitive},
                                         {"weights", Type::numbers},
-                                        {"name", Type::string}};
+                                        {"name", Type::label}};
 constexpr Shape kMesh{kMeshProperties};
 
 constexpr Property kNodeProperties[] = {{"camera", Type::integer},
@@ -113,10 +115,10 @@ constexpr Property kNodeProperties[] = {{"camera", Type::integer},
                                         {"scale", Type::numbers, false, nullptr, 3},
                                         {"translation", Type::numbers, false, nullptr, 3},
                                         {"weights", Type::numbers},
-                                        {"name", Type::string}};
+                                        {"name", Type::label}};
 constexpr Shape kNode{kNodeProperties};
 
-constexpr Property kSceneProperties[] = {{"nodes", Type::integers}, {"name", Type::string}};
+constexpr Property kSceneProperties[] = {{"nodes", Type::integers}, {"name", Type::label}};
 constexpr Shape kScene{kSceneProperties};
 
 constexpr Property kPbrProperties[] = {
@@ -128,7 +130,7 @@ constexpr Property kPbrProperties[] = {
 constexpr Shape kPbr{kPbrProperties};
 
 constexpr Property kMaterialProperties[] = {
-    {"name", Type::string},
+    {"name", Type::label},
     {"pbrMetallicRoughness", Type::object, false, &kPbr},
     {"doubleSided", Type::boolean},
     {"alphaMode", Type::string},
@@ -140,20 +142,20 @@ constexpr Property kMaterialProperties[] = {
 constexpr Shape kMaterial{kMaterialProperties};
 
 constexpr Property kTextureProperties[] = {
-    {"sampler", Type::integer}, {"source", Type::integer}, {"name", Type::string}};
+    {"sampler", Type::integer}, {"source", Type::integer}, {"name", Type::label}};
 constexpr Shape kTexture{kTextureProperties};
 
 constexpr Property kImageProperties[] = {{"uri", Type::string},
                                          {"mimeType", Type::string},
                                          {"bufferView", Type::integer},
-                                         {"name", Type::string}};
+                                         {"name", Type::label}};
 constexpr Shape kImage{kImageProperties};
 
 constexpr Property kSamplerProperties[] = {{"magFilter", Type::integer},
                                            {"minFilter", Type::integer},
                                            {"wrapS", Type::integer},
                                            {"wrapT", Type::integer},
-                                           {"name", Type::string}};
+                                           {"name", Type::label}};
 constexpr Shape kSampler{kSamplerProperties};
 
 constexpr Property kPerspectiveProperties[] = {{"yfov", Type::number, true},
@@ -165,7 +167,7 @@ constexpr Shape kPerspective{kPerspectiveProperties};
 constexpr Property kCameraProperties[] = {{"type", Type::string, true},
                                           {"perspective", Type::object, false, &kPerspective},
                                           {"orthographic", Type::object},
-                                          {"name", Type::string}};
+                                          {"name", Type::label}};
 constexpr Shape kCamera{kCameraProperties};
 
 constexpr Property kRootProperties[] = {{"asset", Type::object, true, &kAsset},
@@ -256,6 +258,8 @@ Status check_property(const JsonValue& v, const Property& p, const std::string& 
         case Type::string:
             return v.kind == JsonValue::Kind::string ? Status::success()
                                                      : expected(path, "a string", v);
+        case Type::label:
+            return Status::success();
         case Type::object:
             if (v.kind != JsonValue::Kind::object) return expected(path, "an object", v);
             return p.shape ? check_object(v, *p.shape, path) : Status::success();

@@ -139,7 +139,7 @@ class SceneBuilder {
           scene_(scene) {}
 
     Status build() {
-        if (Status s = check_buffer_views(); !s.ok()) return s;
+        check_buffer_views();
         if (model_.defaultScene >= 0 && model_.scenes.empty())
             warn("\"scene\" is set but there are no scenes; the root nodes are drawn");
         for (const std::string& extension : model_.extensionsUsed)
@@ -176,13 +176,15 @@ class SceneBuilder {
     void warn(const std::string& what) { scene_.warnings.push_back(path_ + ": " + what); }
 
     // Every view, used or not: one past the end of its buffer means a corrupt file.
-    Status check_buffer_views() const {
+    // A broken bufferView is an error only when something drawn reads it (every read goes
+    // through gltf::buffer_view_bytes and checks its range then); an unused one is a warning.
+    void check_buffer_views() {
         for (size_t i = 0; i < model_.bufferViews.size(); ++i) {
             const std::string name = "bufferView " + std::to_string(i);
             Result<std::span<const uint8_t>> bytes = gltf::buffer_view_bytes(model_, int(i), name);
-            if (!bytes.ok()) return with_path(bytes.status());
+            if (!bytes.ok())
+                warn(bytes.status().message() + "; refused if anything drawn reads it");
         }
-        return Status::success();
     }
 
     // Instances keep the glTF mesh index until the meshes are converted.
