@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/scratch.h"
 #include "tessera/io/files.h"
 
 namespace tessera {
@@ -28,21 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_dir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "files" /
-                         (std::string(info->test_suite_name()) + "." + info->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::vector<std::string> listing(const fs::path& dir) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-    std::sort(names.begin(), names.end());
-    return names;
-}
+using io_test::listing;
+using io_test::scratch_dir;
 
 void write_text(const fs::path& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;

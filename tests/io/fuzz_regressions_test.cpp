@@ -23,6 +23,7 @@
 #include <iterator>
 
 #include "io/jpeg_writer.h"
+#include "io/scratch.h"
 #include "tessera/io/image_io.h"
 
 namespace tessera {
@@ -75,10 +76,7 @@ std::vector<uint8_t> real_jpeg(int w, int h) {
     return testing::encode_jpeg(rgb, w, h, 3);
 }
 
-std::vector<uint8_t> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using io_test::read_bytes;
 
 // Leaves the heap full of freed blocks of `pattern`, so that a decoder reading memory it never
 // wrote sees other bytes than before.
@@ -147,14 +145,7 @@ Status load(const std::vector<uint8_t>& bytes) {
     return io::load_image_from_memory(bytes.data(), bytes.size(), "test.jpg").status();
 }
 
-fs::path scratch_dir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "io" /
-                         (std::string(info->test_suite_name()) + "." + info->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using io_test::scratch_dir;
 
 const fs::path kRegressions = fs::path(TESSERA_SOURCE_DIR) / "fuzz" / "regressions" / "fuzz_image";
 const fs::path kCorpus = fs::path(TESSERA_SOURCE_DIR) / "fuzz" / "corpus" / "fuzz_image";

@@ -16,6 +16,7 @@
 
 #include "io/jpeg_writer.h"
 #include "io/png_writer.h"
+#include "io/scratch.h"
 #include "tessera/io/image_io.h"
 
 namespace tessera {
@@ -23,32 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test, so tests can run in parallel and can list what they leave.
-fs::path scratch_dir() {
-    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "io" /
-                         (std::string(info->test_suite_name()) + "." + info->name());
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::vector<std::string> listing(const fs::path& dir) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
-
-std::vector<uint8_t> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using io_test::listing;
+using io_test::read_bytes;
+using io_test::scratch_dir;
+using io_test::write_bytes;
 
 // Every pixel different, alpha included, so that a flip, a transposition or a channel swap
 // shows.

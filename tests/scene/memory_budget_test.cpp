@@ -6,10 +6,9 @@
 #include <zlib.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
-#include "gltf_writer.h"
+#include "eight_images_scene.h"
 #include "scene/scene_io.h"
 
 namespace tessera::scene {
@@ -64,39 +63,11 @@ std::vector<uint8_t> png_header(uint32_t w, uint32_t h) {
     return png;
 }
 
-// Eight materials, each with its own texture: image files whose headers claim 8192x8192.
 fs::path write_eight_big_images(const std::string& name) {
     const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "budget" / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
-    gltf_test::Bin bin;
-    bin.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1});  // positions, then uvs
-    gltf_test::write_bytes(dir / "b.bin", bin.bytes);
-    std::string images, textures, materials, primitives;
-    for (int i = 0; i < 8; ++i) {
-        const std::string png = "big" + std::to_string(i) + ".png";
-        gltf_test::write_bytes(dir / png, png_header(8192, 8192));
-        const std::string sep = i ? ", " : "";
-        images += sep + R"({"uri": ")" + png + "\"}";
-        textures += sep + R"({"source": )" + std::to_string(i) + "}";
-        materials += sep + R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": )" +
-                     std::to_string(i) + "}}}";
-        primitives += sep + R"({"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": )" +
-                      std::to_string(i) + "}";
-    }
-    gltf_test::write_text(dir / "big.gltf", R"({"asset": {"version": "2.0"},
-      "buffers": [{"uri": "b.bin", "byteLength": 60}],
-      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
-      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                     "min": [0, 0, 0], "max": [1, 1, 0]},
-                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
-      "images": [)" + images + R"(], "textures": [)" +
-                                                textures + R"(],
-      "materials": [)" + materials + R"(],
-      "meshes": [{"primitives": [)" + primitives +
-                                                R"(]}],
-      "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
-    return dir / "big.gltf";
+    return scene_test::write_eight_images_scene(dir, png_header(8192, 8192));
 }
 
 // 2 GB of pixels named by a 2 KB scene: refused from the headers, before any decoder runs

@@ -17,21 +17,13 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "scene/eight_images_scene.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using cli_test::CommandResult;
 using cli_test::run_command;
-
-void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
-    std::ofstream(path, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-    std::ofstream(path, std::ios::binary) << text;
-}
 
 // A PNG of `w` x `h` whose rows are all zero, deflated by zlib: 8192 x 8192 in about 250 KB.
 std::vector<uint8_t> flat_png(uint32_t w, uint32_t h) {
@@ -72,38 +64,8 @@ std::vector<uint8_t> flat_png(uint32_t w, uint32_t h) {
     return png;
 }
 
-// Eight textured triangles, each with its own 8192 x 8192 image: 2 GB of pixels, 2 MB of file.
 fs::path write_big_scene(const fs::path& dir) {
-    const std::vector<uint8_t> png = flat_png(8192, 8192);
-    const float data[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 1};
-    std::vector<uint8_t> bin(sizeof data);
-    std::memcpy(bin.data(), data, sizeof data);
-    write_bytes(dir / "b.bin", bin);
-    std::string images, textures, materials, primitives;
-    for (int i = 0; i < 8; ++i) {
-        const std::string name = "big" + std::to_string(i) + ".png";
-        write_bytes(dir / name, png);
-        const std::string sep = i ? ", " : "";
-        images += sep + R"({"uri": ")" + name + "\"}";
-        textures += sep + R"({"source": )" + std::to_string(i) + "}";
-        materials += sep + R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": )" +
-                     std::to_string(i) + "}}}";
-        primitives += sep + R"({"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": )" +
-                      std::to_string(i) + "}";
-    }
-    write_text(dir / "big.gltf", R"({"asset": {"version": "2.0"},
-      "buffers": [{"uri": "b.bin", "byteLength": 60}],
-      "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
-      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
-                     "min": [0, 0, 0], "max": [1, 1, 0]},
-                    {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}],
-      "images": [)" + images + R"(], "textures": [)" +
-                                     textures + R"(],
-      "materials": [)" + materials + R"(],
-      "meshes": [{"primitives": [)" + primitives +
-                                     R"(]}],
-      "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})");
-    return dir / "big.gltf";
+    return tessera::scene_test::write_eight_images_scene(dir, flat_png(8192, 8192));
 }
 
 // A memory cgroup of its own (v1 or v2), removed when the test ends.
