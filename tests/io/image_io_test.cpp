@@ -116,6 +116,23 @@ TEST(ImageIo, OnePixelImage) {
     expect_same_pixels(image, *back);
 }
 
+// The largest difference of any colour channel between `image` and the 8-bit samples it was
+// encoded from (RGB, or grey for every channel); -1 when a pixel is not opaque.
+int worst_channel_error(const ColorImage& image, const std::vector<uint8_t>& source, int channels) {
+    int worst = 0;
+    for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+            const Rgba8 p = image.at(x, y);
+            if (p.a != 255) return -1;
+            const uint8_t* q =
+                &source[(size_t(y) * size_t(image.width()) + size_t(x)) * size_t(channels)];
+            const int r = q[0], g = q[channels == 1 ? 0 : 1], b = q[channels == 1 ? 0 : 2];
+            worst = std::max({worst, std::abs(p.r - r), std::abs(p.g - g), std::abs(p.b - b)});
+        }
+    }
+    return worst;
+}
+
 TEST(ImageIo, LoadsJpeg) {
     const fs::path dir = scratch_dir();
     const int w = 48, h = 32;
@@ -134,16 +151,8 @@ TEST(ImageIo, LoadsJpeg) {
     ASSERT_TRUE(image.ok()) << image.status().message();
     ASSERT_EQ(image->width(), w);
     ASSERT_EQ(image->height(), h);
-    int worst = 0;
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            const Rgba8 p = image->at(x, y);
-            const uint8_t* q = &rgb[(size_t(y) * w + x) * 3];
-            worst =
-                std::max({worst, std::abs(p.r - q[0]), std::abs(p.g - q[1]), std::abs(p.b - q[2])});
-            ASSERT_EQ(p.a, 255);
-        }
-    }
+    const int worst = worst_channel_error(*image, rgb, 3);
+    EXPECT_GE(worst, 0) << "not opaque";
     EXPECT_LE(worst, 12);
     // Top row first: the green gradient grows downwards.
     EXPECT_LT(image->at(10, 2).g, image->at(10, h - 3).g);
@@ -271,17 +280,8 @@ TEST(ImageIo, JpegVariantsDecodeCloseToTheirSource) {
         ASSERT_TRUE(image.ok()) << v.name << ": " << image.status().message();
         ASSERT_EQ(image->width(), w);
         ASSERT_EQ(image->height(), h);
-        int worst = 0;
-        for (int y = 0; y < h; ++y) {
-            for (int x = 0; x < w; ++x) {
-                const Rgba8 p = image->at(x, y);
-                ASSERT_EQ(p.a, 255);
-                const uint8_t* q = &source[(size_t(y) * w + x) * size_t(v.channels)];
-                const int r = q[0], g = v.channels == 1 ? q[0] : q[1],
-                          b = v.channels == 1 ? q[0] : q[2];
-                worst = std::max({worst, std::abs(p.r - r), std::abs(p.g - g), std::abs(p.b - b)});
-            }
-        }
+        const int worst = worst_channel_error(*image, source, v.channels);
+        EXPECT_GE(worst, 0) << v.name << ": not opaque";
         EXPECT_LE(worst, v.tolerance) << v.name;
     }
 }
