@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "cli_support.h"
@@ -147,6 +149,24 @@ TEST(ViewCli, OverlayAndHeatMapAreDrawnIntoTheScreenshot) {
     // The heat map tints every tile.
     const int tinted = count_differences(a, c);
     EXPECT_GT(tinted, 320 * 180 * 9 / 10);
+}
+
+}  // namespace
+
+namespace {
+
+// A --screenshot naming the scene's own file is refused, and the scene stays as it was.
+TEST(ViewCli, ScreenshotNeverReplacesTheScene) {
+    REQUIRE_DISPLAY();
+    const fs::path obj = scratch("own.obj");
+    { std::ofstream(obj) << "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n"; }
+    const CommandResult v =
+        view_headless(obj.string() + " --size 32x32 --frames 1 --screenshot " + obj.string());
+    EXPECT_NE(v.status, 0) << v.output;
+    EXPECT_NE(v.output.find("a file of the scene"), std::string::npos) << v.output;
+    std::ifstream in(obj);
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    EXPECT_EQ(text, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n");
 }
 
 }  // namespace

@@ -395,7 +395,14 @@ Status Viewer::present() {
 Status Viewer::save_screenshot(const std::string& path) {
     ColorImage shot = renderer_.color();
     if (overlay_ || heat_map_) decorate(PixelView::of(shot));
-    return io::save_png(shot, path);
+    Result<std::vector<uint8_t>> png = io::encode_png(shot);
+    if (!png.ok()) return png.status();
+    // As tessera-render's outputs: never over one of the scene's own files.
+    io::OutputFiles out;
+    if (Status s = out.stage(path, *png, "the screenshot"); !s.ok()) return s;
+    for (const std::string& input : scene_.source_files)
+        if (Status s = out.check_not_input(input, "a file of the scene"); !s.ok()) return s;
+    return out.commit();
 }
 
 Status Viewer::run() {
