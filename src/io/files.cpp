@@ -301,6 +301,9 @@ Status OutputFiles::stage(const std::string& path, std::span<const uint8_t> byte
         mode = 0666 & ~current_umask();
     }
     for (const Output& other : outputs_) {
+        // Two outputs written through to one device (--out /dev/null --stats /dev/null) lose
+        // nothing; one file replaced twice loses one of them.
+        if (o.through && other.through) continue;
         if (other.exists == o.exists && other.dev == o.dev && other.ino == o.ino &&
             (o.exists || other.name == o.name)) {
             return refused(ErrorCode::invalid_argument,

@@ -120,6 +120,12 @@ TEST(OutputFiles, DeviceIsWrittenThroughNeverReplaced) {
     if (!make_char_device(dir / "null", 3)) GTEST_SKIP() << "mknod needs root";
     ASSERT_TRUE(io::write_file(dir / "null", bytes_of("picture")).ok());
     EXPECT_TRUE(is_char_device(dir / "null"));
+    {  // two outputs to one device lose nothing: both are written through
+        io::OutputFiles out;
+        ASSERT_TRUE(out.stage(dir / "null", bytes_of("png"), "--out").ok());
+        ASSERT_TRUE(out.stage(dir / "null", bytes_of("json"), "--stats").ok());
+        ASSERT_TRUE(out.commit().ok());
+    }
     EXPECT_EQ(listing(dir), std::vector<std::string>{"null"});
     // A full device: the write fails with its reason, and the node is still there.
     ASSERT_TRUE(make_char_device(dir / "full", 7));

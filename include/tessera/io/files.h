@@ -45,7 +45,8 @@ class OutputFiles {
 
     // `what` names the output in messages (say "--out"); empty: the path alone. Refused
     // (invalid_argument) when `path` is the same file as an output staged before, whatever the
-    // names (compared by device and inode, or by folder and name for a new file).
+    // names (compared by device and inode, or by folder and name for a new file), unless both
+    // are written through (two outputs to /dev/null).
     Status stage(const std::string& path, std::span<const uint8_t> bytes,
                  const std::string& what = "");
 
