@@ -19,14 +19,10 @@ add_executable(tessera-gl-render
   main.cpp
   gl_context.cpp
   gl_frame.cpp
-  gl_shaders.cpp
-  # The same command line, report and progress line as tessera-render.
-  ${TESSERA_RENDER_DIR}/options.cpp
-  ${TESSERA_RENDER_DIR}/frame_report.cpp
-  ${TESSERA_RENDER_DIR}/progress.cpp)
-target_include_directories(tessera-gl-render PRIVATE ${TESSERA_RENDER_DIR})
+  gl_shaders.cpp)
 # GL 3.3 entry points straight from glvnd's libOpenGL (it exports the whole core API).
 target_compile_definitions(tessera-gl-render PRIVATE GL_GLEXT_PROTOTYPES)
-target_link_libraries(tessera-gl-render PRIVATE tessera_scene_render tessera_io OpenGL::OpenGL
-                      OpenGL::EGL)
+# The same command line, report, progress line and outputs as tessera-render (tessera_cli).
+target_include_directories(tessera-gl-render PRIVATE ${TESSERA_RENDER_DIR})
+target_link_libraries(tessera-gl-render PRIVATE tessera_cli OpenGL::OpenGL OpenGL::EGL)
 target_compile_options(tessera-gl-render PRIVATE ${TESSERA_WARNINGS})
