@@ -100,6 +100,13 @@ Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
     ihdr.bit_depth = 8;
     ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;
     int e = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
+    // zlib level 3 with the Sub and Up filters: the demo frame (1920x1080) in 114 ms and
+    // 1.42 MB, against spng's default (level 6, all five filters tried per row) in 380 ms and
+    // 1.38 MB (docs/performance.md, "PNG writing").
+    if (!e) e = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, 3);
+    if (!e)
+        e = spng_set_option(ctx.get(), SPNG_FILTER_CHOICE,
+                            SPNG_FILTER_CHOICE_SUB | SPNG_FILTER_CHOICE_UP);
     if (!e) e = spng_set_ihdr(ctx.get(), &ihdr);
     if (!e) {
         e = spng_encode_image(ctx.get(), image.pixels().data(),
