@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -140,8 +141,10 @@ void retire_temp(int slot) {
 
 // --- Stale temporary files -----------------------------------------------------------------
 constexpr char kTempPrefix[] = ".tessera-";
+constexpr std::time_t kStaleSeconds = 600;
 
-// Removes .tessera-<pid>-XXXXXX files in `dir` whose process no longer exists.
+// Removes .tessera-<pid>-XXXXXX files in `dir` whose process no longer exists and that are
+// older than kStaleSeconds.
 void sweep_stale_temps(const std::string& dir) {
     DIR* d = ::opendir(dir.c_str());
     if (!d) return;
@@ -158,7 +161,11 @@ void sweep_stale_temps(const std::string& dir) {
         if (pid_t(pid) == self || ::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
         const std::string file = dir + "/" + name;
         struct stat st;
-        if (::lstat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::unlink(file.c_str());
+        // Ten minutes old at least: a process in another PID namespace writing into a shared
+        // folder has a number that does not exist here, and its file must not go mid-write.
+        if (::lstat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) &&
+            st.st_mtime < std::time(nullptr) - kStaleSeconds)
+            ::unlink(file.c_str());
     }
     ::closedir(d);
 }

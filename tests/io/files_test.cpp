@@ -268,8 +268,9 @@ TEST(OutputFiles, NamesUpToNameMaxAreWritten) {
     EXPECT_EQ(listing(dir), std::vector<std::string>{name});
 }
 
-// A temporary file left by a process that no longer exists is removed by the next write into
-// its folder; one of a live process, or a file merely named alike, is not.
+// A temporary file left by a process that no longer exists, an hour ago, is removed by the next
+// write into its folder; a recent one (perhaps another PID namespace's), one of a live process,
+// or a file merely named alike, is not.
 TEST(OutputFiles, StaleTemporaryFilesAreSwept) {
     const fs::path dir = scratch_dir();
     const pid_t child = ::fork();
@@ -277,11 +278,16 @@ TEST(OutputFiles, StaleTemporaryFilesAreSwept) {
     if (child == 0) ::_exit(0);
     ASSERT_EQ(::waitpid(child, nullptr, 0), child);
     const std::string dead = ".tessera-" + std::to_string(child) + "-AbC123";
+    const std::string fresh = ".tessera-" + std::to_string(child) + "-New456";  // of a minute ago
     const std::string live = ".tessera-" + std::to_string(::getpid()) + "-XyZ789";
-    for (const std::string& n : {dead, live, std::string(".tessera-notes.txt")})
+    for (const std::string& n : {dead, fresh, live, std::string(".tessera-notes.txt")})
         write_text(dir / n, "left over");
+    const auto now = fs::file_time_type::clock::now();
+    fs::last_write_time(dir / dead, now - std::chrono::hours(1));
+    fs::last_write_time(dir / live, now - std::chrono::hours(1));
+    fs::last_write_time(dir / fresh, now - std::chrono::minutes(1));
     ASSERT_TRUE(io::write_file(dir / "out.png", bytes_of("png")).ok());
-    std::vector<std::string> kept = {".tessera-notes.txt", live, "out.png"};
+    std::vector<std::string> kept = {".tessera-notes.txt", fresh, live, "out.png"};
     std::sort(kept.begin(), kept.end());
     EXPECT_EQ(listing(dir), kept);
 }

@@ -29,8 +29,8 @@ Result<std::vector<uint8_t>> read_file(const std::string& path);
 // fails before commit() changes nothing (the destructor removes the temporary files, and so does
 // SIGINT, SIGTERM or SIGHUP when the program has no handler of its own for them). Temporary
 // files are named .tessera-<pid>-XXXXXX, so any name up to NAME_MAX can be written; those left
-// by a process that no longer exists (killed with SIGKILL, say) are removed when a later one
-// writes into the same folder.
+// by a process that no longer exists (killed with SIGKILL, say), ten minutes old or more, are
+// removed when a later one writes into the same folder.
 //
 // Where an output lands: a regular file is replaced, keeping its permissions (a new one gets
 // 0666 less the umask); a symbolic link is followed, and its target replaced; a character device
