@@ -133,7 +133,7 @@ Result<GLuint> GlFrame::program_for(const ProgramVariant& variant) {
     set_matrix(program, "u_view_projection", view_projection);
     if (v.kind == ProgramKind::lit) {
         set_matrix(program, "u_light_view_projection", light_view_projection_);
-        set_vec3(program, "u_eye", camera_.eye);
+        set_vec3(program, "u_eye", camera_.render_eye());
         set_vec3(program, "u_light_dir", settings_.light_dir);
         glUniform1i(glGetUniformLocation(program, "u_shadow_map"), kShadowMapUnit);
     }

@@ -176,6 +176,38 @@ TEST(RenderBadFiles, TheValidTriangleRenders) {
     expect_renders(dir / "triangle.glb");
 }
 
+// Node scales of 1e30 and 1e-30 draw the triangle; one of 3e38 puts the automatic camera beyond
+// float, which the message says (it used to blame the up direction and name no file).
+TEST(RenderBadFiles, ExtremeNodeScales) {
+    const fs::path dir = scratch_dir();
+    write_bytes(dir / "triangle.bin", triangle_bin());
+    for (const char* scale : {"1e30", "1e-30"}) {
+        Triangle t;
+        t.nodes =
+            std::string(R"({"mesh": 0, "scale": [)") + scale + ", " + scale + ", " + scale + "]}";
+        const fs::path scene = dir / (std::string("scaled_") + scale + ".gltf");
+        write_text(scene, t.json());
+        expect_renders(scene);
+    }
+    Triangle huge;
+    huge.nodes = R"({"mesh": 0, "scale": [3e38, 3e38, 3e38]})";
+    write_text(dir / "scaled_3e38.gltf", huge.json());
+    expect_all_refused(dir, {{"scaled_3e38.gltf", "too large to frame"}});
+}
+
+// An eye so far away that the scene is thinner than float's spacing there: the clip planes are
+// rounded apart, and the picture is what exists there (the triangle is far below a pixel).
+TEST(RenderBadFiles, FarEyeRendersWhatItSees) {
+    const fs::path dir = scratch_dir();
+    write_bytes(dir / "triangle.bin", triangle_bin());
+    write_text(dir / "triangle.gltf", Triangle{}.json());
+    const fs::path png = dir / "far_eye.png";
+    const RenderRun r = render(dir / "triangle.gltf", png, "--eye 1e20,0,0 --background 0,0,0");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const tessera::ColorImage image = cli_test::load_png(png);
+    for (const tessera::Rgba8& p : image.pixels()) ASSERT_TRUE(p.r == 0 && p.g == 0 && p.b == 0);
+}
+
 TEST(RenderBadFiles, TruncatedGlb) {
     const fs::path dir = scratch_dir();
     Triangle t;

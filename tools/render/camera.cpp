@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 namespace tessera::render {
 namespace {
@@ -58,9 +60,17 @@ mat4 view_matrix(const vec3& eye, const Direction& forward, const Direction& up)
 }
 
 // The contract's default clip planes for a camera at distance dist from C.
+// An eye so far away that the scene is thinner than float's spacing there (--eye 1e20,0,0 on a
+// scene of size 1) rounds both to one number: the planes are then rounded outwards from double,
+// so the depth range still holds the scene.
 void default_clip_planes(const SceneBounds& b, float dist, float& near_z, float& far_z) {
     near_z = std::max(dist - 2.0f * b.radius, 0.01f * b.radius);
     far_z = dist + 2.0f * b.radius;
+    if (far_z > near_z || !std::isfinite(far_z)) return;
+    const double n = std::max(double(dist) - 2.0 * b.radius, 0.01 * b.radius);
+    near_z = float(n);
+    if (double(near_z) > n) near_z = std::nextafter(near_z, 0.0f);
+    far_z = std::nextafter(std::max(near_z, float(double(dist) + 2.0 * b.radius)), INFINITY);
 }
 
 Status check_clip_planes(float near_z, float far_z) {
@@ -82,10 +92,52 @@ mat4 projection_matrix(float fovy, float aspect, float n, float f) {
     return m;
 }
 
+Status too_large_to_frame(const SceneBounds& b) {
+    char text[200];
+    if (std::isfinite(b.radius)) {
+        std::snprintf(text, sizeof text,
+                      "the scene is too large to frame: its bounds have a radius of %.3g, and "
+                      "the automatic camera would stand beyond float's range",
+                      double(b.radius));
+    } else {
+        std::snprintf(text, sizeof text,
+                      "the scene is too large to frame: its bounds have a radius beyond float's "
+                      "range (%.3g)",
+                      double(std::numeric_limits<float>::max()));
+    }
+    return {ErrorCode::out_of_range, text};
+}
+
 }  // namespace
 
-Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBounds& bounds,
-                                      const CameraOptions& options, int width, int height) {
+float render_scale_for_radius(double radius) {
+    constexpr double kLimit = 1099511627776.0;  // 2^40
+    if (!(radius > 0.0) || !std::isfinite(radius) || (radius <= kLimit && radius >= 1.0 / kLimit))
+        return 1.0f;
+    return std::ldexp(1.0f, -std::ilogb(radius));
+}
+
+mat4 camera_projection(const ViewCamera& camera, float aspect) {
+    const float s = camera.render_scale;
+    return projection_matrix(radians(camera.fov_degrees), aspect, camera.near_z * s,
+                             camera.far_z * s);
+}
+
+Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBounds& world_bounds,
+                                      const CameraOptions& world_options, int width, int height) {
+    // The camera is chosen in render space (SceneBounds::render_scale), where a scene of 1e30 or
+    // 1e-30 has the numbers of one of size 1; a power of two changes no bit of the picture.
+    if (!std::isfinite(world_bounds.radius)) return too_large_to_frame(world_bounds);
+    const float scale = world_bounds.render_scale;
+    SceneBounds bounds = world_bounds;
+    bounds.center = world_bounds.center * scale;
+    bounds.radius = world_bounds.radius * scale;
+    CameraOptions options = world_options;
+    if (options.eye) options.eye = *options.eye * scale;
+    if (options.target) options.target = *options.target * scale;
+    if (options.near_z) options.near_z = *options.near_z * scale;
+    if (options.far_z) options.far_z = *options.far_z * scale;
+
     ViewCamera cam;
     cam.fov_degrees = options.fov_degrees.value_or(45.0f);
     const float aspect = float(width) / float(height);
@@ -95,14 +147,17 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
 
     if (!options.eye && scene.camera) {
         const scene::Camera& c = *scene.camera;
-        cam.eye = vec3(c.world.col[3].x, c.world.col[3].y, c.world.col[3].z);
-        cam.view = inverse(c.world);
+        mat4 world = c.world;
+        world.col[3] = vec4(world.col[3].x * scale, world.col[3].y * scale, world.col[3].z * scale,
+                            world.col[3].w);
+        cam.eye = vec3(world.col[3].x, world.col[3].y, world.col[3].z);
+        cam.view = inverse(world);
         if (!options.fov_degrees) cam.fov_degrees = c.yfov_radians * 180.0f / kPi;
         const float dist = float(length(difference(cam.eye, bounds.center)));
         float auto_near, auto_far;
         default_clip_planes(bounds, dist, auto_near, auto_far);
-        cam.near_z = options.near_z.value_or(c.znear);
-        cam.far_z = options.far_z.value_or(c.zfar.value_or(auto_far));
+        cam.near_z = options.near_z.value_or(c.znear * scale);
+        cam.far_z = options.far_z.value_or(c.zfar ? *c.zfar * scale : auto_far);
     } else {
         const vec3 up =
             options.eye ? options.up.value_or(vec3(0.0f, 1.0f, 0.0f)) : vec3(0.0f, 1.0f, 0.0f);
@@ -137,6 +192,15 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
         return {ErrorCode::invalid_argument, "the field of view must be in (0, 180) degrees"};
     if (Status s = check_clip_planes(cam.near_z, cam.far_z); !s.ok()) return s;
     cam.projection = projection_matrix(radians(cam.fov_degrees), aspect, cam.near_z, cam.far_z);
+
+    // Back to world units; only a scene near float's limit has a camera beyond it.
+    cam.render_scale = scale;
+    cam.eye = cam.eye * (1.0f / scale);
+    cam.near_z *= 1.0f / scale;
+    cam.far_z *= 1.0f / scale;
+    if (!std::isfinite(cam.eye.x) || !std::isfinite(cam.eye.y) || !std::isfinite(cam.eye.z) ||
+        !std::isfinite(cam.far_z))
+        return too_large_to_frame(world_bounds);
     return cam;
 }
 
@@ -149,9 +213,9 @@ vec3 usable_direction(const vec3& v) {
 mat4 light_view_projection(const SceneBounds& b, const vec3& light_dir) {
     const vec3 d = normalize(usable_direction(light_dir));
     const vec3 up = std::fabs(d.y) > 0.99f ? vec3(1.0f, 0.0f, 0.0f) : vec3(0.0f, 1.0f, 0.0f);
-    const float r = b.radius;
-    return mat4::orthographic(-r, r, -r, r, r, 3.0f * r) *
-           mat4::look_at(b.center - d * (2.0f * r), b.center, up);
+    const float r = b.radius * b.render_scale;  // in render space
+    const vec3 c = b.center * b.render_scale;
+    return mat4::orthographic(-r, r, -r, r, r, 3.0f * r) * mat4::look_at(c - d * (2.0f * r), c, up);
 }
 
 }  // namespace tessera::render

@@ -16,24 +16,40 @@ namespace tessera::render {
 struct SceneBounds {
     vec3 center{0.0f, 0.0f, 0.0f};
     float radius = 1.0f;
+    // World positions times render_scale are the positions drawn ("render space"): 1 for a scene
+    // of ordinary size; for one far larger or smaller than 2^+-40 the power of two that brings R
+    // near 1, so that the shaders' and cameras' squared lengths stay inside float. A power of
+    // two scales exactly: the picture is the one the world-space numbers describe.
+    float render_scale = 1.0f;
 };
+
+// The render_scale for a scene of radius R (a power of two; 1 unless R is beyond 2^+-40).
+float render_scale_for_radius(double radius);
 
 struct CameraOptions {
     std::optional<vec3> eye, target, up;
     std::optional<float> fov_degrees, near_z, far_z;
 };
 
+// eye, near_z and far_z are in world units; view and projection take render-space positions
+// (world times render_scale, see SceneBounds).
 struct ViewCamera {
     mat4 view, projection;
     vec3 eye;
     float fov_degrees = 45.0f, near_z = 0.0f, far_z = 0.0f;
+    float render_scale = 1.0f;
     std::vector<std::string> warnings;  // options that were ignored
+
+    vec3 render_eye() const { return eye * render_scale; }
 };
+
+// The camera's perspective projection for the aspect ratio W/H (as after a resize).
+mat4 camera_projection(const ViewCamera& camera, float aspect);
 
 // The contract's camera rules, in order: --eye (with --target or C), else the scene's glTF
 // camera, else the automatic camera; explicit --fov, --near and --far always win.
-// Errors (invalid_argument): eye on the target, up parallel to the view direction,
-// near >= far or not positive.
+// Errors: invalid_argument for eye on the target, up parallel to the view direction, near >= far
+// or not positive; out_of_range for a scene too large for its automatic camera to be a float.
 Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBounds& bounds,
                                       const CameraOptions& options, int width, int height);
 

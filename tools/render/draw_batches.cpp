@@ -26,6 +26,66 @@ vec2 uv_or_zero(const std::vector<vec2>& uvs, uint32_t i) {
     return uvs.empty() ? vec2(0.0f, 0.0f) : uvs[i];
 }
 
+// The fragment shader normalises normals, squaring them in float: one whose largest component is
+// beyond 2^+-60 would overflow or underflow there. Such a normal (of a world matrix scaled by
+// 1e30 or 1e-30, or of a triangle 1e20 wide) is brought near 1 by a power of two, which keeps its
+// direction exactly; an ordinary one is kept as it is.
+bool normal_in_range(const vec3& n) {
+    const float m = std::max({std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)});
+    return m >= 0x1p-60f && m <= 0x1p60f;
+}
+
+vec3 to_float_normal(double x, double y, double z) {
+    const double m = std::max({std::fabs(x), std::fabs(y), std::fabs(z)});
+    if (!(m > 0.0) || !std::isfinite(m)) return {float(x), float(y), float(z)};
+    const int e = std::ilogb(m);
+    return {float(std::ldexp(x, -e)), float(std::ldexp(y, -e)), float(std::ldexp(z, -e))};
+}
+
+// The face normal of a world-space triangle (not normalised).
+vec3 face_normal(const vec3 w[3]) {
+    const vec3 n = cross(w[1] - w[0], w[2] - w[0]);
+    if (normal_in_range(n)) return n;
+    const double ax = double(w[1].x) - w[0].x, ay = double(w[1].y) - w[0].y,
+                 az = double(w[1].z) - w[0].z;
+    const double bx = double(w[2].x) - w[0].x, by = double(w[2].y) - w[0].y,
+                 bz = double(w[2].z) - w[0].z;
+    return to_float_normal(ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx);
+}
+
+// The inverse-transpose of the world matrix's linear part, for normals. Float's inverse is kept
+// where it holds; a world matrix scaled far from 1 (its 4x4 determinant overflows or falls below
+// inverse's threshold) gets the same matrix from cofactors in double, scaled near 1.
+mat4 normal_matrix_of(const mat4& world) {
+    const mat4 n = transpose(inverse(world));
+    bool usable = true;
+    for (int c = 0; c < 3; ++c) usable = usable && normal_in_range(vec3(n(0, c), n(1, c), n(2, c)));
+    if (usable) return n;
+    double a[3][3], m = 0.0;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) m = std::max(m, std::fabs(double(world(r, c))));
+    if (!(m > 0.0) || !std::isfinite(m)) return n;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) a[r][c] = double(world(r, c)) / m;
+    // cof[r][c] is the cofactor of a[r][c]; inverse-transpose = cof / det.
+    double cof[3][3];
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            const int r1 = (r + 1) % 3, r2 = (r + 2) % 3, c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+            cof[r][c] = a[r1][c1] * a[r2][c2] - a[r1][c2] * a[r2][c1];
+        }
+    const double det = a[0][0] * cof[0][0] + a[0][1] * cof[0][1] + a[0][2] * cof[0][2];
+    if (!(std::fabs(det) > 1e-300)) return n;
+    double big = 0.0;
+    for (auto& row : cof)
+        for (double& v : row) big = std::max(big, std::fabs(v /= det));
+    const int e = std::ilogb(big);
+    mat4 out = mat4::identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) out(r, c) = float(std::ldexp(cof[r][c], -e));
+    return out;
+}
+
 // Appends one primitive of one instance to `batch`.
 void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& batch) {
     const bool mirrored = determinant(world) < 0.0f;
@@ -37,7 +97,7 @@ void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& b
             if (mirrored) std::swap(idx[1], idx[2]);
             vec3 w[3];
             for (int k = 0; k < 3; ++k) w[k] = transform_point(world, p.positions[idx[k]]);
-            const vec3 n = cross(w[1] - w[0], w[2] - w[0]);
+            const vec3 n = face_normal(w);
             const uint32_t first = uint32_t(batch.vertices.size());
             for (int k = 0; k < 3; ++k) {
                 batch.vertices.push_back(
@@ -47,7 +107,7 @@ void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& b
         }
         return;
     }
-    const mat4 normal_matrix = transpose(inverse(world));
+    const mat4 normal_matrix = normal_matrix_of(world);
     for (size_t i = 0; i < p.positions.size(); ++i) {
         const uint32_t v = uint32_t(i);
         batch.vertices.push_back({transform_point(world, p.positions[i]),
@@ -77,9 +137,31 @@ SceneBounds bounds_of(const std::vector<DrawBatch>& batches) {
     if (!any) return bounds;
     bounds.center = (lo + hi) * 0.5f;
     bounds.radius = length(hi - lo) * 0.5f;
+    if (!(bounds.radius >= 0x1p-50f && bounds.radius <= 0x1p50f) ||
+        !std::isfinite(bounds.center.x) || !std::isfinite(bounds.center.y) ||
+        !std::isfinite(bounds.center.z)) {
+        // In double: the box of a scene around 1e30 (or 1e-30) has a squared diagonal beyond
+        // (or below) float's range.
+        double radius2 = 0.0, center[3];
+        for (int i = 0; i < 3; ++i) {
+            const double l = (&lo.x)[i], h = (&hi.x)[i];
+            center[i] = 0.5 * (l + h);
+            radius2 += 0.25 * (h - l) * (h - l);
+        }
+        bounds.center = vec3(float(center[0]), float(center[1]), float(center[2]));
+        bounds.radius = float(std::sqrt(radius2));
+    }
     // A scene that is a single point has no size to frame: treat it as the empty scene's.
     if (!(bounds.radius > 0.0f)) bounds.radius = 1.0f;
+    bounds.render_scale = render_scale_for_radius(bounds.radius);
     return bounds;
+}
+
+// Positions into render space (SceneBounds::render_scale); normals are directions.
+void scale_to_render_space(std::vector<DrawBatch>& batches, float scale) {
+    if (scale == 1.0f) return;
+    for (DrawBatch& b : batches)
+        for (RenderVertex& v : b.vertices) v.position = v.position * scale;
 }
 
 }  // namespace
@@ -105,6 +187,7 @@ FlatScene flatten_scene(const scene::Scene& scene) {
         }
     }
     flat.bounds = bounds_of(flat.batches);
+    scale_to_render_space(flat.batches, flat.bounds.render_scale);
     return flat;
 }
 

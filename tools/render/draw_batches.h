@@ -11,7 +11,7 @@
 namespace tessera::render {
 
 struct RenderVertex {
-    vec3 position;  // world space
+    vec3 position;  // render space: world space times SceneBounds::render_scale (usually 1)
     vec3 normal;    // world space, not normalised (the fragment shader normalises)
     vec2 uv;
     vec3 color;  // COLOR_0.rgb

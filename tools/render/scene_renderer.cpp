@@ -111,6 +111,7 @@ void SceneRenderer::set_camera(const ViewCamera& camera) {
     camera_.fov_degrees = camera.fov_degrees;
     camera_.near_z = camera.near_z;
     camera_.far_z = camera.far_z;
+    camera_.render_scale = camera.render_scale;
 }
 
 Status SceneRenderer::set_shading(Shading shading) {
@@ -142,10 +143,7 @@ Status SceneRenderer::resize(int width, int height) {
     depth_ = std::move(depth.value());
     settings_.width = width;
     settings_.height = height;
-    constexpr float kPi = 3.14159265358979f;
-    camera_.projection =
-        mat4::perspective(camera_.fov_degrees * kPi / 180.0f, float(width) / float(height),
-                          camera_.near_z, camera_.far_z);
+    camera_.projection = camera_projection(camera_, float(width) / float(height));
     return Status::success();
 }
 
@@ -176,7 +174,7 @@ Result<DrawStats> SceneRenderer::draw_lit(Pipeline* pipeline, const DrawBatch& b
     LitShader<kTextured, kShadowed> shader;
     shader.view_projection = camera_.projection * camera_.view;
     shader.light_view_projection = light_view_projection_;
-    shader.eye = camera_.eye;
+    shader.eye = camera_.render_eye();
     shader.light_dir = settings_.light_dir;
     shader.base = base_color(batch.material);
     if constexpr (kShadowed) shader.shadow_map = shadow_.as_texture();

@@ -62,7 +62,7 @@ int run(const cli::Options& o) {
     if (!scene.ok()) return fail(scene.status().message());
     for (const std::string& w : scene->warnings) warn(w);
     if (Status s = scene::validate(*scene); !s.ok())
-        return fail((o.scene.empty() ? "demo scene" : o.scene) + ": " + s.message());
+        return fail(cli::scene_error_message(o, s, true));
     cli::RunOutputs outputs;
     if (Status s = outputs.stage_scene(o, *scene); !s.ok()) return fail(s.message());
 
@@ -70,12 +70,8 @@ int run(const cli::Options& o) {
         const cli::SlowStepNotice notice("preparing the scene for drawing");
         return render::SceneRenderer::create(*scene, o.render);
     }();
-    if (!renderer.ok()) {
-        // The renderer knows sizes, not files: say which scene does not fit.
-        const bool memory = renderer.status().code() == ErrorCode::out_of_memory;
-        return fail((memory ? (o.scene.empty() ? "demo scene" : o.scene) + ": " : "") +
-                    renderer.status().message());
-    }
+    // The renderer knows sizes, not files: the message says which scene does not fit.
+    if (!renderer.ok()) return fail(cli::scene_error_message(o, renderer.status(), false));
     for (const std::string& w : renderer->camera().warnings) warn(w);
     const double load_ms = ms_since(load_start);
 

@@ -318,4 +318,14 @@ std::string option_help(const OptionSet& program) {
     return out + help_entry;
 }
 
+std::string scene_label(const Options& options) {
+    return options.scene.empty() ? "demo scene" : options.scene;
+}
+
+std::string scene_error_message(const Options& options, const Status& status, bool validation) {
+    const bool scene_caused = validation || status.code() == ErrorCode::out_of_memory ||
+                              status.code() == ErrorCode::out_of_range;
+    return scene_caused ? scene_label(options) + ": " + status.message() : status.message();
+}
+
 }  // namespace tessera::cli

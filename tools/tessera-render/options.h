@@ -24,6 +24,14 @@ struct Options {
     uint64_t memory_limit = 0;  // --memory-limit (also set in `load` and `render`); 0: default
 };
 
+// The scene as messages name it: its path, or "demo scene".
+std::string scene_label(const Options& options);
+
+// A failure of the scene's loading checks or of SceneRenderer::create as the tools report it:
+// prefixed with the scene's name where the scene is the cause (validation, memory, a size
+// beyond float's range); option errors as they are.
+std::string scene_error_message(const Options& options, const Status& status, bool validation);
+
 // A usage error: the message for stderr, and exit status 2.
 struct UsageError {
     std::string message;

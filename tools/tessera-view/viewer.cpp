@@ -465,13 +465,13 @@ int run_viewer(const ViewOptions& options) {
     if (!scene.ok()) return fail(scene.status().message());
     for (const std::string& w : scene->warnings) warn(w);
     if (Status s = scene::validate(*scene); !s.ok())
-        return fail((o.scene.empty() ? "demo scene" : o.scene) + ": " + s.message());
+        return fail(cli::scene_error_message(o, s, true));
 
     Result<render::SceneRenderer> renderer = [&] {
         const cli::SlowStepNotice notice("preparing the scene for drawing");
         return render::SceneRenderer::create(*scene, o.render);
     }();
-    if (!renderer.ok()) return fail(renderer.status().message());
+    if (!renderer.ok()) return fail(cli::scene_error_message(o, renderer.status(), false));
     for (const std::string& w : renderer->camera().warnings) warn(w);
     Result<Pipeline> pipeline = Pipeline::create({o.threads, o.tile_size, o.batch_triangles});
     if (!pipeline.ok()) return fail(pipeline.status().message());
