@@ -190,7 +190,10 @@ Result<std::string> follow_links(const std::string& path) {
 
 }  // namespace
 
-Result<std::vector<uint8_t>> read_file(const std::string& path) {
+Result<std::vector<uint8_t>> read_file(const std::string& path) { return read_file(path, {}); }
+
+Result<std::vector<uint8_t>> read_file(const std::string& path,
+                                       const std::function<Status(uint64_t size)>& check_size) {
     // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below anyway.
     FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY));
     if (fd.get() < 0) {
@@ -211,6 +214,9 @@ Result<std::vector<uint8_t>> read_file(const std::string& path) {
     if (uint64_t(st.st_size) > kMaxReadBytes) {
         return Status{ErrorCode::bad_format, in_quotes(path) + " is " + std::to_string(st.st_size) +
                                                  " bytes, larger than 2 GiB"};
+    }
+    if (check_size) {
+        if (Status s = check_size(uint64_t(st.st_size)); !s.ok()) return s;
     }
     std::vector<uint8_t> bytes;
     try {

@@ -115,6 +115,24 @@ TEST(ReadFile, RegularFileWholeAndEmptyFile) {
     EXPECT_TRUE(r->empty());
 }
 
+// The size check sees the file's size before anything is read, and its refusal is the result.
+TEST(ReadFile, SizeCheckRunsBeforeReading) {
+    const fs::path dir = scratch_dir();
+    write_text(dir / "a", std::string(1234, 'x'));
+    uint64_t seen = 0;
+    Result<std::vector<uint8_t>> r = io::read_file(dir / "a", [&](uint64_t size) {
+        seen = size;
+        return Status{ErrorCode::out_of_memory, "too big for the budget"};
+    });
+    EXPECT_EQ(seen, 1234u);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().code(), ErrorCode::out_of_memory);
+    EXPECT_EQ(r.status().message(), "too big for the budget");
+    r = io::read_file(dir / "a", [](uint64_t) { return Status::success(); });
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->size(), 1234u);
+}
+
 TEST(OutputFiles, DeviceIsWrittenThroughNeverReplaced) {
     const fs::path dir = scratch_dir();
     if (!make_char_device(dir / "null", 3)) GTEST_SKIP() << "mknod needs root";

@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "eight_images_scene.h"
@@ -88,6 +89,38 @@ TEST(MemoryBudget, ImagesOverTheBudgetAreRefusedBeforeDecoding) {
     const Result<Scene> decoded = load_gltf(gltf.string(), options);
     ASSERT_FALSE(decoded.ok());
     EXPECT_EQ(decoded.status().code(), ErrorCode::bad_format) << decoded.status().message();
+}
+
+// A buffer file is charged from its size before it is read: 64 MiB named by a 200-byte scene,
+// against a 16 MiB budget (the file is sparse, so it takes no disk).
+TEST(MemoryBudget, BufferFilesOverTheBudgetAreRefusedBeforeReading) {
+    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "budget" / "buffer";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    constexpr uint64_t kBytes = 64ull << 20;
+    { std::ofstream bin(dir / "big.bin", std::ios::binary); }
+    fs::resize_file(dir / "big.bin", kBytes);
+    const fs::path gltf = dir / "scene.gltf";
+    std::ofstream(gltf) << R"({"asset": {"version": "2.0"},
+  "buffers": [{"uri": "big.bin", "byteLength": )"
+                        << kBytes << R"(}],
+  "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+  "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+    LoadOptions options;
+    options.memory_budget_bytes = 16ull << 20;
+    const Result<Scene> refused = load_gltf(gltf.string(), options);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), ErrorCode::out_of_memory);
+    const std::string& m = refused.status().message();
+    EXPECT_EQ(m.rfind(gltf.string() + ": '", 0), 0u) << m;
+    EXPECT_NE(m.find("big.bin' needs about 64 MB, more than the memory budget of 16 MB"),
+              std::string::npos)
+        << m;
+    options.memory_budget_bytes = 128ull << 20;
+    const Result<Scene> loaded = load_gltf(gltf.string(), options);
+    EXPECT_TRUE(loaded.ok()) << loaded.status().message();
 }
 
 }  // namespace

@@ -44,7 +44,13 @@ bool read_file(std::vector<unsigned char>* out, std::string* err, const std::str
         if (err) *err += path + " is outside the scene's folder\n";
         return false;
     }
-    Result<std::vector<uint8_t>> bytes = io::read_file(path);
+    // Buffers and images stay in memory for the whole load: they count against the budget.
+    Result<std::vector<uint8_t>> bytes = io::read_file(path, [&](uint64_t size) {
+        if (!access.budget) return Status::success();
+        Status s = access.budget->charge(size, "'" + path + "'");
+        if (!s.ok() && access.refused.ok()) access.refused = s;
+        return s;
+    });
     if (!bytes.ok()) {
         if (err) *err += bytes.status().message() + "\n";
         return false;

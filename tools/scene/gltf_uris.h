@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "scene/gltf_json.h"
+#include "scene/memory_budget.h"
 #include "scene/resource_paths.h"
 #include "tessera/status.h"
 
@@ -25,6 +26,8 @@ Status check_resource_uris(const JsonValue& root, const ResourceFolder& folder);
 struct FileAccess {
     const ResourceFolder& folder;
     std::vector<std::string> files_read;
+    MemoryBudget* budget = nullptr;  // charged with each file's size before it is read
+    Status refused;                  // the budget's refusal, which tinygltf reports as text
 };
 
 // tinygltf's file callbacks, for `access` (which must outlive the loader they are installed

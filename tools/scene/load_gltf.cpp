@@ -130,12 +130,12 @@ std::optional<Wrap> wrap_mode(int gl_wrap) {
 class SceneBuilder {
   public:
     SceneBuilder(const std::string& path, const std::string& base_dir, const tinygltf::Model& model,
-                 const ImageStash& stash, uint64_t memory_budget, Scene& scene)
+                 const ImageStash& stash, MemoryBudget& budget, Scene& scene)
         : path_(path),
           base_dir_(base_dir),
           model_(model),
           stash_(stash),
-          budget_(memory_budget),
+          budget_(budget),
           scene_(scene) {}
 
     Status build() {
@@ -484,7 +484,7 @@ class SceneBuilder {
     const std::string& base_dir_;
     const tinygltf::Model& model_;
     const ImageStash& stash_;
-    MemoryBudget budget_;
+    MemoryBudget& budget_;
     Scene& scene_;
 };
 
@@ -515,10 +515,10 @@ Status check_json(std::string_view json, const ResourceFolder& folder) {
 
 Status parse_with_tinygltf(const std::string& path, const ResourceFolder& folder,
                            const std::vector<uint8_t>& file, bool binary, tinygltf::Model& model,
-                           ImageStash& stash, Scene& scene) {
+                           ImageStash& stash, MemoryBudget& budget, Scene& scene) {
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(stash_image, &stash);
-    gltf::FileAccess access{folder, {}};
+    gltf::FileAccess access{folder, {}, &budget, {}};
     loader.SetFsCallbacks(gltf::folder_file_callbacks(access));
     const std::string base_dir = folder.path().string();
     std::string err, warn;
@@ -535,6 +535,8 @@ Status parse_with_tinygltf(const std::string& path, const ResourceFolder& folder
         for (const std::string& line : lines_of(err)) scene.warnings.push_back(path + ": " + line);
         return Status::success();
     }
+    if (!access.refused.ok())
+        return {access.refused.code(), path + ": " + access.refused.message()};
     const bool missing_file = err.find("File not found") != std::string::npos ||
                               err.find("File read error") != std::string::npos;
     // Some failures (an empty image file) come with a warning only.
@@ -570,13 +572,13 @@ Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options
     scene.source_files.push_back(path);
     tinygltf::Model model;
     ImageStash stash;
-    if (Status s = parse_with_tinygltf(path, folder, *file, binary, model, stash, scene); !s.ok())
+    MemoryBudget budget(options.memory_budget_bytes);
+    if (Status s = parse_with_tinygltf(path, folder, *file, binary, model, stash, budget, scene);
+        !s.ok())
         return s;
     file->clear();
     file->shrink_to_fit();
-    if (Status s =
-            SceneBuilder(path, base_dir, model, stash, options.memory_budget_bytes, scene).build();
-        !s.ok())
+    if (Status s = SceneBuilder(path, base_dir, model, stash, budget, scene).build(); !s.ok())
         return s;
     return scene;
 }

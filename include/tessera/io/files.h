@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ inline constexpr uint64_t kMaxReadBytes = (uint64_t(1) << 31) - 1;
 // link counts as what it points to); a file over kMaxReadBytes is bad_format, from its size;
 // io_error when it cannot be opened or read; out_of_memory.
 Result<std::vector<uint8_t>> read_file(const std::string& path);
+
+// read_file that asks `check_size` about the file's size before a byte is read or allocated (a
+// memory budget, say); its failure is returned as it is.
+Result<std::vector<uint8_t>> read_file(const std::string& path,
+                                       const std::function<Status(uint64_t size)>& check_size);
 
 // The output files of one run, put in place together. stage() writes each in full to a
 // temporary file beside it; commit() then renames them all over their targets, so a run that
