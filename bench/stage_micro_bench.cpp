@@ -136,7 +136,8 @@ class StageRig {
     void shade_all() {
         TileGrid& g = grid();
         const Framebuffer target{&color_, &depth_};
-        TileShader<StageShader, DepthFunc::less, true, true> shader(shader_, *context_, target);
+        TileShader<StageShader, true, true, true> shader(shader_, *context_, target,
+                                                         DepthFunc::less);
         const uint32_t active = g.queue_size.load();
         for (uint32_t i = 0; i < active; ++i) shader.shade(g.queue[i], worker());
     }

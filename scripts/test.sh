@@ -5,7 +5,10 @@
 # valgrind memcheck. Nothing in it depends on a random seed, on coverage feedback or on the
 # machine's speed: the same commit always gets the same verdict. Open-ended fuzzing is
 # scripts/fuzz.sh, by hand. Installs what it needs.
-# Usage: scripts/test.sh [suite|asan|tsan|memcheck]...   (default: all four, in that order)
+# Usage: scripts/test.sh [suite|asan|tsan|memcheck|unit|property|cli]...
+#   default: suite asan tsan memcheck, in that order (CI's command)
+#   unit, property, cli: the plain build's tests of that CTest label only, the loop to use while
+#   developing (unit runs in well under a minute once built; see tests/CMakeLists.txt)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
@@ -25,6 +28,14 @@ suite() {
     ctest --test-dir "$build" --output-on-failure -j"$(jobs)"
 }
 
+# One label of the plain build's tests.
+labelled() {
+    local build=build/test
+    cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_WERROR=ON >/dev/null
+    cmake --build "$build" -j"$(jobs)"
+    ctest --test-dir "$build" --output-on-failure -j"$(jobs)" -L "^$1\$"
+}
+
 summary=()
 for phase in "${phases[@]}"; do
     start=$SECONDS
@@ -34,7 +45,8 @@ for phase in "${phases[@]}"; do
         asan) bash scripts/asan.sh ;;
         tsan) bash scripts/tsan.sh ;;
         memcheck) bash scripts/memcheck.sh ;;
-        *) echo "unknown phase '$phase' (suite, asan, tsan or memcheck)" >&2; exit 2 ;;
+        unit | property | cli) labelled "$phase" ;;
+        *) echo "unknown phase '$phase' (suite, asan, tsan, memcheck, unit, property or cli)" >&2; exit 2 ;;
     esac
     summary+=("$phase $((SECONDS - start)) s")
 done

@@ -3,7 +3,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(tessera_test_module module)
+# Every test carries one label of the loop it belongs to (scripts/test.sh runs them by label):
+#   unit      one stage or module against its definition, in milliseconds
+#   property  the fast pipeline against the reference on generated scenes (pipeline/)
+#   cli       the tools run as a user runs them (tools/)
+#   fuzz      fuzz/CMakeLists.txt: every fuzz target's corpus and regressions replayed
+#   slow      whole-program checks that take seconds: installing, qemu
+function(tessera_test_module module label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources)
     return()
@@ -14,18 +20,19 @@ function(tessera_test_module module)
   target_compile_options(test_${module} PRIVATE ${TESSERA_WARNINGS})
   target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
                              TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240)
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240 LABELS ${label})
 endfunction()
 
-foreach(module simd math image texture clip raster bin reference pipeline)
-  tessera_test_module(${module})
+foreach(module simd math image texture clip raster bin fragment threads reference)
+  tessera_test_module(${module} unit)
 endforeach()
+tessera_test_module(pipeline property)
 if(TESSERA_HAVE_IO)
   # The tests make their JPEG inputs with libjpeg-turbo's encoder (io/jpeg_writer.h) and their
   # PNG inputs with zlib (io/png_writer.h); the library itself writes PNG only.
   find_library(TURBOJPEG_LIBRARY NAMES turbojpeg REQUIRED)
   find_library(ZLIB_LIBRARY NAMES z REQUIRED)
-  tessera_test_module(io tessera_io ${TURBOJPEG_LIBRARY} ${ZLIB_LIBRARY})
+  tessera_test_module(io unit tessera_io ${TURBOJPEG_LIBRARY} ${ZLIB_LIBRARY})
   if(TESSERA_MEMCHECK)  # scripts/memcheck.sh; fuzz/CMakeLists.txt has the fuzz inputs' twins
     find_program(TESSERA_VALGRIND valgrind REQUIRED)
     add_test(NAME memcheck.test_io
@@ -35,12 +42,12 @@ if(TESSERA_HAVE_IO)
   endif()
 endif()
 if(TARGET tessera-render)
-  tessera_test_module(tools tessera_io ${ZLIB_LIBRARY})
-  tessera_test_module(scene tessera_scene ${TURBOJPEG_LIBRARY} ${ZLIB_LIBRARY})
-  tessera_test_module(render tessera_scene_render)
+  tessera_test_module(tools cli tessera_io ${ZLIB_LIBRARY})
+  tessera_test_module(scene unit tessera_scene ${TURBOJPEG_LIBRARY} ${ZLIB_LIBRARY})
+  tessera_test_module(render unit tessera_scene_render)
 endif()
 if(TARGET tessera_view_core)
-  tessera_test_module(view tessera_view_core)
+  tessera_test_module(view unit tessera_view_core)
 endif()
 
 # find_package(tessera) from an installed copy, as another project would use it.
@@ -49,7 +56,7 @@ if(TESSERA_HAVE_IO)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.sh
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test
             "${CMAKE_CXX_FLAGS}" "${CMAKE_EXE_LINKER_FLAGS}" "${CMAKE_CXX_COMPILER}")
-  set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240)
+  set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240 LABELS slow)
 endif()
 
 # The start-up ISA check: a binary run on a CPU without its ISA explains and exits, under qemu
@@ -72,6 +79,7 @@ if(TESSERA_SIMD_WIDTH GREATER 1 AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME isa_guard.refuses_cpu_without_the_build_isa
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa_guard/run_isa_guard_test.sh
             $<TARGET_FILE:isa_guard_probe> ${_cpu_model} ${_isa_name})
+  set_tests_properties(isa_guard.refuses_cpu_without_the_build_isa PROPERTIES LABELS slow)
 endif()
 
 if(TARGET test_tools)

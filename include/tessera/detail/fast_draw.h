@@ -114,38 +114,38 @@ void vertex_and_bin(const S& shader, std::span<const typename S::Vertex> vertice
     worker.binning_ms = elapsed_ms(binning_start);
 }
 
-// Calls f.template operator()<Func, DepthWrite, ColorWrite>() with the draw's state as template
-// arguments, so that the fragment loop is compiled once per state.
+// Calls f.template operator()<Depth, DepthWrite, ColorWrite>() with the draw's state as template
+// arguments, so that the fragment loop is compiled once per state: ten loops a shader, the
+// default depth function (less) with its own compare and the seven others sharing DepthTest's.
 template <class F>
 void dispatch_fragment_state(const DrawState& state, const Framebuffer& target, F&& f) {
     const bool has_depth = target.depth != nullptr;
     const bool color = target.color != nullptr && state.color_write;
-    const DepthFunc func = has_depth ? state.depth_func : DepthFunc::always;
     const bool depth_write = has_depth && state.depth_write;
-    auto with_func = [&]<bool DW, bool CW>() {
-        switch (func) {
-            case DepthFunc::never:
-                return f.template operator()<DepthFunc::never, DW, CW>();
-            case DepthFunc::less:
-                return f.template operator()<DepthFunc::less, DW, CW>();
-            case DepthFunc::lequal:
-                return f.template operator()<DepthFunc::lequal, DW, CW>();
-            case DepthFunc::equal:
-                return f.template operator()<DepthFunc::equal, DW, CW>();
-            case DepthFunc::greater:
-                return f.template operator()<DepthFunc::greater, DW, CW>();
-            case DepthFunc::gequal:
-                return f.template operator()<DepthFunc::gequal, DW, CW>();
-            case DepthFunc::notequal:
-                return f.template operator()<DepthFunc::notequal, DW, CW>();
-            case DepthFunc::always:
-                return f.template operator()<DepthFunc::always, DW, CW>();
+    const DepthMode depth = !has_depth || (state.depth_func == DepthFunc::always && !depth_write)
+                                ? DepthMode::none
+                            : state.depth_func == DepthFunc::less ? DepthMode::less
+                                                                  : DepthMode::any;
+    auto with_writes = [&]<DepthMode M>() {
+        if constexpr (M == DepthMode::none) {
+            return color ? f.template operator()<M, false, true>()
+                         : f.template operator()<M, false, false>();
+        } else {
+            if (depth_write)
+                return color ? f.template operator()<M, true, true>()
+                             : f.template operator()<M, true, false>();
+            return color ? f.template operator()<M, false, true>()
+                         : f.template operator()<M, false, false>();
         }
     };
-    if (depth_write && color) return with_func.template operator()<true, true>();
-    if (depth_write) return with_func.template operator()<true, false>();
-    if (color) return with_func.template operator()<false, true>();
-    return with_func.template operator()<false, false>();
+    switch (depth) {
+        case DepthMode::none:
+            return with_writes.template operator()<DepthMode::none>();
+        case DepthMode::less:
+            return with_writes.template operator()<DepthMode::less>();
+        case DepthMode::any:
+            return with_writes.template operator()<DepthMode::any>();
+    }
 }
 
 template <Shader S>
@@ -241,9 +241,9 @@ Result<DrawStats> fast_draw(PipelineContext& context, const S& shader,
 
             start = std::chrono::steady_clock::now();
             grid.next_tile.store(0);
-            dispatch_fragment_state(state, target, [&]<DepthFunc Func, bool DW, bool CW>() {
+            dispatch_fragment_state(state, target, [&]<DepthMode M, bool DW, bool CW>() {
                 context.pool.run([&](int w) {
-                    TileShader<S, Func, DW, CW> tile_shader(shader, context, target);
+                    TileShader<S, M, DW, CW> tile_shader(shader, context, target, state.depth_func);
                     WorkerState& worker = context.workers[size_t(w)];
                     if (!tile_stats) {
                         for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)

@@ -1,7 +1,8 @@
 // The fragment stage (seed section 3.4): after rasterization, each tile's coverage masks in
 // order; for every pixel group with covered pixels, the early depth test, interpolation with
 // one perspective divide per lane, the user's shader on a full lane, and masked writes.
-// Depth function and write masks are template parameters: the loop carries no branch on them.
+// The depth mode and the write masks are template parameters, any depth function but the
+// default four lane masks (DepthTest): the loop carries no branch on any of them.
 #pragma once
 
 #include "tessera/detail/face_shading.h"
@@ -12,17 +13,34 @@
 
 namespace tessera::detail {
 
-template <DepthFunc Func, int N>
-inline Mask<N> depth_passes(Float<N> fragment, Float<N> stored) {
-    if constexpr (Func == DepthFunc::never) return Mask<N>(false);
-    if constexpr (Func == DepthFunc::less) return fragment < stored;
-    if constexpr (Func == DepthFunc::lequal) return fragment <= stored;
-    if constexpr (Func == DepthFunc::equal) return fragment == stored;
-    if constexpr (Func == DepthFunc::greater) return fragment > stored;
-    if constexpr (Func == DepthFunc::gequal) return fragment >= stored;
-    if constexpr (Func == DepthFunc::notequal) return fragment != stored;
-    if constexpr (Func == DepthFunc::always) return Mask<N>(true);
-}
+// How a fragment loop tests depth: not at all (no depth target, or always without writes), with
+// the default function less, or with any function through DepthTest.
+enum class DepthMode { none, less, any };
+
+// The depth test of any function, without a branch: each function is the set of orderings it
+// passes (<, ==, >, or unordered for a NaN), held as four uniform lane masks made once a draw.
+// Exactly the IEEE comparison the function names, lane for lane, for a few mask operations per
+// pixel group; the seven functions other than less then share one compiled fragment loop.
+template <int N>
+struct DepthTest {
+    Mask<N> less, equal, greater, unordered;
+
+    explicit DepthTest(DepthFunc f)
+        : less(f == DepthFunc::less || f == DepthFunc::lequal || f == DepthFunc::notequal ||
+               f == DepthFunc::always),
+          equal(f == DepthFunc::equal || f == DepthFunc::lequal || f == DepthFunc::gequal ||
+                f == DepthFunc::always),
+          greater(f == DepthFunc::greater || f == DepthFunc::gequal || f == DepthFunc::notequal ||
+                  f == DepthFunc::always),
+          unordered(f == DepthFunc::notequal || f == DepthFunc::always) {}
+
+    template <DepthMode M>
+    Mask<N> passes(Float<N> fragment, Float<N> stored) const {
+        if constexpr (M == DepthMode::less) return fragment < stored;
+        const Mask<N> lt = fragment<stored, eq = fragment == stored, gt = fragment> stored;
+        return (lt & less) | (eq & equal) | (gt & greater) | and_not(lt | eq | gt, unordered);
+    }
+};
 
 // RGBA8 packed as one int per pixel: round(clamp(c, 0, 1) * 255) per channel, NaN as 0, the
 // same arithmetic as to_rgba8.
@@ -50,17 +68,19 @@ struct LaneOffsets {
     }
 };
 
-template <Shader S, DepthFunc Func, bool DepthWrite, bool ColorWrite>
+template <Shader S, DepthMode Depth, bool DepthWrite, bool ColorWrite>
 class TileShader {
+    static_assert(Depth != DepthMode::none || !DepthWrite);
+
   public:
     static constexpr int N = simd::kWidth;
     static constexpr int K = S::varying_count;
     using F = Float<N>;
     using G = simd::PixelGroup<N>;
-    static constexpr bool kReadsDepth = Func != DepthFunc::always || DepthWrite;
 
-    TileShader(const S& shader, const PipelineContext& context, const Framebuffer& target)
-        : shader_(shader), context_(context), target_(target) {}
+    TileShader(const S& shader, const PipelineContext& context, const Framebuffer& target,
+               DepthFunc depth_func)
+        : shader_(shader), context_(context), target_(target), depth_test_(depth_func) {}
 
     void shade(uint32_t tile, WorkerState& counters) {
         const TileGrid& grid = context_.grid;
@@ -112,9 +132,10 @@ class TileShader {
         Mask<N> pass = covered;
         float* depth_row = nullptr;
         const ptrdiff_t stride = target_.depth ? target_.depth->width() : 0;
-        if constexpr (kReadsDepth) {
+        if constexpr (Depth != DepthMode::none) {
             depth_row = target_.depth->row(y) + x;
-            pass = pass & depth_passes<Func, N>(z, simd::load_group<N>(depth_row, stride, covered));
+            pass = pass & depth_test_.template passes<Depth>(
+                              z, simd::load_group<N>(depth_row, stride, covered));
             if (none(pass)) return;
         }
 
@@ -157,6 +178,7 @@ class TileShader {
     const S& shader_;
     const PipelineContext& context_;
     const Framebuffer& target_;
+    DepthTest<N> depth_test_;
     LaneOffsets<N> lanes_;
 };
 
