@@ -35,7 +35,7 @@ else
     rounds=${rounds:-5} frames=${frames:-8} max_triangles=10000000
 fi
 
-ensure_packages cmake make g++ libspng-dev libjpeg62-turbo-dev libtinygltf-dev libtinyobjloader-dev libbenchmark-dev \
+ensure_packages cmake make g++ libspng-dev libjpeg62-turbo-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev libbenchmark-dev \
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri gnuplot-nox python3
 
 root=${BENCH_BUILD_DIR:-build/bench-figures}

@@ -30,7 +30,7 @@ while [ $# -gt 0 ]; do
 done
 [ "$quick" -eq 1 ] && [ "$rounds" -eq 5 ] && rounds=2
 
-ensure_packages cmake make g++ libspng-dev libjpeg62-turbo-dev libtinygltf-dev libtinyobjloader-dev libbenchmark-dev \
+ensure_packages cmake make g++ libspng-dev libjpeg62-turbo-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev libbenchmark-dev \
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri assimp-testmodels python3
 
 build=${BENCH_BUILD_DIR:-build/bench-llvmpipe}

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
-ensure_packages cmake make g++ libbenchmark-dev libspng-dev libjpeg62-turbo-dev libtinygltf-dev libtinyobjloader-dev \
+ensure_packages cmake make g++ libbenchmark-dev libspng-dev libjpeg62-turbo-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev \
     libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
 
 build_for() {  # build_for DIR SIMD

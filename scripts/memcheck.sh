@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
 ensure_packages cmake make g++ valgrind libgtest-dev libspng-dev libjpeg62-turbo-dev \
-    libturbojpeg0-dev libtinygltf-dev libtinyobjloader-dev
+    libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev
 
 build=build/memcheck
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \

@@ -18,7 +18,7 @@ phases=("$@")
 [ ${#phases[@]} -eq 0 ] && phases=(suite asan tsan memcheck)
 
 # Everything at once, so a machine without root sees one apt-get line for all phases.
-ensure_packages cmake make g++ libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev libtinyobjloader-dev \
+ensure_packages cmake make g++ libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev \
     assimp-testmodels qemu-user libsdl2-dev xvfb xauth valgrind "${asan_packages[@]}"
 
 suite() {

@@ -6,7 +6,7 @@
 # Usage: configure_asan_build (sourced by the scripts in scripts/, after lib/packages.sh)
 
 asan_build=build/asan
-asan_packages=(cmake make clang-14 libclang-rt-14-dev libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev
+asan_packages=(cmake make clang-14 libclang-rt-14-dev libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev
     libtinyobjloader-dev)
 
 configure_asan_build() {

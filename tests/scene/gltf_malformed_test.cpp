@@ -435,6 +435,28 @@ TEST(GltfMalformed, DeeplyNestedExtrasDoNotOverflowTheStack) {
     EXPECT_TRUE(load_gltf((dir / "moderate.gltf").string()).ok());
 }
 
+// JSON errors come from nlohmann's parser (the one tinygltf uses), with the line and column,
+// and never quote more than a few bytes of the file, nor any byte that is not printable ASCII.
+TEST(GltfMalformed, JsonErrorsAreShortAndPrintable) {
+    const fs::path dir = scratch_dir();
+    write_base_files(dir);
+    std::string json = kBaseJson;
+    json.insert(1, "\"extras\": \"" + std::string(100000, 'a') + "\x01\x1b[31m\xff\", ");
+    write_text(dir / "long_bad_string.gltf", json);
+    const Result<Scene> r = load_gltf((dir / "long_bad_string.gltf").string());
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.status().code(), kBad);
+    const std::string& m = r.status().message();
+    EXPECT_LT(m.size(), 400u) << m.substr(0, 400);
+    EXPECT_NE(m.find("JSON syntax error at line 1, column "), std::string::npos) << m;
+    for (char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << int(uint8_t(c));
+    // A number beyond double is an error, not an infinity.
+    std::string overflow = kBaseJson;
+    overflow.insert(1, "\"extras\": [1e999], ");
+    write_text(dir / "overflow.gltf", overflow);
+    expect_failure(dir / "overflow.gltf", kBad, "number overflow");
+}
+
 TEST(GltfMalformed, RootIsNotAnObject) {
     const fs::path dir = scratch_dir();
     write_text(dir / "array.gltf", "[1, 2, 3]");

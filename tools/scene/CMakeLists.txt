@@ -18,6 +18,7 @@ add_library(tessera_scene STATIC
   demo_figure.cpp
   sdf_mesher.cpp)
 target_link_libraries(tessera_scene PUBLIC tessera tessera_io
-                      PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader)
+                      PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
+                              nlohmann_json::nlohmann_json)
 target_include_directories(tessera_scene PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_compile_options(tessera_scene PRIVATE ${TESSERA_WARNINGS})

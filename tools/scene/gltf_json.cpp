@@ -1,10 +1,12 @@
 #include "scene/gltf_json.h"
 
-#include <charconv>
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
-#include <limits>
-#include <system_error>
+#include <string>
 #include <unordered_set>
+#include <utility>
+#include <vector>
 
 namespace tessera::scene::gltf {
 
@@ -34,343 +36,161 @@ const char* json_kind_name(JsonValue::Kind kind) {
 
 namespace {
 
-void append_utf8(std::string& out, uint32_t code_point) {
-    if (code_point < 0x80) {
-        out += char(code_point);
-    } else if (code_point < 0x800) {
-        out += char(0xC0 | (code_point >> 6));
-        out += char(0x80 | (code_point & 0x3F));
-    } else if (code_point < 0x10000) {
-        out += char(0xE0 | (code_point >> 12));
-        out += char(0x80 | ((code_point >> 6) & 0x3F));
-        out += char(0x80 | (code_point & 0x3F));
-    } else {
-        out += char(0xF0 | (code_point >> 18));
-        out += char(0x80 | ((code_point >> 12) & 0x3F));
-        out += char(0x80 | ((code_point >> 6) & 0x3F));
-        out += char(0x80 | (code_point & 0x3F));
-    }
-}
-
-// Recursive descent; the depth limit bounds the recursion, so no input can exhaust the stack.
-class Parser {
+// nlohmann::json's parser (the one tinygltf parses the same text with) reports each value to
+// this handler, which builds the JsonValue tree, refuses nesting beyond the limit as it opens
+// (the parser itself keeps no recursion, so no input can exhaust the stack) and refuses a key
+// repeated in one object, which nlohmann would resolve by keeping the last and the checks by
+// reading the first.
+class TreeBuilder : public nlohmann::json_sax<nlohmann::json> {
   public:
-    Parser(std::string_view text, int max_depth) : text_(text), max_depth_(max_depth) {}
+    explicit TreeBuilder(int max_depth) : max_depth_(max_depth) {}
 
-    Result<JsonValue> parse_document() {
-        static constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
-        if (text_.substr(0, kByteOrderMark.size()) == kByteOrderMark) pos_ = kByteOrderMark.size();
-        JsonValue root;
-        if (!parse_value(root, 0)) return error_status();
-        skip_whitespace();
-        if (pos_ != text_.size()) {
-            fail("unexpected characters after the JSON value");
-            return error_status();
+    bool null() override { return add(JsonValue{}); }
+    bool boolean(bool b) override {
+        JsonValue v;
+        v.kind = JsonValue::Kind::boolean;
+        v.boolean = b;
+        return add(std::move(v));
+    }
+    bool number_integer(number_integer_t n) override { return add(number(double(n), true)); }
+    bool number_unsigned(number_unsigned_t n) override { return add(number(double(n), true)); }
+    bool number_float(number_float_t n, const string_t&) override { return add(number(n, false)); }
+    bool string(string_t& text) override {
+        JsonValue v;
+        v.kind = JsonValue::Kind::string;
+        v.string = std::move(text);
+        return add(std::move(v));
+    }
+    bool binary(binary_t&) override { return fail("binary values are not JSON"); }
+
+    bool start_object(std::size_t) override { return open(JsonValue::Kind::object); }
+    bool start_array(std::size_t) override { return open(JsonValue::Kind::array); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+
+    bool key(string_t& name) override {
+        if (!keys_.back().insert(name).second)
+            return fail("the key \"" + name.substr(0, 64) + "\" appears twice in one object");
+        pending_key_ = std::move(name);
+        return true;
+    }
+
+    bool parse_error(std::size_t, const std::string&,
+                     const nlohmann::detail::exception& e) override {
+        // "[json.exception.parse_error.101] parse error at line 1, column 9: syntax error ..."
+        // becomes "JSON syntax error at line 1, column 9: ...".
+        std::string what = e.what();
+        if (const size_t bracket = what.find("] "); bracket != std::string::npos)
+            what.erase(0, bracket + 2);
+        if (what.rfind("parse error ", 0) == 0) what.erase(0, 12);
+        // "syntax error while parsing value - invalid literal" says "invalid literal".
+        if (const size_t at = what.find("syntax error while parsing "); at != std::string::npos) {
+            const size_t dash = what.find(" - ", at);
+            if (dash != std::string::npos) what.erase(at, dash + 3 - at);
         }
-        return root;
+        what = printable(std::move(what));
+        return fail(what.rfind("at line", 0) == 0 ? "JSON syntax error " + what
+                                                  : "JSON syntax error: " + what);
+    }
+
+    Result<JsonValue> result(bool parsed) {
+        if (!parsed || !error_.empty() || !done_)
+            return Status{
+                ErrorCode::bad_format,
+                error_.empty() ? "JSON syntax error: unexpected end of the JSON text" : error_};
+        return std::move(root_);
     }
 
   private:
-    bool fail(const std::string& what) {
-        if (error_.empty()) {
-            error_ = what;
-            error_pos_ = pos_;
+    // nlohmann quotes the text it last read, which can be a whole 10 MB string of the file's
+    // bytes: only its last 40 bytes are kept, and bytes outside printable ASCII become '?'.
+    static std::string printable(std::string what) {
+        static constexpr std::string_view kLastRead = "last read: '";
+        const size_t from = what.find(kLastRead);
+        if (from != std::string::npos) {
+            const size_t start = from + kLastRead.size();
+            const size_t end =
+                what.find('\'', start) == std::string::npos ? what.size() : what.find('\'', start);
+            if (end - start > 40) what.replace(start, end - start - 40, "...");
         }
+        for (char& c : what)
+            if (uint8_t(c) < 0x20 || uint8_t(c) >= 0x7f) c = '?';
+        return what;
+    }
+
+    static JsonValue number(double value, bool integer) {
+        JsonValue v;
+        v.kind = JsonValue::Kind::number;
+        v.number = value;
+        v.integer = integer;
+        return v;
+    }
+
+    bool fail(std::string message) {
+        if (error_.empty()) error_ = std::move(message);
         return false;
     }
 
-    Status error_status() const {
-        size_t line = 1, column = 1;
-        for (size_t i = 0; i < error_pos_ && i < text_.size(); ++i) {
-            if (text_[i] == '\n') {
-                ++line;
-                column = 1;
-            } else {
-                ++column;
-            }
+    // Puts `v` where the parser is: the root, the next element of the open array, or the member
+    // of the open object whose key came last. Returns the value's place in the tree.
+    JsonValue* place(JsonValue&& v) {
+        if (open_.empty()) {
+            root_ = std::move(v);
+            done_ = true;
+            return &root_;
         }
-        return {ErrorCode::bad_format, "JSON syntax error at line " + std::to_string(line) +
-                                           " column " + std::to_string(column) + ": " + error_};
+        JsonValue& parent = *open_.back();
+        if (parent.kind == JsonValue::Kind::array) {
+            parent.array.push_back(std::move(v));
+            return &parent.array.back();
+        }
+        parent.object.push_back({std::move(pending_key_), std::move(v)});
+        return &parent.object.back().value;
     }
 
-    bool at_end() const { return pos_ >= text_.size(); }
-    char peek() const { return at_end() ? '\0' : text_[pos_]; }
-
-    void skip_whitespace() {
-        while (!at_end()) {
-            const char c = text_[pos_];
-            if (c != ' ' && c != '\t' && c != '\n' && c != '\r') break;
-            ++pos_;
-        }
-    }
-
-    bool expect_literal(std::string_view literal) {
-        if (text_.substr(pos_, literal.size()) != literal) return fail("invalid literal");
-        pos_ += literal.size();
+    bool add(JsonValue&& v) {
+        place(std::move(v));
         return true;
     }
 
-    bool parse_value(JsonValue& out, int depth) {
-        skip_whitespace();
-        if (at_end()) return fail("unexpected end of the JSON text");
-        switch (peek()) {
-            case '{':
-                return parse_object(out, depth + 1);
-            case '[':
-                return parse_array(out, depth + 1);
-            case '"':
-                out.kind = JsonValue::Kind::string;
-                return parse_string(out.string);
-            case 't':
-                out.kind = JsonValue::Kind::boolean;
-                out.boolean = true;
-                return expect_literal("true");
-            case 'f':
-                out.kind = JsonValue::Kind::boolean;
-                out.boolean = false;
-                return expect_literal("false");
-            case 'n':
-                out.kind = JsonValue::Kind::null;
-                return expect_literal("null");
-            default:
-                return parse_number(out);
-        }
-    }
-
-    bool check_depth(int depth) {
-        if (depth > max_depth_)
+    // Containers still open are never moved: only the innermost one grows.
+    bool open(JsonValue::Kind kind) {
+        if (int(open_.size()) >= max_depth_)
             return fail("arrays and objects nest more than " + std::to_string(max_depth_) +
                         " deep");
+        JsonValue v;
+        v.kind = kind;
+        open_.push_back(place(std::move(v)));
+        if (kind == JsonValue::Kind::object) keys_.emplace_back();
+        done_ = false;
         return true;
     }
 
-    bool parse_object(JsonValue& out, int depth) {
-        if (!check_depth(depth)) return false;
-        out.kind = JsonValue::Kind::object;
-        ++pos_;  // '{'
-        skip_whitespace();
-        if (peek() == '}') {
-            ++pos_;
-            return true;
-        }
-        std::unordered_set<std::string> keys;  // only for large objects
-        for (;;) {
-            skip_whitespace();
-            if (peek() != '"') return fail("expected a string as object key");
-            const size_t key_at = pos_;
-            std::string key;
-            if (!parse_string(key)) return false;
-            // JSON leaves repeated names to the reader, and readers differ (this one and the
-            // checks would see the first, tinygltf's nlohmann::json the last): refused, so
-            // that what is checked is what is drawn.
-            bool repeated = false;
-            if (out.object.size() < 16) {
-                for (const JsonMember& m : out.object) repeated = repeated || m.key == key;
-            } else {
-                if (keys.empty())
-                    for (const JsonMember& m : out.object) keys.insert(m.key);
-                repeated = !keys.insert(key).second;
-            }
-            if (repeated) {
-                pos_ = key_at;
-                return fail("the key \"" + key.substr(0, 64) + "\" appears twice in one object");
-            }
-            skip_whitespace();
-            if (peek() != ':') return fail("expected ':' after an object key");
-            ++pos_;
-            out.object.push_back(JsonMember{std::move(key), {}});
-            if (!parse_value(out.object.back().value, depth)) return false;
-            skip_whitespace();
-            if (peek() == ',') {
-                ++pos_;
-                continue;
-            }
-            if (peek() == '}') {
-                ++pos_;
-                return true;
-            }
-            return fail("expected ',' or '}' in an object");
-        }
-    }
-
-    bool parse_array(JsonValue& out, int depth) {
-        if (!check_depth(depth)) return false;
-        out.kind = JsonValue::Kind::array;
-        ++pos_;  // '['
-        skip_whitespace();
-        if (peek() == ']') {
-            ++pos_;
-            return true;
-        }
-        for (;;) {
-            out.array.emplace_back();
-            if (!parse_value(out.array.back(), depth)) return false;
-            skip_whitespace();
-            if (peek() == ',') {
-                ++pos_;
-                continue;
-            }
-            if (peek() == ']') {
-                ++pos_;
-                return true;
-            }
-            return fail("expected ',' or ']' in an array");
-        }
-    }
-
-    bool parse_hex4(uint32_t& value) {
-        if (pos_ + 4 > text_.size()) return fail("truncated \\u escape");
-        value = 0;
-        for (int i = 0; i < 4; ++i) {
-            const char c = text_[pos_++];
-            value <<= 4;
-            if (c >= '0' && c <= '9') {
-                value |= uint32_t(c - '0');
-            } else if (c >= 'a' && c <= 'f') {
-                value |= uint32_t(c - 'a' + 10);
-            } else if (c >= 'A' && c <= 'F') {
-                value |= uint32_t(c - 'A' + 10);
-            } else {
-                return fail("invalid \\u escape");
-            }
-        }
+    bool close() {
+        if (open_.back()->kind == JsonValue::Kind::object) keys_.pop_back();
+        open_.pop_back();
+        done_ = open_.empty();
         return true;
     }
 
-    bool parse_unicode_escape(std::string& out) {
-        uint32_t code = 0;
-        if (!parse_hex4(code)) return false;
-        if (code >= 0xD800 && code <= 0xDBFF) {
-            uint32_t low = 0;
-            if (text_.substr(pos_, 2) != "\\u") return fail("unpaired UTF-16 surrogate");
-            pos_ += 2;
-            if (!parse_hex4(low)) return false;
-            if (low < 0xDC00 || low > 0xDFFF) return fail("unpaired UTF-16 surrogate");
-            code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
-        } else if (code >= 0xDC00 && code <= 0xDFFF) {
-            return fail("unpaired UTF-16 surrogate");
-        }
-        append_utf8(out, code);
-        return true;
-    }
-
-    bool parse_escape(std::string& out) {
-        if (at_end()) return fail("unterminated string");
-        const char c = text_[pos_++];
-        switch (c) {
-            case '"':
-                out += '"';
-                return true;
-            case '\\':
-                out += '\\';
-                return true;
-            case '/':
-                out += '/';
-                return true;
-            case 'b':
-                out += '\b';
-                return true;
-            case 'f':
-                out += '\f';
-                return true;
-            case 'n':
-                out += '\n';
-                return true;
-            case 'r':
-                out += '\r';
-                return true;
-            case 't':
-                out += '\t';
-                return true;
-            case 'u':
-                return parse_unicode_escape(out);
-            default:
-                --pos_;
-                return fail("invalid escape in a string");
-        }
-    }
-
-    bool parse_string(std::string& out) {
-        ++pos_;  // opening quote
-        for (;;) {
-            // Copy the run up to the next quote, backslash or control character at once: data
-            // URIs make strings of many megabytes.
-            const size_t start = pos_;
-            while (!at_end()) {
-                const unsigned char c = static_cast<unsigned char>(text_[pos_]);
-                if (c == '"' || c == '\\' || c < 0x20) break;
-                ++pos_;
-            }
-            out.append(text_.substr(start, pos_ - start));
-            if (at_end()) return fail("unterminated string");
-            const char c = text_[pos_];
-            if (c == '"') {
-                ++pos_;
-                return true;
-            }
-            if (c != '\\') return fail("control character in a string");
-            ++pos_;
-            if (!parse_escape(out)) return false;
-        }
-    }
-
-    static bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
-    // Checks the RFC 8259 number grammar, then converts with from_chars (locale-independent).
-    bool parse_number(JsonValue& out) {
-        const size_t start = pos_;
-        bool integer = true;
-        if (peek() == '-') ++pos_;
-        if (peek() == '0') {
-            ++pos_;
-        } else if (is_digit(peek())) {
-            while (is_digit(peek())) ++pos_;
-        } else {
-            return fail("invalid value");
-        }
-        if (peek() == '.') {
-            integer = false;
-            ++pos_;
-            if (!is_digit(peek())) return fail("invalid number");
-            while (is_digit(peek())) ++pos_;
-        }
-        bool negative_exponent = false;
-        if (peek() == 'e' || peek() == 'E') {
-            integer = false;
-            ++pos_;
-            if (peek() == '+' || peek() == '-') negative_exponent = text_[pos_++] == '-';
-            if (!is_digit(peek())) return fail("invalid number");
-            while (is_digit(peek())) ++pos_;
-        }
-        const char* first = text_.data() + start;
-        const char* last = text_.data() + pos_;
-        double value = 0.0;
-        const auto [end, ec] = std::from_chars(first, last, value);
-        if (ec == std::errc::result_out_of_range) {
-            // Too large or too small for a double: infinity (found later as "not finite") or 0.
-            const double magnitude =
-                negative_exponent ? 0.0 : std::numeric_limits<double>::infinity();
-            value = *first == '-' ? -magnitude : magnitude;
-        } else if (ec != std::errc() || end != last) {
-            return fail("invalid number");
-        }
-        out.kind = JsonValue::Kind::number;
-        out.number = value;
-        out.integer = integer;
-        return true;
-    }
-
-    std::string_view text_;
     int max_depth_;
-    size_t pos_ = 0;
+    JsonValue root_;
+    bool done_ = false;
+    std::vector<JsonValue*> open_;
+    std::vector<std::unordered_set<std::string>> keys_;  // of each open object
+    std::string pending_key_;
     std::string error_;
-    size_t error_pos_ = 0;
 };
 
 }  // namespace
 
 Result<JsonValue> parse_json(std::string_view text, int max_depth) {
-    return Parser(text, max_depth).parse_document();
+    TreeBuilder builder(max_depth);
+    // Strict: nothing but whitespace after the value. A leading UTF-8 byte order mark is
+    // skipped by nlohmann's lexer.
+    const bool parsed = nlohmann::json::sax_parse(text.begin(), text.end(), &builder,
+                                                  nlohmann::json::input_format_t::json, true);
+    return builder.result(parsed);
 }
 
 }  // namespace tessera::scene::gltf

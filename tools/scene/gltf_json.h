@@ -1,4 +1,5 @@
-// A small JSON reader for checking a glTF file before tinygltf sees it.
+// The glTF JSON as a tree for checking the file before tinygltf sees it, read by nlohmann::json
+// (the parser tinygltf reads it with, so both agree on what the text says).
 //
 // tinygltf silently ignores a property of the wrong type (an accessor whose "bufferView" is a
 // string reads as zeros) and recurses without limit into "extras", so load_gltf first parses
@@ -20,8 +21,8 @@ struct JsonValue {
 
     Kind kind = Kind::null;
     bool boolean = false;
-    double number = 0.0;   // out-of-range literals read as +-infinity or 0
-    bool integer = false;  // a number written without fraction or exponent
+    double number = 0.0;   // a literal beyond double is a syntax error; one below reads as 0
+    bool integer = false;  // read as an integer: no fraction or exponent, within 64 bits
     std::string string;
     std::vector<JsonValue> array;
     std::vector<JsonMember> object;  // in file order
@@ -40,8 +41,9 @@ struct JsonMember {
 // A name for the kind in messages: "a string", "an object", ...
 const char* json_kind_name(JsonValue::Kind kind);
 
-// Parses RFC 8259 JSON (a leading UTF-8 byte order mark is skipped). Arrays and objects may
-// nest at most `max_depth` deep. Errors: bad_format, "JSON syntax error at line L column C: ...".
+// Parses RFC 8259 JSON (a leading UTF-8 byte order mark is skipped; strings must be UTF-8).
+// Arrays and objects may nest at most `max_depth` deep; a key repeated in one object is an
+// error. Errors: bad_format, "JSON syntax error: ..." with nlohmann's line and column.
 Result<JsonValue> parse_json(std::string_view text, int max_depth);
 
 }  // namespace tessera::scene::gltf
