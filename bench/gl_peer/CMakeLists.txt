@@ -5,7 +5,7 @@
 set(TESSERA_RENDER_DIR ${PROJECT_SOURCE_DIR}/tools/tessera-render)
 
 add_executable(tessera-compare-images compare_images.cpp)
-target_link_libraries(tessera-compare-images PRIVATE tessera_io)
+target_link_libraries(tessera-compare-images PRIVATE tessera_io tessera_scene)
 target_compile_options(tessera-compare-images PRIVATE ${TESSERA_WARNINGS})
 
 find_package(OpenGL COMPONENTS OpenGL EGL)

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "scene/json_text.h"
 #include "tessera/io/image_io.h"
 
 namespace {
@@ -48,22 +49,7 @@ Comparison compare(const ColorImage& a, const ColorImage& b) {
     return c;
 }
 
-std::string quoted(const std::string& s) {
-    std::string r = "\"";
-    for (unsigned char ch : s) {
-        if (ch == '"' || ch == '\\') {
-            r += '\\';
-            r += char(ch);
-        } else if (ch < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", ch);
-            r += buf;
-        } else {
-            r += char(ch);
-        }
-    }
-    return r + "\"";
-}
+std::string quoted(const std::string& s) { return scene::json_string(s); }
 
 int usage(const char* message) {
     std::fprintf(stderr,

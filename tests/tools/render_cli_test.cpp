@@ -138,6 +138,19 @@ TEST(RenderCli, StatsAreWrittenAndPrintedAsOneJsonLine) {
         EXPECT_NE(file.find(field), std::string::npos) << field << " in " << file;
 }
 
+// A scene whose file name is not UTF-8 (Latin-1 "caf\xe9.obj") still gets JSON stats a strict
+// parser accepts: the name's bad byte is written as U+FFFD (it used to be copied raw).
+TEST(RenderCli, StatsAreJsonWhateverBytesTheSceneNameHolds) {
+    const fs::path obj = scratch("caf\xe9.obj"), stats = scratch("latin1_stats.json");
+    write_text(obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const CommandResult r =
+        run_stdout("'" + obj.string() + "' --size 16x16 --stats " + stats.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string file = read_text(stats);
+    EXPECT_NE(file.find("caf\\ufffd.obj\""), std::string::npos) << file;
+    for (char c : file) EXPECT_LT(uint8_t(c), 0x80u) << "a raw non-ASCII byte in " << file;
+}
+
 TEST(RenderCli, SavedDemoSceneRendersTheSameImage) {
     const fs::path glb = scratch("demo.glb"), direct = scratch("direct.png"),
                    reloaded = scratch("reloaded.png");

@@ -9,6 +9,7 @@ add_library(tessera_scene STATIC
   gltf_nodes.cpp
   gltf_uris.cpp
   save_glb.cpp
+  json_text.cpp
   load_obj.cpp
   obj_scan.cpp
   mtl_library.cpp

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 
+#include "scene/json_text.h"
 #include "tessera/io/image_io.h"
 #include "tessera/simd/lanes.h"
 
@@ -19,22 +20,7 @@ double median_of(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::string quoted(const std::string& s) {
-    std::string r = "\"";
-    for (unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            r += '\\';
-            r += char(c);
-        } else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            r += buf;
-        } else {
-            r += char(c);
-        }
-    }
-    return r + "\"";
-}
+std::string quoted(const std::string& s) { return scene::json_string(s); }
 
 std::string number(double v) {
     char buf[32];
