@@ -70,12 +70,18 @@ find_library(SPNG_LIBRARY NAMES spng)
 find_path(SPNG_INCLUDE_DIR NAMES spng.h)
 find_library(JPEG_TURBO_LIBRARY NAMES jpeg)
 find_path(JPEG_TURBO_INCLUDE_DIR NAMES jpeglib.h)
-if(SPNG_LIBRARY AND SPNG_INCLUDE_DIR AND JPEG_TURBO_LIBRARY AND JPEG_TURBO_INCLUDE_DIR)
+# PNG out: zlib (which libspng-dev brings), deflating strips on several threads.
+find_library(ZLIB_LIBRARY NAMES z)
+find_path(ZLIB_INCLUDE_DIR NAMES zlib.h)
+if(SPNG_LIBRARY AND SPNG_INCLUDE_DIR AND JPEG_TURBO_LIBRARY AND JPEG_TURBO_INCLUDE_DIR AND
+   ZLIB_LIBRARY AND ZLIB_INCLUDE_DIR)
   add_library(tessera_io STATIC src/io/files.cpp src/io/image_io.cpp src/io/png_codec.cpp
-              src/io/jpeg_codec.cpp)
+              src/io/png_writer.cpp src/io/jpeg_codec.cpp)
   add_library(tessera::io ALIAS tessera_io)
-  target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${SPNG_LIBRARY} ${JPEG_TURBO_LIBRARY})
-  target_include_directories(tessera_io PRIVATE ${SPNG_INCLUDE_DIR} ${JPEG_TURBO_INCLUDE_DIR})
+  target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${SPNG_LIBRARY} ${JPEG_TURBO_LIBRARY}
+                        ${ZLIB_LIBRARY})
+  target_include_directories(tessera_io PRIVATE ${SPNG_INCLUDE_DIR} ${JPEG_TURBO_INCLUDE_DIR}
+                             ${ZLIB_INCLUDE_DIR})
   target_compile_options(tessera_io PRIVATE ${TESSERA_WARNINGS})
   set_target_properties(tessera_io PROPERTIES EXPORT_NAME io)
   set(TESSERA_HAVE_IO ON)

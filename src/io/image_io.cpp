@@ -71,14 +71,14 @@ Result<ColorImage> load_image(const std::string& path) {
     return load_image_from_memory(bytes->data(), bytes->size(), path);
 }
 
-Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
+Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options) {
     if (image.empty()) return {ErrorCode::invalid_argument, "cannot encode an empty image as PNG"};
-    return detail::encode_png(image);
+    return detail::encode_png(image, options);
 }
 
-Status save_png(const ColorImage& image, const std::string& path) {
+Status save_png(const ColorImage& image, const std::string& path, const PngOptions& options) {
     if (path.empty()) return {ErrorCode::invalid_argument, "cannot save a PNG to an empty path"};
-    Result<std::vector<uint8_t>> png = encode_png(image);
+    Result<std::vector<uint8_t>> png = encode_png(image, options);
     if (!png.ok())
         return {png.status().code(),
                 "cannot save " + in_quotes(path) + ": " + png.status().message()};

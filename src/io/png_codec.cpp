@@ -89,44 +89,4 @@ Result<ColorImage> decode_png(const uint8_t* data, size_t size, const std::strin
     return image;
 }
 
-Result<std::vector<uint8_t>> encode_png(const ColorImage& image) {
-    const std::string what = "cannot encode a " + std::to_string(image.width()) + "x" +
-                             std::to_string(image.height()) + " image as PNG";
-    Context ctx(spng_ctx_new(SPNG_CTX_ENCODER));
-    if (!ctx) return {ErrorCode::out_of_memory, what + ": out of memory"};
-    spng_ihdr ihdr{};
-    ihdr.width = uint32_t(image.width());
-    ihdr.height = uint32_t(image.height());
-    ihdr.bit_depth = 8;
-    ihdr.color_type = SPNG_COLOR_TYPE_TRUECOLOR_ALPHA;
-    int e = spng_set_option(ctx.get(), SPNG_ENCODE_TO_BUFFER, 1);
-    // zlib level 3 with the Sub and Up filters: the demo frame (1920x1080) in 114 ms and
-    // 1.42 MB, against spng's default (level 6, all five filters tried per row) in 380 ms and
-    // 1.38 MB (docs/performance.md, "PNG writing").
-    if (!e) e = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, 3);
-    if (!e)
-        e = spng_set_option(ctx.get(), SPNG_FILTER_CHOICE,
-                            SPNG_FILTER_CHOICE_SUB | SPNG_FILTER_CHOICE_UP);
-    if (!e) e = spng_set_ihdr(ctx.get(), &ihdr);
-    if (!e) {
-        e = spng_encode_image(ctx.get(), image.pixels().data(),
-                              image.pixels().size() * sizeof(Rgba8), SPNG_FMT_PNG,
-                              SPNG_ENCODE_FINALIZE);
-    }
-    if (e)
-        return {e == SPNG_EMEM ? ErrorCode::out_of_memory : ErrorCode::invalid_argument,
-                what + ": " + reason(e)};
-    size_t length = 0;
-    void* buffer = spng_get_png_buffer(ctx.get(), &length, &e);
-    if (!buffer) return {ErrorCode::out_of_memory, what + ": " + reason(e ? e : SPNG_EMEM)};
-    // spng hands the buffer over; it was made with malloc.
-    std::unique_ptr<void, decltype(&std::free)> owned(buffer, &std::free);
-    try {
-        const auto* p = static_cast<const uint8_t*>(buffer);
-        return std::vector<uint8_t>(p, p + length);
-    } catch (const std::bad_alloc&) {
-        return {ErrorCode::out_of_memory, what + ": out of memory"};
-    }
-}
-
 }  // namespace tessera::io::detail

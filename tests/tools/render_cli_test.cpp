@@ -58,11 +58,11 @@ TEST(RenderCli, HelpListsEveryOptionOfTheContract) {
     const CommandResult r = run("--help");
     ASSERT_EQ(r.status, 0);
     for (const char* option :
-         {"--size",       "--out",        "--eye",   "--target",  "--up",
-          "--fov",        "--near",       "--far",   "--shading", "--light-dir",
-          "--shadow-map", "--background", "--cull",  "--filter",  "--threads",
-          "--frames",     "--save-scene", "--stats", "1920x1080", "-0.4,-1,-0.3",
-          "0.1,0.1,0.12", "trilinear",    "1024"})
+         {"--size",       "--out",        "--eye",     "--target",    "--up",
+          "--fov",        "--near",       "--far",     "--shading",   "--light-dir",
+          "--shadow-map", "--background", "--cull",    "--filter",    "--threads",
+          "--frames",     "--save-scene", "--stats",   "--png-level", "1920x1080",
+          "-0.4,-1,-0.3", "0.1,0.1,0.12", "trilinear", "1024"})
         EXPECT_NE(r.output.find(option), std::string::npos) << option;
 }
 
@@ -149,6 +149,25 @@ TEST(RenderCli, StatsAreJsonWhateverBytesTheSceneNameHolds) {
     const std::string file = read_text(stats);
     EXPECT_NE(file.find("caf\\ufffd.obj\""), std::string::npos) << file;
     for (char c : file) EXPECT_LT(uint8_t(c), 0x80u) << "a raw non-ASCII byte in " << file;
+}
+
+// --png-level changes the file, never the picture; a level outside 0-9 is a usage error.
+TEST(RenderCli, PngLevelChangesTheFileNotThePicture) {
+    const fs::path stored = scratch("level0.png"), smallest = scratch("level9.png"),
+                   usual = scratch("level_default.png");
+    const std::string common = " --size 96x54 --shadow-map 128 --out ";
+    ASSERT_EQ(run("--png-level 0" + common + stored.string()).status, 0);
+    ASSERT_EQ(run("--png-level=9" + common + smallest.string()).status, 0);
+    ASSERT_EQ(run(common + usual.string()).status, 0);
+    EXPECT_EQ(count_differences(load(stored), load(smallest)), 0);
+    EXPECT_EQ(count_differences(load(stored), load(usual)), 0);
+    EXPECT_GT(fs::file_size(stored), fs::file_size(usual));
+    EXPECT_GE(fs::file_size(usual), fs::file_size(smallest));
+    for (const char* bad : {"--png-level 10", "--png-level -1", "--png-level fast"}) {
+        const CommandResult r = run(std::string(bad) + common + scratch("bad_level.png").string());
+        EXPECT_EQ(r.status, 2) << bad << ": " << r.output;
+        EXPECT_NE(r.output.find("--png-level"), std::string::npos) << r.output;
+    }
 }
 
 TEST(RenderCli, SavedDemoSceneRendersTheSameImage) {

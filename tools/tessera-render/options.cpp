@@ -79,6 +79,8 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         parse_size(v, o);
     } else if (name == "--out") {
         o.out = v;
+    } else if (name == "--png-level") {
+        o.png_level = to_int(v, name, 0, 9);
     } else if (name == "--eye") {
         cam.eye = to_vec3(v, name);
     } else if (name == "--target") {
@@ -248,6 +250,8 @@ constexpr const char* kHelp =
     "\n"
     "  --size WxH               output size in pixels (default 1920x1080)\n"
     "  --out FILE.png           write the last frame as a PNG (default: no file)\n"
+    "  --png-level N            PNG compression, 0 (none, fastest) to 9 (smallest);\n"
+    "                           default 1, the fastest that compresses\n"
     "  --eye x,y,z              camera position (default: the glTF camera, else the\n"
     "                           automatic camera framing the scene)\n"
     "  --target x,y,z           point looked at (default: the scene's centre)\n"

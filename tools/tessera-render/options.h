@@ -9,12 +9,14 @@
 
 #include "render/scene_renderer.h"
 #include "scene/scene_io.h"
+#include "tessera/io/image_io.h"
 
 namespace tessera::cli {
 
 struct Options {
     std::string scene;  // empty: the built-in demo
     std::string out, save_scene, stats;
+    int png_level = io::PngOptions{}.level;  // --png-level, for --out (and screenshots)
     render::RenderSettings render;
     scene::LoadOptions load;                  // --allow-outside-paths
     int threads = 0;                          // 0: all hardware threads

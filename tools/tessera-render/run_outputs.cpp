@@ -20,7 +20,10 @@ Status RunOutputs::stage_scene(const Options& o, const scene::Scene& scene) {
 
 Status RunOutputs::stage_image(const Options& o, const ColorImage& image) {
     if (o.out.empty()) return Status::success();
-    Result<std::vector<uint8_t>> png = io::encode_png(image);
+    io::PngOptions png_options;
+    png_options.level = o.png_level;
+    png_options.threads = o.threads;  // 0: the machine's, as for drawing
+    Result<std::vector<uint8_t>> png = io::encode_png(image, png_options);
     if (!png.ok()) return {png.status().code(), "--out '" + o.out + "': " + png.status().message()};
     if (Status s = files_.stage(o.out, *png, "--out"); !s.ok()) return s;
     written_.push_back(o.out);

@@ -395,7 +395,10 @@ Status Viewer::present() {
 Status Viewer::save_screenshot(const std::string& path) {
     ColorImage shot = renderer_.color();
     if (overlay_ || heat_map_) decorate(PixelView::of(shot));
-    Result<std::vector<uint8_t>> png = io::encode_png(shot);
+    io::PngOptions png_options;
+    png_options.level = options_.common.png_level;
+    png_options.threads = options_.common.threads;
+    Result<std::vector<uint8_t>> png = io::encode_png(shot, png_options);
     if (!png.ok()) return png.status();
     // As tessera-render's outputs: never over one of the scene's own files.
     io::OutputFiles out;

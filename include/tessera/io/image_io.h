@@ -44,11 +44,19 @@ Result<ImageSize> read_image_size(const void* data, size_t size, const std::stri
 // loaders read); nullptr otherwise.
 const char* image_mime_type(std::span<const uint8_t> bytes);
 
+// How PNGs are written. The default level is 1 (zlib's fastest that compresses): the demo frame
+// in a third of level 6's time for a file 14% larger (docs/performance.md, "PNG writing").
+struct PngOptions {
+    int level = 1;    // zlib's 0 (stored) to 9 (smallest)
+    int threads = 0;  // deflating in parallel; 0: the machine's hardware threads, at most 8
+};
+
 // Writes `image` as an RGBA8 PNG, whole or not at all, as write_file does (files.h: where it
 // lands for a symbolic link, a device or a FIFO; permissions).
-Status save_png(const ColorImage& image, const std::string& path);
+Status save_png(const ColorImage& image, const std::string& path, const PngOptions& options = {});
 
-// The bytes of an RGBA8 PNG of `image`.
-Result<std::vector<uint8_t>> encode_png(const ColorImage& image);
+// The bytes of an RGBA8 PNG of `image`; the same bytes for every thread count.
+// invalid_argument for an empty image or a level outside 0-9.
+Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options = {});
 
 }  // namespace tessera::io
