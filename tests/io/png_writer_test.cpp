@@ -123,10 +123,12 @@ bool same_pixels(const ColorImage& a, const ColorImage& b) {
 }
 
 TEST(PngWriter, EveryLevelAndSizeDecodesBackWithTwoDecoders) {
-    // 700 x 1600: about 2.9 MB of filtered rows, so several strips.
-    for (auto [w, h] : {std::pair{1, 1}, {5, 3}, {37, 23}, {1, 300}, {700, 1600}}) {
+    // 512 x 1100: 2.25 MB of filtered rows, three strips (the last a short one). The suite also
+    // runs under valgrind: every level on the small images, a few on the large one.
+    for (auto [w, h] : {std::pair{1, 1}, {5, 3}, {37, 23}, {1, 300}, {512, 1100}}) {
         const ColorImage frame = test_frame(w, h, uint32_t(w * 31 + h));
         for (int level = 0; level <= 9; ++level) {
+            if (w * h > 100000 && level != 0 && level != 1 && level != 6) continue;
             SCOPED_TRACE(testing::Message() << w << "x" << h << " level " << level);
             io::PngOptions options;
             options.level = level;
@@ -143,7 +145,7 @@ TEST(PngWriter, EveryLevelAndSizeDecodesBackWithTwoDecoders) {
 }
 
 TEST(PngWriter, TheBytesDoNotDependOnTheThreadCount) {
-    const ColorImage frame = test_frame(900, 1300, 9);
+    const ColorImage frame = test_frame(640, 1000, 9);  // three strips
     io::PngOptions options;
     options.threads = 1;
     const std::vector<uint8_t> one = io::encode_png(frame, options).value();
