@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command, and CI's: builds and runs the whole test suite (which replays every
 # fuzz target's committed corpus and regressions, with seeded variants of each), the same suite
-# under AddressSanitizer + UBSan and under ThreadSanitizer, and the decoders' inputs under
+# under AddressSanitizer + UBSan, the tests that start threads under ThreadSanitizer, and the
+# decoders' inputs under
 # valgrind memcheck. Nothing in it depends on a random seed, on coverage feedback or on the
 # machine's speed: the same commit always gets the same verdict. Open-ended fuzzing is
 # scripts/fuzz.sh, by hand. Installs what it needs.

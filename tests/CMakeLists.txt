@@ -9,9 +9,12 @@ include(GoogleTest)
 #   cli       the tools run as a user runs them (tools/)
 #   fuzz      fuzz/CMakeLists.txt: every fuzz target's corpus and regressions replayed
 #   slow      whole-program checks that take seconds: installing, qemu
+# Test folders not built at all: the ThreadSanitizer run (scripts/tsan.sh) leaves out those whose
+# code starts no thread, which ASan and the plain suite cover.
+set(TESSERA_SKIP_TEST_MODULES "" CACHE STRING "test folders (tests/<name>) not to build")
 function(tessera_test_module module label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
-  if(NOT sources)
+  if(NOT sources OR module IN_LIST TESSERA_SKIP_TEST_MODULES)
     return()
   endif()
   add_executable(test_${module} ${sources})
