@@ -2,8 +2,7 @@
 # The README's test command, and CI's: builds and runs the whole test suite (which replays every
 # fuzz target's committed corpus and regressions, with seeded variants of each), the same suite
 # under AddressSanitizer + UBSan, the tests that start threads under ThreadSanitizer, and the
-# decoders' inputs under
-# valgrind memcheck. Nothing in it depends on a random seed, on coverage feedback or on the
+# decoders' inputs under valgrind memcheck. Nothing in it depends on a random seed, on coverage feedback or on the
 # machine's speed: the same commit always gets the same verdict. Open-ended fuzzing is
 # scripts/fuzz.sh, by hand. Installs what it needs.
 # Usage: scripts/test.sh [suite|asan|tsan|memcheck|unit|property|cli]...
