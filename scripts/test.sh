@@ -2,9 +2,9 @@
 # The README's test command, and CI's: builds and runs the whole test suite (which replays every
 # fuzz target's committed corpus and regressions, with seeded variants of each), the same suite
 # under AddressSanitizer + UBSan, the tests that start threads under ThreadSanitizer, and the
-# decoders' inputs under valgrind memcheck. Nothing in it depends on a random seed, on coverage feedback or on the
-# machine's speed: the same commit always gets the same verdict. Open-ended fuzzing is
-# scripts/fuzz.sh, by hand. Installs what it needs.
+# decoders' inputs under valgrind memcheck. Nothing in it depends on a random seed, on coverage
+# feedback or on the machine's speed: the same commit always gets the same verdict. Open-ended
+# fuzzing is scripts/fuzz.sh, by hand. Installs what it needs.
 # Usage: scripts/test.sh [suite|asan|tsan|memcheck|unit|property|cli]...
 #   default: suite asan tsan memcheck, in that order (CI's command)
 #   unit, property, cli: the plain build's tests of that CTest label only, the loop to use while
