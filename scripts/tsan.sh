@@ -2,8 +2,8 @@
 # Builds the tests that start threads with ThreadSanitizer and runs them; the first data race or
 # lock-order inversion reported fails the run. Left out, as they start no thread (the plain and
 # ASan runs have them): the test folders of the SIMD lanes, math, images, textures, clipping,
-# setup, binning, the depth test, the reference pipeline and scene loading; the decoders'
-# fuzz inputs; installing. Installs what it needs. Extra arguments go to ctest (e.g. -R Pipeline).
+# setup, binning, the depth test and the reference pipeline; the decoders' fuzz inputs;
+# installing. Installs what it needs. Extra arguments go to ctest (e.g. -R Pipeline).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
@@ -14,7 +14,7 @@ build=build/tsan
 # -O1: a shorter build than RelWithDebInfo, runs short enough for CI, reports still readable.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=thread" \
     -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DTESSERA_WERROR=ON \
-    -DTESSERA_SKIP_TEST_MODULES="simd;math;image;texture;clip;raster;bin;fragment;reference;scene" \
+    -DTESSERA_SKIP_TEST_MODULES="simd;math;image;texture;clip;raster;bin;fragment;reference" \
     >/dev/null
 cmake --build "$build" -j"$(jobs)"
 # second_deadlock_stack: a lock-order report then shows both acquisitions, not just one.

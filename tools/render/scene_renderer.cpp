@@ -1,8 +1,10 @@
 #include "render/scene_renderer.h"
 
 #include <cmath>
+#include <optional>
 
 #include "scene/memory_budget.h"
+#include "scene/parallel_for.h"
 #include "tessera/reference.h"
 
 namespace tessera::render {
@@ -66,10 +68,19 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
     try {
         r.flat_ = flatten_scene(scene);
         r.materials_ = scene.materials;
-        for (const scene::SceneImage& image : scene.images) {
-            Result<Texture> t = Texture::from_image(image.pixels, true);
-            if (!t.ok()) return t.status();
-            r.textures_.push_back(std::move(t.value()));
+        // Mipmaps on several threads, one texture each at a time, kept in scene order.
+        std::vector<std::optional<Result<Texture>>> textures(scene.images.size());
+        scene::parallel_for(textures.size(), settings.threads, [&](size_t i) {
+            try {
+                textures[i] = Texture::from_image(scene.images[i].pixels, true);
+            } catch (const std::bad_alloc&) {
+                textures[i].reset();
+            }
+        });
+        for (std::optional<Result<Texture>>& t : textures) {
+            if (!t) throw std::bad_alloc();
+            if (!t->ok()) return t->status();
+            r.textures_.push_back(std::move(t->value()));
         }
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, "not enough memory to prepare the scene for drawing"};

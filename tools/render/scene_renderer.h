@@ -31,6 +31,8 @@ struct RenderSettings {
     // What the renderer may allocate (flattened geometry, textures with mipmaps, targets),
     // checked before anything is; 0: scene::default_memory_budget(), UINT64_MAX: no limit.
     uint64_t memory_budget_bytes = 0;
+    // Threads that build the textures (mipmaps) at create(); 0: the machine's hardware threads.
+    int threads = 0;
 };
 
 struct FrameStats {

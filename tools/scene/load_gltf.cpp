@@ -19,6 +19,7 @@
 #include "scene/gltf_nodes.h"
 #include "scene/gltf_uris.h"
 #include "scene/memory_budget.h"
+#include "scene/parallel_for.h"
 #include "scene/resource_paths.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
@@ -130,12 +131,13 @@ std::optional<Wrap> wrap_mode(int gl_wrap) {
 class SceneBuilder {
   public:
     SceneBuilder(const std::string& path, const std::string& base_dir, const tinygltf::Model& model,
-                 const ImageStash& stash, MemoryBudget& budget, Scene& scene)
+                 const ImageStash& stash, MemoryBudget& budget, int threads, Scene& scene)
         : path_(path),
           base_dir_(base_dir),
           model_(model),
           stash_(stash),
           budget_(budget),
+          threads_(threads),
           scene_(scene) {}
 
     Status build() {
@@ -426,10 +428,26 @@ class SceneBuilder {
                 !s.ok())
                 return s;
         }
-        for (auto& [gltf_image, scene_image] : image_map) {
-            Result<SceneImage> image = convert_image(gltf_image);
+        // Decoded on several threads, one image each at a time (the budget above already holds
+        // all of them), then added in glTF index order, so the scene and the first error
+        // reported do not depend on the thread count.
+        std::vector<int> order;
+        for (const auto& [gltf_image, unused] : image_map) order.push_back(gltf_image);
+        std::vector<std::optional<Result<SceneImage>>> decoded(order.size());
+        parallel_for(order.size(), threads_, [&](size_t i) {
+            try {
+                decoded[i] = convert_image(order[i]);
+            } catch (const std::bad_alloc&) {
+                decoded[i].reset();  // reported below
+            }
+        });
+        for (size_t i = 0; i < order.size(); ++i) {
+            if (!decoded[i])
+                return error("out of memory decoding " + image_label(order[i]),
+                             ErrorCode::out_of_memory);
+            Result<SceneImage>& image = *decoded[i];
             if (!image.ok()) return image.status();
-            scene_image = int(scene_.images.size());
+            image_map[order[i]] = int(scene_.images.size());
             scene_.images.push_back(std::move(*image));
         }
         for (Material& m : scene_.materials)
@@ -485,6 +503,7 @@ class SceneBuilder {
     const tinygltf::Model& model_;
     const ImageStash& stash_;
     MemoryBudget& budget_;
+    int threads_;
     Scene& scene_;
 };
 
@@ -578,7 +597,9 @@ Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options
         return s;
     file->clear();
     file->shrink_to_fit();
-    if (Status s = SceneBuilder(path, base_dir, model, stash, budget, scene).build(); !s.ok())
+    if (Status s =
+            SceneBuilder(path, base_dir, model, stash, budget, options.threads, scene).build();
+        !s.ok())
         return s;
     return scene;
 }

@@ -20,6 +20,9 @@ struct LoadOptions {
     // the images' headers before any is decoded (memory_budget.h); 0: default_memory_budget(),
     // UINT64_MAX: no limit. Over it, loading is out_of_memory naming the file and both sizes.
     uint64_t memory_budget_bytes = 0;
+    // Threads that decode a glTF's images, one image each at a time; 0: the machine's hardware
+    // threads. The scene is the same for every count.
+    int threads = 0;
 };
 
 // What a loaded image costs: its RGBA8 pixels and the file's bytes.

@@ -125,6 +125,8 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         r.filter = to_choice(v, name, kFilters);
     } else if (name == "--threads") {
         o.threads = to_int(v, name, 1, 256);
+        o.load.threads = o.threads;
+        o.render.threads = o.threads;
     } else if (name == "--tile-size") {
         o.tile_size = to_int(v, name, 8, 256);
         if (o.tile_size & (o.tile_size - 1)) throw Bad{"--tile-size must be a power of two"};
