@@ -107,9 +107,9 @@ TEST(Clip, InsideAndOutsideNeedNoPolygon) {
         ClipResult::outside);
 }
 
-// One vertex on the eye's side of the near plane makes a quadrilateral, two make a triangle, one beyond
-// each of near and far a pentagon; every
-// vertex of the result is inside all planes and on the input's edges, the winding is kept.
+// One vertex on the eye's side of the near plane makes a quadrilateral, two make a triangle, one
+// beyond each of near and far a pentagon; every vertex of the result is inside all planes and on
+// the input's edges, the winding is kept.
 TEST(Clip, NearPlaneCutsIntoAPolygonOnTheEdges) {
     const ClipSpace s = ClipSpace::for_target(kWidth, kHeight);
     struct Case {
