@@ -109,6 +109,16 @@ TEST(ExtremeScale, ScenesOf1e30And1eMinus30DrawThePictureThatExists) {
         }
 }
 
+// Positions among float's denormals (1e-42, a few bits of precision left): the render scale stays
+// a finite power of two and the scene is drawn (coarsely: the positions themselves are rounded).
+TEST(ExtremeScale, ADenormalSceneIsDrawn) {
+    const scene::Scene s = card_and_floor(1e-42f, true);
+    EXPECT_EQ(render::render_scale_for_radius(1e-44), 0x1p127f);
+    const render::FlatScene flat = render::flatten_scene(s);
+    EXPECT_TRUE(std::isfinite(flat.bounds.render_scale));
+    expect_drawn(render(s, settings(Shading::unlit)));
+}
+
 // Explicit camera options are world units: scaled with the scene, the picture stays.
 TEST(ExtremeScale, ExplicitCameraOptionsScaleWithTheScene) {
     RenderSettings s = settings(Shading::lit);

@@ -114,7 +114,8 @@ float render_scale_for_radius(double radius) {
     constexpr double kLimit = 1099511627776.0;  // 2^40
     if (!(radius > 0.0) || !std::isfinite(radius) || (radius <= kLimit && radius >= 1.0 / kLimit))
         return 1.0f;
-    return std::ldexp(1.0f, -std::ilogb(radius));
+    // Within float's exponents: a radius among the denormals (1e-44) gets 2^127, not infinity.
+    return std::ldexp(1.0f, std::clamp(-std::ilogb(radius), -126, 127));
 }
 
 mat4 camera_projection(const ViewCamera& camera, float aspect) {
