@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "eight_images_scene.h"
+#include "scene/gltf_writer.h"
 #include "scene/scene_io.h"
 #include "tessera/io/image_io.h"
 
@@ -13,13 +14,6 @@ namespace tessera::scene {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-    const fs::path dir = fs::path(TESSERA_TEST_TMPDIR) / "parallel_images" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 // Image i is (i + 1) x (2i + 1) pixels of one colour of its own.
 void write_distinct_images(const fs::path& dir) {
@@ -32,7 +26,7 @@ void write_distinct_images(const fs::path& dir) {
 }
 
 TEST(ParallelImages, TheSceneIsTheSameForEveryThreadCount) {
-    const fs::path dir = fresh_dir("same");
+    const fs::path dir = gltf_test::scratch_dir();
     const fs::path gltf = scene_test::write_eight_images_scene(dir, {});
     write_distinct_images(dir);
     for (int threads : {1, 2, 3, 8}) {
@@ -54,7 +48,7 @@ TEST(ParallelImages, TheSceneIsTheSameForEveryThreadCount) {
 }
 
 TEST(ParallelImages, TheFirstBadImageIsReportedForEveryThreadCount) {
-    const fs::path dir = fresh_dir("bad");
+    const fs::path dir = gltf_test::scratch_dir();
     const fs::path gltf = scene_test::write_eight_images_scene(dir, {});
     write_distinct_images(dir);
     // Images 2 and 5 keep a valid header (they pass the budget check) and lose their pixels.
