@@ -37,14 +37,17 @@ add_library(tessera STATIC
   src/math/mat4.cpp
   src/image/image.cpp
   src/texture/texture.cpp
-  src/clip/clip.cpp
-  src/raster/triangle_setup.cpp
   src/draw/validate_draw.cpp
+  src/geometry/clip.cpp
+  src/geometry/triangle_setup.cpp
+  src/geometry/primitive_setup.cpp
   src/threads/thread_pool.cpp
   src/bin/binner.cpp
   src/raster/rasterizer.cpp
   src/pipeline/pipeline_context.cpp
-  src/pipeline/fast_draw.cpp
+  src/pipeline/memory_plan.cpp
+  src/pipeline/draw_loop.cpp
+  src/pipeline/pipeline.cpp
 )
 add_library(tessera::tessera ALIAS tessera)
 target_include_directories(tessera PUBLIC

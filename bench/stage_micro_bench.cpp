@@ -1,12 +1,14 @@
 // The fast pipeline's stages one at a time, each timed alone on one worker, driven through the
-// internal interfaces of include/tessera/detail/ exactly as fast_draw drives them:
+// library's internal interfaces (src/pipeline, src/bin, src/raster) and the shader's kernel
+// table (include/tessera/kernel/) exactly as the batch loop (src/pipeline/draw_loop.cpp) drives
+// them:
 //
 //   BM_Stage_VertexAndBin  vertex_and_bin: vertex cache, vertex shader, clipping, fixed-point
 //                          setup, face buffer, then binning (the vertex_ms counter is the
 //                          vertex part alone, as the library's own timer measures it)
 //   BM_Stage_Binning       bin_face over an already set-up face buffer
 //   BM_Stage_Rasterize     rasterize_tile over already binned tiles: 8x8 blocks, coverage masks
-//   BM_Stage_Fragment      TileShader::shade over already rasterized tiles: early depth test,
+//   BM_Stage_Fragment      the tile kernel over already rasterized tiles: early depth test,
 //                          interpolation, the fragment shader, masked writes
 //
 // Each runs on one batch of the size the pipeline picks by itself (default_batch_triangles: a
@@ -20,6 +22,10 @@
 #include <random>
 #include <vector>
 
+#include "bin/binner.h"
+#include "pipeline/draw_loop.h"
+#include "pipeline/memory_plan.h"
+#include "raster/rasterizer.h"
 #include "tessera/image.h"
 #include "tessera/math/mat4.h"
 #include "tessera/pipeline.h"
@@ -95,8 +101,8 @@ class StageRig {
         depth_.clear(1.0f);
     }
 
-    static constexpr size_t kStride =
-        (sizeof(FaceShading<StageShader::varying_count>) + 15) / 16 * 16;
+    static constexpr size_t kStride = shading_stride<StageShader::varying_count>();
+    static constexpr const ShaderKernels& kKernels = kShaderKernels<StageShader>;
 
     WorkerState& worker() { return context_->workers[0]; }
     TileGrid& grid() { return context_->grid; }
@@ -106,9 +112,8 @@ class StageRig {
         begin_batch(*context_);
         worker().cache_tags.assign(kVertexCacheSize, kNoVertex);
         worker().stats = {};
-        vertex_and_bin(shader_, std::span<const vec4>(work_.vertices),
-                       Indices(std::span<const uint32_t>(work_.indices)), 0, triangles_,
-                       DrawState{}, shape_, worker(), grid(), worker().stats);
+        vertex_and_bin(kKernels, &shader_, work_.vertices.data(), indices_, 0, triangles_,
+                       DrawState{}, shape_, worker(), grid());
     }
 
     // Binning again over the same faces: bins and the tile queue emptied, faces kept.
@@ -120,7 +125,7 @@ class StageRig {
         const uint32_t active = g.queue_size.load();
         for (uint32_t i = 0; i < active; ++i) g.queued[g.queue[i]].store(0);
         g.queue_size.store(0);
-        for (size_t i = 0; i < w.faces.size(); ++i) bin_face(w.faces[i], uint32_t(i), w, g);
+        for (size_t i = 0; i < w.faces.size(); ++i) bin_face(w.faces.raster[i], uint32_t(i), w, g);
     }
 
     // Rasterization again of every active tile: coverage masks emptied, bins kept.
@@ -136,10 +141,12 @@ class StageRig {
     void shade_all() {
         TileGrid& g = grid();
         const Framebuffer target{&color_, &depth_};
-        TileShader<StageShader, true, true, true> shader(shader_, *context_, target,
-                                                         DepthFunc::less);
+        const ShaderKernels::TileKernel shade_tile =
+            choose_tile_kernel(kKernels, DrawState{}, target);
+        const TileJob job{context_->worker_faces.data(), g.tile_size, &target, DepthFunc::less};
         const uint32_t active = g.queue_size.load();
-        for (uint32_t i = 0; i < active; ++i) shader.shade(g.queue[i], worker());
+        for (uint32_t i = 0; i < active; ++i)
+            shade_tile(&shader_, job, g.masks[g.queue[i]], worker().shaded);
     }
 
     void clear_depth() { depth_.clear(1.0f); }
@@ -147,6 +154,7 @@ class StageRig {
 
   private:
     const Workload& work_;
+    Indices indices_{std::span<const uint32_t>(work_.indices)};
     size_t triangles_;  // the batch: the workload's first triangles
     std::unique_ptr<PipelineContext> context_;
     StageShader shader_;
@@ -203,14 +211,14 @@ void BM_Stage_Fragment(benchmark::State& state) {
     rig.vertex_and_bin_all();
     rig.rasterize_all();
     rig.shade_all();
-    const uint64_t fragments0 = rig.worker().fragments;
+    const uint64_t fragments0 = rig.worker().shaded.fragments;
     for (auto _ : state) {
         state.PauseTiming();
         rig.clear_depth();
         state.ResumeTiming();
         rig.shade_all();
     }
-    const uint64_t fragments = rig.worker().fragments - fragments0;
+    const uint64_t fragments = rig.worker().shaded.fragments - fragments0;
     state.counters["fragments"] = double(fragments) / double(state.iterations());
     state.SetItemsProcessed(int64_t(fragments));
 }

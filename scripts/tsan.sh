@@ -14,7 +14,7 @@ build=build/tsan
 # -O1: a shorter build than RelWithDebInfo, runs short enough for CI, reports still readable.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=thread" \
     -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DTESSERA_WERROR=ON \
-    -DTESSERA_SKIP_TEST_MODULES="simd;math;image;texture;clip;raster;bin;fragment;reference" \
+    -DTESSERA_SKIP_TEST_MODULES="simd;math;image;texture;geometry;bin;fragment;reference" \
     >/dev/null
 cmake --build "$build" -j"$(jobs)"
 # second_deadlock_stack: a lock-order report then shows both acquisitions, not just one.

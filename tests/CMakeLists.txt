@@ -26,7 +26,7 @@ function(tessera_test_module module label)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240 LABELS ${label})
 endfunction()
 
-foreach(module simd math image texture clip raster bin fragment threads reference)
+foreach(module simd math image texture geometry bin fragment threads reference)
   tessera_test_module(${module} unit)
 endforeach()
 tessera_test_module(pipeline property)

@@ -20,14 +20,18 @@
 #include <memory>
 #include <span>
 
-#include "tessera/detail/fast_draw.h"
 #include "tessera/draw.h"
 #include "tessera/image.h"
+#include "tessera/kernel/shader_kernels.h"
 #include "tessera/pipeline_config.h"
 #include "tessera/shader.h"
 #include "tessera/status.h"
 
 namespace tessera {
+
+namespace detail {
+struct PipelineContext;  // threads, tile grid, bins, face and mask buffers: src/pipeline
+}
 
 class Pipeline {
   public:
@@ -63,7 +67,8 @@ class Pipeline {
     template <Shader S>
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
-        return detail::fast_draw(*context_, shader, vertices, indices, state, target);
+        return draw_with(detail::kShaderKernels<S>, &shader, vertices.data(), vertices.size(),
+                         indices, state, target);
     }
 
     int thread_count() const;
@@ -96,11 +101,18 @@ class Pipeline {
     // Errors: invalid_argument for a size outside 1x1 .. kMaxImageSize squared.
     template <Shader S>
     Result<size_t> required_memory_bytes(int width, int height, size_t triangles) const {
-        return detail::required_memory_bytes(*context_, width, height, triangles, S::varying_count,
-                                             detail::shading_stride<S::varying_count>());
+        return required_memory_bytes_for(width, height, triangles, S::varying_count,
+                                         detail::shading_stride<S::varying_count>());
     }
 
   private:
+    // The draw, whatever the shader: `kernels` are the shader's vertex and fragment stages.
+    Result<DrawStats> draw_with(const detail::ShaderKernels& kernels, const void* shader,
+                                const void* vertices, size_t vertex_count, const Indices& indices,
+                                const DrawState& state, const Framebuffer& target);
+    Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
+                                             int varying_count, size_t shading_stride) const;
+
     explicit Pipeline(std::unique_ptr<detail::PipelineContext> context);
     std::unique_ptr<detail::PipelineContext> context_;
 };

@@ -3,18 +3,18 @@
 // obviously right over being fast: every pixel of the bounding box is tested with the exact
 // 64-bit edge functions, and interpolation uses double-precision barycentrics.
 //
-// It shares with every pipeline only the pieces that define the picture: clipping (clip.h) and
-// fixed-point setup (triangle_setup.h).
+// It shares with every pipeline only the pieces that define the picture: clipping and
+// fixed-point setup (setup_primitive, kernel/primitive_setup.h).
 #pragma once
 
 #include <cmath>
 #include <span>
 #include <string>
 
-#include "tessera/detail/primitive_setup.h"
-#include "tessera/detail/validate_draw.h"
 #include "tessera/draw.h"
 #include "tessera/image.h"
+#include "tessera/kernel/primitive_setup.h"
+#include "tessera/kernel/validate_draw.h"
 #include "tessera/shader.h"
 #include "tessera/status.h"
 
@@ -140,6 +140,7 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
     DrawStats stats;
     stats.triangles_in = indices.size() / 3;
     std::array<ClipVertex, kMaxClippedVertices> polygon;
+    SetUpTriangle triangles[kMaxSetUpTriangles];
 
     for (size_t t = 0; t < indices.size(); t += 3) {
         ClipVertex corner[3];
@@ -148,10 +149,9 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
             corner[i].position = out.position;
             for (int j = 0; j < K; ++j) corner[i].varyings[j] = out.varyings[j];
         }
-        setup_primitive(corner, K, state.cull, shape, polygon, stats,
-                        [&](const TriangleSetup& setup, const ClipVertex* const v[3]) {
-                            reference_rasterize(shader, setup, v, state, target, stats);
-                        });
+        const int count = setup_primitive(corner, K, state.cull, shape, polygon, stats, triangles);
+        for (int k = 0; k < count; ++k)
+            reference_rasterize(shader, triangles[k].setup, triangles[k].v, state, target, stats);
     }
     return stats;
 }

@@ -1,9 +1,10 @@
 // Binning (seed section 3.2): a face goes into this worker's bin of every tile in its bounding
 // box that the three half-spaces do not reject.
+#include "bin/binner.h"
+
 #include <algorithm>
 
-#include "tessera/detail/edge_bounds.h"
-#include "tessera/detail/fast_context.h"
+#include "geometry/edge_bounds.h"
 
 namespace tessera::detail {
 

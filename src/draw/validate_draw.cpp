@@ -1,6 +1,6 @@
 #include <string>
 
-#include "tessera/detail/validate_draw.h"
+#include "tessera/kernel/validate_draw.h"
 
 namespace tessera::detail {
 

@@ -1,10 +1,11 @@
 // Rasterization (seed section 3.3): per tile, the faces of every worker's bin in worker order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
 // pixels at a time. Output: coverage masks for the fragment stage.
+#include "raster/rasterizer.h"
+
 #include <algorithm>
 
-#include "tessera/detail/edge_bounds.h"
-#include "tessera/detail/fast_context.h"
+#include "geometry/edge_bounds.h"
 #include "tessera/simd/pixel_group.h"
 
 namespace tessera::detail {
@@ -77,7 +78,7 @@ uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by) {
 // Collects one tile's masks as spans of the worker's segmented buffer.
 class MaskWriter {
   public:
-    MaskWriter(CoverageBuffer& buffer, std::vector<CoverageBuffer::Span>& spans)
+    MaskWriter(CoverageBuffer& buffer, std::vector<CoverageSpan>& spans)
         : buffer_(buffer), spans_(spans) {}
     void emit(uint64_t bits, uint32_t face, int x, int y, MaskKind kind) {
         CoverageMask& m = buffer_.append();
@@ -89,7 +90,7 @@ class MaskWriter {
 
   private:
     CoverageBuffer& buffer_;
-    std::vector<CoverageBuffer::Span>& spans_;
+    std::vector<CoverageSpan>& spans_;
 };
 
 }  // namespace
@@ -112,7 +113,7 @@ void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
                 ++out.masks_tile;
                 continue;
             }
-            const RasterFace& face = worker.faces[index];
+            const RasterFace& face = worker.faces.raster[index];
             const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);

@@ -1,4 +1,4 @@
-#include "tessera/detail/thread_pool.h"
+#include "threads/thread_pool.h"
 
 #include <algorithm>
 #include <utility>

@@ -12,7 +12,8 @@
 #include <vector>
 
 #include "reference/support.h"
-#include "tessera/detail/fast_context.h"
+#include "bin/binner.h"
+#include "geometry/triangle_setup.h"
 
 namespace tessera::test {
 namespace {

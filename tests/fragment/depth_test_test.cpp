@@ -1,4 +1,4 @@
-// The fragment stage's depth test (DepthTest in include/tessera/detail/fast_fragment.h): for every
+// The fragment stage's depth test (DepthTest in include/tessera/kernel/fragment_stage.h): for every
 // function and every lane width, lane for lane the IEEE comparison the function names, checked
 // against the C++ operators (reference's depth_test_passes) on values that include NaN, both
 // zeros, infinities and equal pairs.
@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "tessera/detail/fast_fragment.h"
+#include "tessera/kernel/fragment_stage.h"
 #include "tessera/reference.h"
 
 namespace tessera::detail {

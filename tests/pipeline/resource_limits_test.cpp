@@ -8,6 +8,7 @@
 #include <string>
 
 #include "pipeline/compare.h"
+#include "pipeline/pipeline_context.h"  // kCoverageSegmentBytes
 #include "pipeline/scenes.h"
 #include "texture/address_space_limit.h"
 

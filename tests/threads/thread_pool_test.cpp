@@ -1,7 +1,7 @@
 // The worker pool (src/threads/thread_pool.cpp): every worker index once per run, all at once,
 // the caller as worker 0, exceptions carried to the caller after every worker has returned, and
 // a pool that stays usable after them.
-#include "tessera/detail/thread_pool.h"
+#include "threads/thread_pool.h"
 
 #include <gtest/gtest.h>
 

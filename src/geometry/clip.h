@@ -10,28 +10,9 @@
 
 #include <array>
 
-#include "tessera/math/vec.h"
-#include "tessera/shader.h"
+#include "tessera/kernel/primitive_setup.h"
 
 namespace tessera::detail {
-
-// Pixels of guard band beyond each edge of the target: post-clip window coordinates lie in
-// [-kGuardBandPixels, size + kGuardBandPixels], which with 8 sub-pixel bits is within +-2^22.
-inline constexpr int kGuardBandPixels = 8192;
-
-// Sutherland-Hodgman against six planes adds at most one vertex per plane.
-inline constexpr int kMaxClippedVertices = 3 + 6;
-
-struct ClipVertex {
-    vec4 position;
-    std::array<float, kMaxVaryings> varyings;
-};
-
-// The guard-band factors g_x, g_y for a target of this size.
-struct ClipSpace {
-    float guard_x, guard_y;
-    static ClipSpace for_target(int width, int height);
-};
 
 enum class ClipResult {
     inside,   // entirely inside all planes: draw the input triangle unchanged

@@ -1,34 +1,21 @@
-// From three shaded vertices to set-up triangles ready to rasterize: the NaN/Inf check,
-// clipping, the viewport transform and fixed-point setup with culling. Every pipeline runs
-// each triangle through this one function, so they agree on which triangles exist, where
-// their vertices snap to, and how they are counted.
-#pragma once
+// The one path from three shaded vertices to set-up triangles (kernel/primitive_setup.h).
+#include "tessera/kernel/primitive_setup.h"
 
 #include <cmath>
 
-#include "tessera/detail/clip.h"
-#include "tessera/detail/triangle_setup.h"
-#include "tessera/draw.h"
+#include "geometry/clip.h"
+#include "geometry/triangle_setup.h"
 
 namespace tessera::detail {
 
-struct TargetShape {
-    int width, height;
-    ClipSpace space;
-};
-
-// Calls emit(setup, v) for each triangle to rasterize, where v[i] is the clip vertex of
-// setup.v[i] (varyings included). `polygon` is scratch space for clipping.
-template <class Emit>
-void setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
-                     const TargetShape& target,
-                     std::array<ClipVertex, kMaxClippedVertices>& polygon, DrawStats& stats,
-                     Emit&& emit) {
+int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
+                    const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
+                    DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]) {
     for (const ClipVertex& c : corner) {
         for (int i = 0; i < 4; ++i) {
             if (!std::isfinite(c.position[i])) {
                 ++stats.triangles_invalid;
-                return;
+                return 0;
             }
         }
     }
@@ -39,7 +26,7 @@ void setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode 
                           count)) {
         case ClipResult::outside:
             ++stats.triangles_culled;
-            return;
+            return 0;
         case ClipResult::inside:
             break;
         case ClipResult::clipped:
@@ -53,24 +40,23 @@ void setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode 
         // After clipping w >= 0; w == 0 only for the degenerate clip-space origin.
         if (!(poly[i]->position.w > 0.0f)) {
             ++stats.triangles_culled;
-            return;
+            return 0;
         }
         window[i] = to_window(poly[i]->position, target.width, target.height);
     }
-    bool any_drawn = false;
+    int emitted = 0;
     for (int i = 1; i + 1 < count; ++i) {
-        TriangleSetup setup;
+        SetUpTriangle& t = out[emitted];
         if (setup_triangle(window[0], window[i], window[i + 1], cull, target.width, target.height,
-                           setup) != SetupResult::ok)
+                           t.setup) != SetupResult::ok)
             continue;
         const int fan[3] = {0, i, i + 1};
-        const ClipVertex* v[3];
-        for (int k = 0; k < 3; ++k) v[k] = poly[fan[setup.order[k]]];
-        ++stats.triangles_rasterized;
-        any_drawn = true;
-        emit(setup, v);
+        for (int k = 0; k < 3; ++k) t.v[k] = poly[fan[t.setup.order[k]]];
+        ++emitted;
     }
-    if (!any_drawn) ++stats.triangles_culled;
+    stats.triangles_rasterized += uint64_t(emitted);
+    if (emitted == 0) ++stats.triangles_culled;
+    return emitted;
 }
 
 }  // namespace tessera::detail

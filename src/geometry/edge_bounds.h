@@ -2,7 +2,7 @@
 // of pixels: an affine function is extreme at corners, chosen by the signs of its slopes.
 #pragma once
 
-#include "tessera/detail/triangle_setup.h"
+#include "tessera/kernel/primitive_setup.h"
 
 namespace tessera::detail {
 

@@ -6,8 +6,7 @@
 #include <array>
 #include <cmath>
 
-#include "tessera/detail/clip.h"
-#include "tessera/detail/triangle_setup.h"
+#include "tessera/kernel/primitive_setup.h"
 #include "tessera/shader.h"
 
 namespace tessera::detail {
@@ -77,6 +76,12 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
     }
     f.front_facing = t.front_facing;
     return f;
+}
+
+// Bytes of one face's shading data in a FaceBuffer: FaceShading<K> rounded up to 16 bytes.
+template <int K>
+constexpr size_t shading_stride() {
+    return (sizeof(FaceShading<K>) + 15) / 16 * 16;
 }
 
 }  // namespace tessera::detail

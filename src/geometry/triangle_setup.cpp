@@ -1,4 +1,4 @@
-#include "tessera/detail/triangle_setup.h"
+#include "geometry/triangle_setup.h"
 
 #include <algorithm>
 #include <cmath>

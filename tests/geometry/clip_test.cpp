@@ -1,8 +1,8 @@
-// Clipping in homogeneous clip space (src/clip/clip.cpp), checked against what the planes mean:
+// Clipping in homogeneous clip space (src/geometry/clip.cpp), checked against what the planes mean:
 // outcodes from the plane inequalities, polygons whose vertices lie inside every plane and on
 // the original triangle's edges, varyings interpolated with the positions' parameter, and the
 // triangle's winding kept. Expectations are computed here in double, not by the clipper.
-#include "tessera/detail/clip.h"
+#include "geometry/clip.h"
 
 #include <gtest/gtest.h>
 

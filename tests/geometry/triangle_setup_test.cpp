@@ -1,7 +1,7 @@
-// Triangle setup (src/raster/triangle_setup.cpp): the viewport transform and snapping, facing and
+// Triangle setup (src/geometry/triangle_setup.cpp): the viewport transform and snapping, facing and
 // culling, the edge functions and the bounding box, each checked against its definition in
 // triangle_setup.h; coverage against the geometric fill rule of tests/reference/support.h.
-#include "tessera/detail/triangle_setup.h"
+#include "geometry/triangle_setup.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Sutherland-Hodgman polygon clipping in homogeneous coordinates.
-#include "tessera/detail/clip.h"
+#include "geometry/clip.h"
 
 #include <cmath>
 

@@ -5,9 +5,11 @@
 // default four lane masks (DepthTest): the loop carries no branch on any of them.
 #pragma once
 
-#include "tessera/detail/face_shading.h"
-#include "tessera/detail/fast_context.h"
+#include <span>
+
 #include "tessera/image.h"
+#include "tessera/kernel/face_shading.h"
+#include "tessera/kernel/stage_io.h"
 #include "tessera/shader.h"
 #include "tessera/simd/pixel_group.h"
 
@@ -78,23 +80,21 @@ class TileShader {
     using F = Float<N>;
     using G = simd::PixelGroup<N>;
 
-    TileShader(const S& shader, const PipelineContext& context, const Framebuffer& target,
-               DepthFunc depth_func)
-        : shader_(shader), context_(context), target_(target), depth_test_(depth_func) {}
+    TileShader(const S& shader, const TileJob& job)
+        : shader_(shader), job_(job), target_(*job.target), depth_test_(job.depth_func) {}
 
-    void shade(uint32_t tile, WorkerState& counters) {
-        const TileGrid& grid = context_.grid;
-        for (const CoverageBuffer::Span& span : grid.masks[tile]) {
+    void shade(std::span<const CoverageSpan> tile_masks, ShadeCounters& counters) {
+        for (const CoverageSpan& span : tile_masks) {
             for (uint32_t i = 0; i < span.count; ++i) {
                 const CoverageMask& m = span.masks[i];
-                const WorkerState& owner = context_.workers[m.face >> kFaceIndexBits];
+                const FaceBuffer& owner = *job_.faces[m.face >> kFaceIndexBits];
                 const size_t index = m.face & (kMaxFacesPerWorker - 1);
                 const auto& face = *reinterpret_cast<const FaceShading<K>*>(
-                    owner.shading.data() + index * owner.shading_stride);
+                    owner.shading.data() + index * owner.stride);
                 if (m.kind == MaskKind::tile) {
                     // Whole tiles are walked block by block, to stay in the L1 cache.
-                    for (int by = 0; by < grid.tile_size; by += kBlockSize)
-                        for (int bx = 0; bx < grid.tile_size; bx += kBlockSize)
+                    for (int by = 0; by < job_.tile_size; by += kBlockSize)
+                        for (int bx = 0; bx < job_.tile_size; bx += kBlockSize)
                             shade_block(face, m.block_x + bx, m.block_y + by, ~0ull, counters);
                 } else {
                     shade_block(face, m.block_x, m.block_y, m.bits, counters);
@@ -105,7 +105,7 @@ class TileShader {
 
   private:
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
-                     WorkerState& counters) {
+                     ShadeCounters& counters) {
         constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
         const float z_block =
             float(face.z_ref + face.z_ref_dx * (double(bx) + 0.5 - double(face.x0)) +
@@ -119,7 +119,7 @@ class TileShader {
     }
 
     void shade_group(const FaceShading<K>& face, int bx, int by, int gx, int gy, float z_block,
-                     uint32_t group_bits, WorkerState& counters) {
+                     uint32_t group_bits, ShadeCounters& counters) {
         const int x = bx + gx, y = by + gy;
         const Mask<N> covered = Mask<N>::from_bits(group_bits);
         const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;  // in the block
@@ -176,10 +176,18 @@ class TileShader {
     }
 
     const S& shader_;
-    const PipelineContext& context_;
+    const TileJob& job_;
     const Framebuffer& target_;
     DepthTest<N> depth_test_;
     LaneOffsets<N> lanes_;
 };
+
+// The fragment stage of one tile: its coverage masks, in order.
+template <Shader S, DepthMode Depth, bool DepthWrite, bool ColorWrite>
+void shade_tile(const void* shader, const TileJob& job, std::span<const CoverageSpan> tile_masks,
+                ShadeCounters& counters) {
+    TileShader<S, Depth, DepthWrite, ColorWrite>(*static_cast<const S*>(shader), job)
+        .shade(tile_masks, counters);
+}
 
 }  // namespace tessera::detail

@@ -1,10 +1,11 @@
-// The parts of a fast draw that do not depend on the shader.
+// A draw's memory plan and batch size, and the buffers sized from them.
+#include "pipeline/memory_plan.h"
+
 #include <unistd.h>
 
 #include <algorithm>
 #include <string>
 
-#include "tessera/pipeline.h"
 
 namespace tessera::detail {
 
@@ -21,7 +22,7 @@ size_t DrawMemoryPlan::cache_floats() const {
 
 size_t DrawMemoryPlan::grid_bytes() const {
     const size_t n = size_t(tiles);
-    size_t bytes = n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageBuffer::Span>) +
+    size_t bytes = n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageSpan>) +
                         sizeof(uint32_t));
     if (tile_stats) bytes += n * sizeof(TileStats);
     return bytes;
@@ -111,57 +112,14 @@ void prepare_draw(PipelineContext& context, int width, int height, int varying_c
     }
     for (size_t i = 0; i < context.workers.size(); ++i) {
         WorkerState& w = context.workers[i];
-        w.shading_stride = shading_stride;
+        w.faces.stride = shading_stride;
         w.cache_tags.assign(kVertexCacheSize, kNoVertex);
         if (w.cache_data.size() != plan.cache_floats())
             w.cache_data = std::vector<float>(plan.cache_floats());
         const size_t slice = plan.slice(int(i));
-        w.faces.reserve(slice);
-        w.shading.reserve(slice * shading_stride);
+        w.faces.raster.reserve(slice);
+        w.faces.shading.reserve(slice * shading_stride);
     }
-}
-
-void collect_batch_counters(PipelineContext& context, DrawStats& stats, double raster_ms,
-                            double fragment_ms) {
-    PipelineCounters& c = context.counters;
-    double vertex_ms = 0, binning_ms = 0;
-    for (WorkerState& w : context.workers) {
-        // The slowest worker sets the pace of a phase.
-        vertex_ms = std::max(vertex_ms, w.vertex_ms);
-        binning_ms = std::max(binning_ms, w.binning_ms);
-        c.vertex_cache_lookups += w.cache_lookups;
-        c.vertex_cache_hits += w.cache_hits;
-        c.triangles_binned += w.binned;
-        c.bin_entries += w.bin_entries;
-        c.masks_tile += w.masks_tile;
-        c.masks_block += w.masks_block;
-        c.masks_partial += w.masks_partial;
-        c.fragments_shaded += w.fragments;
-        c.fragments_discarded += w.discarded;
-        stats.fragments_shaded += w.fragments;
-        stats.fragments_discarded += w.discarded;
-    }
-    clear_batch_counters(context);
-    c.vertex_ms += vertex_ms;
-    c.binning_ms += binning_ms;
-    c.raster_ms += raster_ms;
-    c.fragment_ms += fragment_ms;
-    c.tiles_active += context.grid.queue_size.load();
-    ++c.batches;
-}
-
-void clear_batch_counters(PipelineContext& context) {
-    for (WorkerState& w : context.workers) {
-        w.cache_lookups = w.cache_hits = w.binned = w.bin_entries = 0;
-        w.masks_tile = w.masks_block = w.masks_partial = w.fragments = w.discarded = 0;
-        w.vertex_ms = w.binning_ms = 0;
-    }
-}
-
-void abandon_batch(PipelineContext& context, bool release) {
-    begin_batch(context);
-    clear_batch_counters(context);
-    if (release) release_draw_buffers(context);
 }
 
 }  // namespace tessera::detail

@@ -1,7 +1,6 @@
 // The fast pipeline's state between and during draws: worker threads, the tile grid with its
 // per-worker bins and active-tile queue, per-worker face buffers and coverage-mask buffers.
-// The stage code that does not depend on the shader (binning, rasterization) works on these
-// types only and lives in src/bin and src/raster.
+// Private to the library: the kernels compiled for a shader see only kernel/stage_io.h.
 #pragma once
 
 #include <atomic>
@@ -10,49 +9,19 @@
 #include <memory>
 #include <vector>
 
-#include "tessera/detail/thread_pool.h"
-#include "tessera/detail/triangle_setup.h"
 #include "tessera/draw.h"
 #include "tessera/image.h"
+#include "tessera/kernel/stage_io.h"
 #include "tessera/pipeline_config.h"
+#include "threads/thread_pool.h"
 
 namespace tessera::detail {
-
-inline constexpr int kBlockSize = 8;  // rasterizer blocks are 8x8 pixels: one 64-bit mask
-
-// What the binner and rasterizer need of a post-clip triangle.
-struct RasterFace {
-    EdgeFunction edge[3];
-    int min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the target
-};
-
-enum class MaskKind : uint8_t {
-    tile,     // the whole tile is covered
-    block,    // one whole 8x8 block is covered
-    partial,  // some pixels of one block: `bits`, bit y * 8 + x
-};
-
-// One coverage mask; faces are named by worker and index in that worker's face buffer.
-struct CoverageMask {
-    uint64_t bits;
-    uint32_t face;              // worker << 24 | index
-    uint16_t block_x, block_y;  // block origin in pixels (tile origin for MaskKind::tile)
-    MaskKind kind;
-};
-
-inline constexpr uint32_t kFaceIndexBits = 24;
-inline constexpr uint32_t kMaxFacesPerWorker = 1u << kFaceIndexBits;
 
 // Coverage masks in segments that are allocated as needed and kept for later batches: the
 // rasterizer never needs to know in advance how many masks a triangle will emit.
 class CoverageBuffer {
   public:
     static constexpr size_t kSegmentMasks = 4096;
-
-    struct Span {
-        const CoverageMask* masks;
-        uint32_t count;
-    };
 
     void clear() {
         segment_ = 0;
@@ -86,9 +55,7 @@ inline constexpr size_t kCoverageSegmentBytes =
 struct alignas(128) WorkerState {
     DrawStats stats;  // of the current draw
 
-    std::vector<RasterFace> faces;
-    std::vector<std::byte> shading;  // per-face shading data, laid out by the shader's varyings
-    size_t shading_stride = 0;
+    FaceBuffer faces;  // this batch's faces of the worker's slice
 
     // bins[tile]: this worker's faces touching the tile, in submission order; the top bit marks
     // a tile the face covers entirely.
@@ -105,7 +72,7 @@ struct alignas(128) WorkerState {
     uint64_t cache_lookups = 0, cache_hits = 0;
     uint64_t binned = 0, bin_entries = 0;
     uint64_t masks_tile = 0, masks_block = 0, masks_partial = 0;
-    uint64_t fragments = 0, discarded = 0;
+    ShadeCounters shaded;
     double vertex_ms = 0, binning_ms = 0;
 };
 
@@ -119,7 +86,7 @@ struct TileGrid {
     // Per tile: whether it is already on the queue this batch, and the masks the rasterizer
     // left for the fragment stage (in rasterization order, possibly over several segments).
     std::unique_ptr<std::atomic<uint8_t>[]> queued;
-    std::vector<std::vector<CoverageBuffer::Span>> masks;
+    std::vector<std::vector<CoverageSpan>> masks;
 
     std::vector<uint32_t> queue;  // active tiles, in the order they were first binned
     std::atomic<uint32_t> queue_size{0};
@@ -152,41 +119,10 @@ struct PipelineContext {
     PipelineCounters counters;
     TileStatsState tile_stats;
     size_t last_batch_triangles = 0;  // the batch size the last draw used
+    std::vector<const FaceBuffer*> worker_faces;  // &workers[w].faces, for the fragment stage
 
     explicit PipelineContext(const PipelineConfig& c);
 };
-
-// The buffers a draw sizes before its first batch, from the target size, the batch and the
-// shader's varyings: the one description that both prepare_draw allocates from and the memory
-// budget is checked against. Per worker: bins (one vector per tile), the list of binned tiles,
-// the vertex cache, and face and shading buffers for one face per triangle of its slice of the
-// batch; shared: the tile grid (queue flags, mask spans, queue) and tile statistics. What grows
-// past this during a batch depends on the geometry: triangles clipped into several faces, bin
-// entries (faces x tiles touched), coverage masks and their spans.
-struct DrawMemoryPlan {
-    int workers = 0, tiles = 0;
-    size_t batch_triangles = 0;     // the batch size of the draw
-    size_t reserved_triangles = 0;  // faces reserved per batch: min(batch, the draw's triangles)
-    int varying_count = 0;
-    size_t shading_stride = 0;
-    bool tile_stats = false;
-
-    // Triangles of worker w's slice of a full batch (the draw's split of a batch).
-    size_t slice(int w) const {
-        const size_t n = reserved_triangles, k = size_t(workers);
-        return n * size_t(w + 1) / k - n * size_t(w) / k;
-    }
-    size_t cache_floats() const;
-    size_t grid_bytes() const;          // shared by the workers
-    size_t worker_fixed_bytes() const;  // per worker, whatever the batch
-    size_t bytes_per_triangle() const;  // faces and shading of one reserved triangle
-    size_t fixed_bytes() const;         // all but the faces: grid_bytes + workers x fixed
-    size_t total_bytes() const { return fixed_bytes() + reserved_triangles * bytes_per_triangle(); }
-};
-
-// The plan of a draw of `triangles` triangles in batches of `batch` to a width x height target.
-DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
-                                size_t triangles, int varying_count, size_t shading_stride);
 
 // Bytes the internal buffers hold now (capacities), what Pipeline::internal_memory_bytes()
 // reports and what the budget limits.
@@ -196,15 +132,6 @@ size_t held_memory_bytes(const PipelineContext& context);
 // failure or a budget overrun, so that the pipeline holds nothing it may not, and the next draw
 // starts as on a new pipeline.
 void release_draw_buffers(PipelineContext& context);
-
-// Binning: puts the face (already in worker `w`'s face buffer at `index`) into the bins of
-// every tile its bounding box touches that the three edges do not reject, marking tiles it
-// covers entirely. The first face binned to a tile in a batch puts the tile on the queue.
-void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileGrid& grid);
-
-// Rasterization of one tile: every worker's bin in worker order (submission order), emitting
-// coverage masks into `out` and recording their spans for the tile.
-void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out);
 
 // Resets bins, queue and coverage for the next batch.
 void begin_batch(PipelineContext& context);

@@ -1,0 +1,95 @@
+// From three shaded vertices to set-up triangles ready to rasterize: the NaN/Inf check,
+// clipping, the viewport transform and fixed-point setup with culling. Every pipeline runs each
+// triangle through this one function (src/geometry/primitive_setup.cpp), so they agree on which
+// triangles exist, where their vertices snap to, and how they are counted.
+//
+// This header holds what the templates that see the user's shader (the vertex stage, the
+// reference pipeline) exchange with it; how clipping and setup work is private to src/geometry.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "tessera/draw.h"
+#include "tessera/math/vec.h"
+#include "tessera/shader.h"
+
+namespace tessera::detail {
+
+// Pixels of guard band beyond each edge of the target: post-clip window coordinates lie in
+// [-kGuardBandPixels, size + kGuardBandPixels], which with 8 sub-pixel bits is within +-2^22.
+inline constexpr int kGuardBandPixels = 8192;
+
+// Sutherland-Hodgman against six planes adds at most one vertex per plane.
+inline constexpr int kMaxClippedVertices = 3 + 6;
+// A clipped polygon is drawn as a fan: at most this many triangles come out of one.
+inline constexpr int kMaxSetUpTriangles = kMaxClippedVertices - 2;
+
+inline constexpr int kSubPixelBits = 8;
+inline constexpr int kSubPixelScale = 1 << kSubPixelBits;  // fixed-point units per pixel
+inline constexpr int kPixelCentre = kSubPixelScale / 2;    // pixel centres sit at +0.5
+
+struct ClipVertex {
+    vec4 position;
+    std::array<float, kMaxVaryings> varyings;
+};
+
+// The guard-band factors g_x, g_y for a target of this size.
+struct ClipSpace {
+    float guard_x, guard_y;
+    static ClipSpace for_target(int width, int height);
+};
+
+struct TargetShape {
+    int width, height;
+    ClipSpace space;
+};
+
+// A vertex after the perspective divide and viewport transform.
+struct WindowVertex {
+    int32_t x, y;  // window position in 1/256 pixel, row 0 on top, y growing downward
+    float z;       // window depth, z_ndc * 0.5 + 0.5
+    float q;       // 1 / w_clip, for perspective-correct interpolation (inf for w < 2^-128:
+                   // coverage is unaffected, but such a vertex's varyings do not fit float)
+};
+
+// E(X, Y) = a X + b Y + c at a fixed-point sample position (X, Y). E is positive inside, zero on
+// the edge; the sample is covered when E + bias >= 0, where bias is -1 for edges that are not
+// top or left edges, so that a sample exactly on a shared edge belongs to exactly one triangle.
+//
+// Range: post-clip coordinates lie within +-2^22 (the guard band), so a and b are below 2^23 in
+// magnitude and c below 2^46: 64-bit arithmetic never overflows.
+struct EdgeFunction {
+    int64_t a, b, c;
+    int64_t bias;  // 0 (top or left edge) or -1
+
+    int64_t at(int64_t x, int64_t y) const { return a * x + b * y + c; }
+    bool covers(int64_t x, int64_t y) const { return at(x, y) + bias >= 0; }
+};
+
+struct TriangleSetup {
+    WindowVertex v[3];     // in an order that makes the area positive
+    int order[3];          // which input vertex each v[i] is
+    bool front_facing;     // counter-clockwise as seen in the picture
+    int64_t area;          // twice the triangle's area in fixed-point units squared, > 0
+    EdgeFunction edge[3];  // edge[i] is opposite v[i]: edge[i].at(v[i]) == area
+    // Pixels whose centres lie in the triangle's bounding box, clamped to the target.
+    int min_x, min_y, max_x, max_y;
+};
+
+// One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
+// setup.v[i], pointing into the corners or the clipper's polygon.
+struct SetUpTriangle {
+    TriangleSetup setup;
+    const ClipVertex* v[3];
+};
+
+// Sets up the triangle of the three shaded corners: writes the triangles to rasterize to `out`
+// (none when it is invalid, culled or outside; several when clipping cut it into a polygon) and
+// returns their number, counting it in `stats` (triangles_invalid / culled / clipped /
+// rasterized). `polygon` is scratch space for clipping that `out` may point into.
+int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
+                    const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
+                    DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]);
+
+}  // namespace tessera::detail

@@ -1,0 +1,95 @@
+// What the pipeline's core (src/) and the kernels compiled for the user's shader (this folder)
+// hand each other: the vertex stage's job and the faces it produces, and the fragment stage's
+// job and the coverage masks it consumes. Plain data only: the core's own state (threads, bins,
+// the tile queue) stays private to it.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "tessera/draw.h"
+#include "tessera/image.h"
+#include "tessera/kernel/primitive_setup.h"
+
+namespace tessera::detail {
+
+inline constexpr int kBlockSize = 8;  // rasterizer blocks are 8x8 pixels: one 64-bit mask
+
+// What the binner and rasterizer need of a post-clip triangle.
+struct RasterFace {
+    EdgeFunction edge[3];
+    int min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the target
+};
+
+// One worker's faces of the current batch: for face i, raster[i] for binning and rasterization,
+// and the shader's plane equations (FaceShading<K>) at shading[i * stride].
+struct FaceBuffer {
+    std::vector<RasterFace> raster;
+    std::vector<std::byte> shading;
+    size_t stride = 0;
+
+    size_t size() const { return raster.size(); }
+    void clear() {
+        raster.clear();
+        shading.clear();
+    }
+};
+
+enum class MaskKind : uint8_t {
+    tile,     // the whole tile is covered
+    block,    // one whole 8x8 block is covered
+    partial,  // some pixels of one block: `bits`, bit y * 8 + x
+};
+
+// One coverage mask; faces are named by worker and index in that worker's face buffer.
+struct CoverageMask {
+    uint64_t bits;
+    uint32_t face;              // worker << 24 | index
+    uint16_t block_x, block_y;  // block origin in pixels (tile origin for MaskKind::tile)
+    MaskKind kind;
+};
+
+inline constexpr uint32_t kFaceIndexBits = 24;
+inline constexpr uint32_t kMaxFacesPerWorker = 1u << kFaceIndexBits;
+
+// Consecutive masks of one tile, in rasterization order.
+struct CoverageSpan {
+    const CoverageMask* masks;
+    uint32_t count;
+};
+
+inline constexpr uint32_t kVertexCacheSize = 256;  // entries, a power of two
+inline constexpr uint32_t kNoVertex = ~0u;
+
+// The vertex stage of one worker's slice [begin, end) of a batch: the vertices shaded through
+// the worker's direct-mapped cache (kVertexCacheSize entries of 4 + K floats, tagged by index),
+// every triangle set up, and the faces to rasterize appended to `faces`.
+struct VertexJob {
+    const void* vertices;  // the draw's array of the shader's Vertex
+    const Indices* indices;
+    size_t begin, end;
+    CullMode cull;
+    TargetShape shape;
+    uint32_t* cache_tags;
+    float* cache_data;
+    FaceBuffer* faces;
+    DrawStats* stats;
+    uint64_t cache_lookups = 0, cache_hits = 0;  // out
+};
+
+// Fragments the fragment stage shaded and discarded, per worker.
+struct ShadeCounters {
+    uint64_t fragments = 0, discarded = 0;
+};
+
+// What the fragment stage needs to shade the tiles of one batch.
+struct TileJob {
+    const FaceBuffer* const* faces;  // per worker, indexed by a mask's face >> kFaceIndexBits
+    int tile_size;
+    const Framebuffer* target;
+    DepthFunc depth_func;
+};
+
+}  // namespace tessera::detail

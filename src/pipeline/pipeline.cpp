@@ -1,0 +1,98 @@
+// The Pipeline class: configuration checks, and the draw entry point around the context.
+#include "tessera/pipeline.h"
+
+#include <algorithm>
+#include <string>
+#include <thread>
+
+#include "pipeline/draw_loop.h"
+#include "pipeline/memory_plan.h"
+#include "pipeline/pipeline_context.h"
+
+namespace tessera {
+
+Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
+    PipelineConfig config = requested;
+    if (config.threads < 0 || config.threads > 256)
+        return {ErrorCode::invalid_argument,
+                "pipeline: threads must be 0 (all hardware threads) to 256, got " +
+                    std::to_string(config.threads)};
+    const int t = config.tile_size;
+    if (t < 8 || t > 256 || (t & (t - 1)) != 0)
+        return {
+            ErrorCode::invalid_argument,
+            "pipeline: tile size must be a power of two from 8 to 256, got " + std::to_string(t)};
+    // Clipping makes up to 7 faces of a triangle, and a face is named by 24 bits per worker.
+    constexpr int kMaxBatch = 1 << 21;
+    if (config.batch_triangles < 0 || config.batch_triangles > kMaxBatch)
+        return {ErrorCode::invalid_argument, "pipeline: batch size must be 0 (automatic) to " +
+                                                 std::to_string(kMaxBatch) + " triangles, got " +
+                                                 std::to_string(config.batch_triangles)};
+    if (config.threads == 0)
+        config.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    try {
+        auto context = std::make_unique<detail::PipelineContext>(config);
+        // A budget that cannot hold the smallest draw (one triangle without varyings to a 1x1
+        // target) would refuse every draw: a configuration error, reported here.
+        const size_t smallest =
+            detail::plan_draw_memory(*context, 1, 1, 1, 1, 0, detail::shading_stride<0>())
+                .total_bytes();
+        if (config.memory_budget_bytes != 0 && config.memory_budget_bytes < smallest)
+            return {ErrorCode::invalid_argument,
+                    "pipeline: a memory budget of " + std::to_string(config.memory_budget_bytes) +
+                        " bytes cannot hold the smallest draw's buffers (" +
+                        std::to_string(smallest) + " bytes for " + std::to_string(config.threads) +
+                        " threads); 0 means no limit"};
+        return Pipeline(std::move(context));
+    } catch (const std::exception& e) {
+        return {ErrorCode::out_of_memory, std::string("pipeline: cannot start: ") + e.what()};
+    }
+}
+
+Pipeline::Pipeline(std::unique_ptr<detail::PipelineContext> context)
+    : context_(std::move(context)) {}
+Pipeline::Pipeline(Pipeline&&) noexcept = default;
+Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
+Pipeline::~Pipeline() = default;
+
+int Pipeline::thread_count() const { return context_->config.threads; }
+int Pipeline::tile_size() const { return context_->config.tile_size; }
+int Pipeline::batch_triangles() const {
+    return context_->config.batch_triangles > 0 ? context_->config.batch_triangles
+                                                : int(context_->last_batch_triangles);
+}
+const PipelineCounters& Pipeline::counters() const { return context_->counters; }
+void Pipeline::reset_counters() {
+    context_->counters = {};
+    for (TileStats& t : context_->tile_stats.tiles) t = {};
+}
+
+void Pipeline::set_tile_stats_enabled(bool enabled) {
+    detail::TileStatsState& t = context_->tile_stats;
+    if (enabled == t.enabled) return;
+    t = {};  // enabling starts from nothing; disabling releases the entries
+    t.enabled = enabled;
+}
+bool Pipeline::tile_stats_enabled() const { return context_->tile_stats.enabled; }
+std::span<const TileStats> Pipeline::tile_stats() const { return context_->tile_stats.tiles; }
+int Pipeline::tile_columns() const { return context_->tile_stats.columns; }
+int Pipeline::tile_rows() const { return context_->tile_stats.rows; }
+
+size_t Pipeline::internal_memory_bytes() const { return detail::held_memory_bytes(*context_); }
+
+Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, const void* shader,
+                                      const void* vertices, size_t vertex_count,
+                                      const Indices& indices, const DrawState& state,
+                                      const Framebuffer& target) {
+    return detail::run_draw(*context_, kernels, shader, vertices, vertex_count, indices, state,
+                            target);
+}
+
+Result<size_t> Pipeline::required_memory_bytes_for(int width, int height, size_t triangles,
+                                                   int varying_count,
+                                                   size_t shading_stride) const {
+    return detail::required_memory_bytes(*context_, width, height, triangles, varying_count,
+                                         shading_stride);
+}
+
+}  // namespace tessera
