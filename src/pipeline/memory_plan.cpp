@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <string>
 
-
 namespace tessera::detail {
 
 size_t default_batch_triangles(int workers, size_t bytes_per_triangle) {
@@ -22,8 +21,8 @@ size_t DrawMemoryPlan::cache_floats() const {
 
 size_t DrawMemoryPlan::grid_bytes() const {
     const size_t n = size_t(tiles);
-    size_t bytes = n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageSpan>) +
-                        sizeof(uint32_t));
+    size_t bytes =
+        n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageSpan>) + sizeof(uint32_t));
     if (tile_stats) bytes += n * sizeof(TileStats);
     return bytes;
 }

@@ -41,7 +41,6 @@ struct DrawMemoryPlan {
 DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
                                 size_t triangles, int varying_count, size_t shading_stride);
 
-
 // Triangles per batch when the configuration leaves it open: enough that each worker's share
 // of faces, bins and vertex cache fills about its L2 cache (seed Figure 4.1).
 size_t default_batch_triangles(int workers, size_t bytes_per_triangle);

@@ -89,8 +89,7 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
 }
 
 Result<size_t> Pipeline::required_memory_bytes_for(int width, int height, size_t triangles,
-                                                   int varying_count,
-                                                   size_t shading_stride) const {
+                                                   int varying_count, size_t shading_stride) const {
     return detail::required_memory_bytes(*context_, width, height, triangles, varying_count,
                                          shading_stride);
 }

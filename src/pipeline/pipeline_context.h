@@ -118,7 +118,7 @@ struct PipelineContext {
     TileGrid grid;
     PipelineCounters counters;
     TileStatsState tile_stats;
-    size_t last_batch_triangles = 0;  // the batch size the last draw used
+    size_t last_batch_triangles = 0;              // the batch size the last draw used
     std::vector<const FaceBuffer*> worker_faces;  // &workers[w].faces, for the fragment stage
 
     explicit PipelineContext(const PipelineConfig& c);

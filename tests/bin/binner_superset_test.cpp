@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "reference/support.h"
 #include "bin/binner.h"
 #include "geometry/triangle_setup.h"
+#include "reference/support.h"
 
 namespace tessera::test {
 namespace {

@@ -89,8 +89,8 @@ class TileShader {
                 const CoverageMask& m = span.masks[i];
                 const FaceBuffer& owner = *job_.faces[m.face >> kFaceIndexBits];
                 const size_t index = m.face & (kMaxFacesPerWorker - 1);
-                const auto& face = *reinterpret_cast<const FaceShading<K>*>(
-                    owner.shading.data() + index * owner.stride);
+                const auto& face = *reinterpret_cast<const FaceShading<K>*>(owner.shading.data() +
+                                                                            index * owner.stride);
                 if (m.kind == MaskKind::tile) {
                     // Whole tiles are walked block by block, to stay in the L1 cache.
                     for (int by = 0; by < job_.tile_size; by += kBlockSize)
