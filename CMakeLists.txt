@@ -14,6 +14,7 @@ option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs tess
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
 
 include(cmake/TesseraSimd.cmake)  # sets TESSERA_SIMD_FLAGS and TESSERA_SIMD_WIDTH
+include(cmake/TesseraShaders.cmake)  # tessera_add_shaders
 include(GNUInstallDirs)
 
 set(TESSERA_WARNINGS -Wall -Wextra)
@@ -21,19 +22,12 @@ if(TESSERA_WERROR)
   list(APPEND TESSERA_WARNINGS -Werror)
 endif()
 
-# The start-up ISA check lives in its own library, compiled without ISA flags, so it can run on
-# any x86-64 CPU and explain what is missing instead of dying with SIGILL.
-add_library(tessera_isa_guard STATIC src/simd/isa_guard.cpp)
-target_include_directories(tessera_isa_guard PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_definitions(tessera_isa_guard PRIVATE TESSERA_SIMD_WIDTH=${TESSERA_SIMD_WIDTH})
-target_compile_options(tessera_isa_guard PRIVATE ${TESSERA_WARNINGS})
-set_target_properties(tessera_isa_guard PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-# The core library: standard C++ only.
+# The core library: standard C++ only, built for baseline x86-64. Its kernels are compiled for
+# every ISA (the rasterizer_<isa>.cpp files switch the compiler's target themselves) and chosen
+# when a Pipeline is created, so one build runs on any x86-64 CPU with the widest lanes it has.
 add_library(tessera STATIC
   src/status.cpp
+  src/simd/cpu_isa.cpp
   src/math/mat4.cpp
   src/image/image.cpp
   src/texture/texture.cpp
@@ -43,7 +37,10 @@ add_library(tessera STATIC
   src/geometry/primitive_setup.cpp
   src/threads/thread_pool.cpp
   src/bin/binner.cpp
-  src/raster/rasterizer.cpp
+  src/raster/rasterizer_scalar.cpp
+  src/raster/rasterizer_sse4.cpp
+  src/raster/rasterizer_avx2.cpp
+  src/raster/rasterizer_avx512.cpp
   src/pipeline/pipeline_context.cpp
   src/pipeline/memory_plan.cpp
   src/pipeline/draw_loop.cpp
@@ -54,14 +51,10 @@ target_include_directories(tessera PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# The ISA flags and the lane width are part of the interface: shaders are user code compiled
-# against the lane types. Contraction of a*b+c into FMA is off so that every width and the
+# Contraction of a*b+c into FMA is off, for users' shaders too, so that every width and the
 # reference pipeline round identically.
-target_compile_definitions(tessera PUBLIC TESSERA_SIMD_WIDTH=${TESSERA_SIMD_WIDTH})
-target_compile_options(tessera PUBLIC ${TESSERA_SIMD_FLAGS} -ffp-contract=off
-  PRIVATE ${TESSERA_WARNINGS})
+target_compile_options(tessera PUBLIC -ffp-contract=off PRIVATE ${TESSERA_WARNINGS})
 target_compile_features(tessera PUBLIC cxx_std_20)
-target_link_libraries(tessera PUBLIC tessera_isa_guard)
 set_target_properties(tessera PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(tessera PUBLIC Threads::Threads)
@@ -104,7 +97,7 @@ if(TESSERA_BUILD_TESTS)
 endif()
 
 # Installation: find_package(tessera) gives tessera::tessera (and tessera::io when built).
-set(TESSERA_INSTALL_TARGETS tessera tessera_isa_guard)
+set(TESSERA_INSTALL_TARGETS tessera)
 if(TESSERA_HAVE_IO)
   list(APPEND TESSERA_INSTALL_TARGETS tessera_io)
 endif()
@@ -120,7 +113,7 @@ configure_package_config_file(cmake/tesseraConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/tesseraConfigVersion.cmake cmake/TesseraShaders.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
 
 # The fuzz targets (fuzz/README.md): replayed on their committed inputs by the test suite in

@@ -1,14 +1,15 @@
 find_package(benchmark REQUIRED)
 
 add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp stage_micro_bench.cpp)
-target_link_libraries(tessera_bench PRIVATE tessera_scene_render benchmark::benchmark_main)
+target_link_libraries(tessera_bench PRIVATE tessera_scene_render tessera_native
+                      benchmark::benchmark_main)
 # stage_micro_bench drives the library's internal stages one at a time.
 target_include_directories(tessera_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(tessera_bench PRIVATE ${TESSERA_WARNINGS})
 
 # Peak memory of one very long draw: internal buffers are bounded by the batch, not the draw.
 add_executable(tessera_memory_bench memory_bench.cpp)
-target_link_libraries(tessera_memory_bench PRIVATE tessera)
+target_link_libraries(tessera_memory_bench PRIVATE tessera tessera_native)
 target_compile_options(tessera_memory_bench PRIVATE ${TESSERA_WARNINGS})
 
 add_subdirectory(gl_peer)

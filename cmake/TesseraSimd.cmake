@@ -1,5 +1,8 @@
-# -DTESSERA_SIMD=auto|scalar|sse4|avx2|avx512 chooses the lane width the build compiles for.
-# auto picks the best the build machine's CPU supports.
+# -DTESSERA_SIMD=auto|scalar|sse4|avx2|avx512 chooses the instructions the tests, benchmarks and
+# fuzz targets are compiled for (their shaders run on those lanes); auto picks the best the build
+# machine's CPU supports. The library and the tools do not depend on it: they are built for
+# baseline x86-64 and choose their kernels at run time. Targets opt in by linking
+# tessera_native.
 set(TESSERA_SIMD "auto" CACHE STRING "SIMD level: auto, scalar, sse4, avx2 or avx512")
 set_property(CACHE TESSERA_SIMD PROPERTY STRINGS auto scalar sse4 avx2 avx512)
 
@@ -39,4 +42,6 @@ elseif(_tessera_simd STREQUAL "avx512")
 else()
   message(FATAL_ERROR "TESSERA_SIMD must be auto, scalar, sse4, avx2 or avx512 (got '${TESSERA_SIMD}')")
 endif()
-message(STATUS "Tessera SIMD: ${_tessera_simd} (${TESSERA_SIMD_WIDTH} lanes)")
+message(STATUS "Tessera SIMD of the tests: ${_tessera_simd} (${TESSERA_SIMD_WIDTH} lanes)")
+add_library(tessera_native INTERFACE)
+target_compile_options(tessera_native INTERFACE ${TESSERA_SIMD_FLAGS})

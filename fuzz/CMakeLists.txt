@@ -59,7 +59,7 @@ if(TESSERA_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
-  set(libs ${TESSERA_FUZZ_LIBS_${name}})
+  set(libs ${TESSERA_FUZZ_LIBS_${name}} tessera_native)  # shaders on the build machine's lanes
   add_executable(replay_${name} ${name}.cpp replay_main.cpp)
   target_link_libraries(replay_${name} PRIVATE ${libs})
   target_include_directories(replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fdp_dir})

@@ -18,7 +18,8 @@ function(tessera_test_module module label)
     return()
   endif()
   add_executable(test_${module} ${sources})
-  target_link_libraries(test_${module} PRIVATE tessera GTest::gtest_main ${ARGN})
+  # Compiled for the build machine's ISA (TESSERA_SIMD), so the tests' own shaders run on its lanes.
+  target_link_libraries(test_${module} PRIVATE tessera tessera_native GTest::gtest_main ${ARGN})
   target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(test_${module} PRIVATE ${TESSERA_WARNINGS})
   target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -62,27 +63,15 @@ if(TESSERA_HAVE_IO)
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 240 LABELS slow)
 endif()
 
-# The start-up ISA check: a binary run on a CPU without its ISA explains and exits, under qemu
-# with a CPU model that lacks the ISA.
-# Not in sanitizer builds: their runtimes start before the check and need more address space than
+# One tessera-render for every x86-64: the binary built here, run under qemu as a CPU without AVX
+# (Nehalem) and one without SSE4.1 (qemu64), uses the sse4 and scalar kernels and draws the same
+# picture as on this CPU. Not in sanitizer builds: their runtimes need more address space than
 # qemu's user-mode emulation gives.
-if(TESSERA_SIMD_WIDTH GREATER 1 AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
-  add_executable(isa_guard_probe isa_guard/probe.cpp)
-  target_link_libraries(isa_guard_probe PRIVATE tessera)
-  if(TESSERA_SIMD_WIDTH EQUAL 4)
-    set(_cpu_model qemu64)
-    set(_isa_name "SSE4.1")
-  elseif(TESSERA_SIMD_WIDTH EQUAL 8)
-    set(_cpu_model Nehalem)
-    set(_isa_name "AVX2+FMA")
-  else()
-    set(_cpu_model Nehalem)
-    set(_isa_name "AVX-512F")
-  endif()
-  add_test(NAME isa_guard.refuses_cpu_without_the_build_isa
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa_guard/run_isa_guard_test.sh
-            $<TARGET_FILE:isa_guard_probe> ${_cpu_model} ${_isa_name})
-  set_tests_properties(isa_guard.refuses_cpu_without_the_build_isa PROPERTIES LABELS slow)
+if(TARGET tessera-render AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME isa.one_binary_for_every_cpu
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/isa/run_qemu_test.sh $<TARGET_FILE:tessera-render>
+            ${CMAKE_CURRENT_BINARY_DIR}/isa_test)
+  set_tests_properties(isa.one_binary_for_every_cpu PROPERTIES LABELS slow TIMEOUT 600)
 endif()
 
 if(TARGET test_tools)

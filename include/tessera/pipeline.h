@@ -22,6 +22,7 @@
 
 #include "tessera/draw.h"
 #include "tessera/image.h"
+#include "tessera/isa_kernels.h"
 #include "tessera/kernel/shader_kernels.h"
 #include "tessera/pipeline_config.h"
 #include "tessera/shader.h"
@@ -67,9 +68,15 @@ class Pipeline {
     template <Shader S>
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
-        return draw_with(detail::kShaderKernels<S>, &shader, vertices.data(), vertices.size(),
-                         indices, state, target);
+        return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(), indices,
+                         state, target);
     }
+
+    // The instruction set of the library's kernels and of every shader declared with
+    // TESSERA_DECLARE_SHADER_KERNELS (isa_kernels.h): the best the CPU has, at most
+    // PipelineConfig::max_isa and TESSERA_ISA. Other shaders run on the kernels of the unit
+    // that draws them.
+    simd::Isa isa() const { return isa_; }
 
     int thread_count() const;
     int tile_size() const;
@@ -106,6 +113,13 @@ class Pipeline {
     }
 
   private:
+    template <Shader S>
+    const detail::ShaderKernels& kernels_for() const {
+        if constexpr (detail::IsaKernels<S>::declared)
+            return detail::IsaKernels<S>::for_lanes(simd::isa_lanes(isa_));
+        else
+            return detail::kShaderKernels<S>;
+    }
     // The draw, whatever the shader: `kernels` are the shader's vertex and fragment stages.
     Result<DrawStats> draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                 const void* vertices, size_t vertex_count, const Indices& indices,
@@ -113,8 +127,9 @@ class Pipeline {
     Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
                                              int varying_count, size_t shading_stride) const;
 
-    explicit Pipeline(std::unique_ptr<detail::PipelineContext> context);
+    Pipeline(std::unique_ptr<detail::PipelineContext> context, simd::Isa isa);
     std::unique_ptr<detail::PipelineContext> context_;
+    simd::Isa isa_;
 };
 
 }  // namespace tessera

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "tessera/simd/isa.h"
+
 namespace tessera {
 
 struct PipelineConfig {
@@ -13,6 +15,10 @@ struct PipelineConfig {
     // Most bytes the pipeline's internal buffers may hold (Pipeline::internal_memory_bytes());
     // 0 = no limit. See Pipeline::draw for how a draw keeps to it.
     size_t memory_budget_bytes = 0;
+    // The widest instruction set the pipeline may use: Pipeline::isa() is the best of the CPU's
+    // at or below it, and below the TESSERA_ISA environment variable (scalar, sse4, avx2 or
+    // avx512) when that is set, for testing. Pictures are the same whichever is used.
+    simd::Isa max_isa = simd::Isa::avx512;
 };
 
 // Counters accumulated over the draws since the last reset_counters().

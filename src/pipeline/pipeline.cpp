@@ -2,6 +2,7 @@
 #include "tessera/pipeline.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -30,8 +31,18 @@ Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
                                                  std::to_string(config.batch_triangles)};
     if (config.threads == 0)
         config.threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    simd::Isa isa = std::min(config.max_isa, simd::best_cpu_isa());
+    if (const char* requested_isa = std::getenv("TESSERA_ISA"); requested_isa && *requested_isa) {
+        simd::Isa at_most;
+        if (!simd::parse_isa(requested_isa, at_most))
+            return {
+                ErrorCode::invalid_argument,
+                std::string("pipeline: TESSERA_ISA must be scalar, sse4, avx2 or avx512, got '") +
+                    requested_isa + "'"};
+        isa = std::min(isa, at_most);
+    }
     try {
-        auto context = std::make_unique<detail::PipelineContext>(config);
+        auto context = std::make_unique<detail::PipelineContext>(config, isa);
         // A budget that cannot hold the smallest draw (one triangle without varyings to a 1x1
         // target) would refuse every draw: a configuration error, reported here.
         const size_t smallest =
@@ -43,14 +54,14 @@ Result<Pipeline> Pipeline::create(const PipelineConfig& requested) {
                         " bytes cannot hold the smallest draw's buffers (" +
                         std::to_string(smallest) + " bytes for " + std::to_string(config.threads) +
                         " threads); 0 means no limit"};
-        return Pipeline(std::move(context));
+        return Pipeline(std::move(context), isa);
     } catch (const std::exception& e) {
         return {ErrorCode::out_of_memory, std::string("pipeline: cannot start: ") + e.what()};
     }
 }
 
-Pipeline::Pipeline(std::unique_ptr<detail::PipelineContext> context)
-    : context_(std::move(context)) {}
+Pipeline::Pipeline(std::unique_ptr<detail::PipelineContext> context, simd::Isa isa)
+    : context_(std::move(context)), isa_(isa) {}
 Pipeline::Pipeline(Pipeline&&) noexcept = default;
 Pipeline& Pipeline::operator=(Pipeline&&) noexcept = default;
 Pipeline::~Pipeline() = default;

@@ -2,6 +2,8 @@
 // between batches.
 #include "pipeline/pipeline_context.h"
 
+#include "raster/rasterizer.h"
+
 namespace tessera::detail {
 
 void TileGrid::resize(int target_width, int target_height) {
@@ -18,8 +20,12 @@ void TileGrid::resize(int target_width, int target_height) {
     next_tile.store(0);
 }
 
-PipelineContext::PipelineContext(const PipelineConfig& c)
-    : config(c), pool(c.threads), workers(size_t(c.threads)) {
+PipelineContext::PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa)
+    : config(c),
+      isa(kernel_isa),
+      rasterizer(rasterizer_for(kernel_isa)),
+      pool(c.threads),
+      workers(size_t(c.threads)) {
     grid.tile_size = c.tile_size;
     grid.tile_shift = 0;
     while ((1 << grid.tile_shift) < c.tile_size) ++grid.tile_shift;

@@ -13,6 +13,7 @@
 #include "tessera/image.h"
 #include "tessera/kernel/stage_io.h"
 #include "tessera/pipeline_config.h"
+#include "tessera/simd/isa.h"
 #include "threads/thread_pool.h"
 
 namespace tessera::detail {
@@ -113,6 +114,9 @@ struct TileStatsState {
 
 struct PipelineContext {
     PipelineConfig config;
+    simd::Isa isa;  // of the library's rasterizer and the registered shaders' kernels
+    // rasterize_tile compiled for `isa` (raster/rasterizer.h).
+    void (*rasterizer)(uint32_t tile, PipelineContext& context, WorkerState& out);
     ThreadPool pool;
     std::vector<WorkerState> workers;
     TileGrid grid;
@@ -121,7 +125,7 @@ struct PipelineContext {
     size_t last_batch_triangles = 0;              // the batch size the last draw used
     std::vector<const FaceBuffer*> worker_faces;  // &workers[w].faces, for the fragment stage
 
-    explicit PipelineContext(const PipelineConfig& c);
+    PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa);
 };
 
 // Bytes the internal buffers hold now (capacities), what Pipeline::internal_memory_bytes()

@@ -1,14 +1,40 @@
-// Rasterization (seed section 3.3) of one tile of the active-tile queue.
+// Rasterization (seed section 3.3) of one tile of the active-tile queue, compiled once per ISA
+// (rasterizer_<isa>.cpp around rasterize_tile.h); the pipeline picks one at creation.
 #pragma once
 
 #include <cstdint>
 
 #include "pipeline/pipeline_context.h"
+#include "tessera/simd/isa.h"
 
 namespace tessera::detail {
 
 // Every worker's bin of the tile in worker order (submission order), emitting coverage masks
-// into `out` and recording their spans for the tile.
-void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out);
+// into `out` and recording their spans for the tile. All of them emit the same masks.
+using RasterizeTile = void (*)(uint32_t tile, PipelineContext& context, WorkerState& out);
+
+void rasterize_tile_scalar(uint32_t tile, PipelineContext& context, WorkerState& out);
+void rasterize_tile_sse4(uint32_t tile, PipelineContext& context, WorkerState& out);
+void rasterize_tile_avx2(uint32_t tile, PipelineContext& context, WorkerState& out);
+void rasterize_tile_avx512(uint32_t tile, PipelineContext& context, WorkerState& out);
+
+inline RasterizeTile rasterizer_for(simd::Isa isa) {
+    switch (isa) {
+        case simd::Isa::scalar:
+            return &rasterize_tile_scalar;
+        case simd::Isa::sse4:
+            return &rasterize_tile_sse4;
+        case simd::Isa::avx2:
+            return &rasterize_tile_avx2;
+        case simd::Isa::avx512:
+            return &rasterize_tile_avx512;
+    }
+    return &rasterize_tile_scalar;
+}
+
+// With the pipeline's rasterizer.
+inline void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
+    context.rasterizer(tile, context, out);
+}
 
 }  // namespace tessera::detail

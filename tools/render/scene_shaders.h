@@ -4,6 +4,7 @@
 #pragma once
 
 #include "render/draw_batches.h"
+#include "tessera/isa_kernels.h"
 #include "tessera/shader.h"
 #include "tessera/texture_sampling.h"
 
@@ -142,3 +143,14 @@ struct LitShader {
 };
 
 }  // namespace tessera::render
+
+// Kernels for every ISA (scene_kernels.cpp): the tools run on any x86-64 with its widest lanes.
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::DepthOnlyShader)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::UnlitShader<false>)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::UnlitShader<true>)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::NormalShader)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::DepthShader)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::LitShader<false, false>)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::LitShader<false, true>)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::LitShader<true, false>)
+TESSERA_DECLARE_SHADER_KERNELS(tessera::render::LitShader<true, true>)

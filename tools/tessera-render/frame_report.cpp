@@ -100,7 +100,8 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .integer("height", uint64_t(o.render.height))
         .text("scene", run.scene_name)
         .text("pipeline", pipeline_name(run))
-        .integer("simd_width", uint64_t(simd::kWidth))
+        .text("isa", simd::isa_name(run.isa))
+        .integer("simd_width", uint64_t(simd::isa_lanes(run.isa)))
         .text("shading", render::shading_name(o.render.shading))
         .integer("shadow_map",
                  uint64_t(o.render.shading == render::Shading::lit ? o.render.shadow_map_size : 0))
@@ -145,10 +146,10 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
     const Options& o = *run.options;
     char buf[512];
     std::string s;
-    std::snprintf(buf, sizeof buf, "%s: %dx%d, %llu triangles, %s pipeline, %d thread%s\n",
+    std::snprintf(buf, sizeof buf, "%s: %dx%d, %llu triangles, %s pipeline, %d thread%s, %s\n",
                   run.scene_name.c_str(), o.render.width, o.render.height,
                   (unsigned long long)run.triangles_in, pipeline_name(run).c_str(), run.threads,
-                  run.threads == 1 ? "" : "s");
+                  run.threads == 1 ? "" : "s", simd::isa_name(run.isa));
     s += buf;
     std::snprintf(buf, sizeof buf, "frame time: median %.2f ms, min %.2f ms over %zu frame%s\n",
                   t.median_ms(), t.min_ms(), t.frame_ms.size(), t.frame_ms.size() == 1 ? "" : "s");

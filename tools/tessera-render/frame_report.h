@@ -7,6 +7,7 @@
 
 #include "options.h"
 #include "tessera/pipeline_config.h"
+#include "tessera/simd/isa.h"
 #include "tessera/status.h"
 
 namespace tessera::cli {
@@ -23,6 +24,7 @@ struct RunInfo {
     const Options* options = nullptr;
     std::string scene_name;  // the file, or "demo"
     int threads = 1;
+    simd::Isa isa = simd::Isa::scalar;  // the fast pipeline's kernels (Pipeline::isa)
     uint64_t triangles_in = 0;  // main pass, after strip/fan expansion, culled ones included
     double load_ms = 0;
     std::string pipeline_name;  // empty: "fast" or "reference" from the options

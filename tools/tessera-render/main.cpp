@@ -92,6 +92,7 @@ int run(const cli::Options& o) {
     info.options = &o;
     info.scene_name = o.scene.empty() ? "demo" : o.scene;
     info.threads = pipeline ? pipeline->thread_count() : 1;
+    info.isa = pipeline ? pipeline->isa() : simd::Isa::scalar;
     info.triangles_in = renderer->triangle_count();
     info.load_ms = load_ms;
     std::fputs(cli::summary(info, times).c_str(), stderr);

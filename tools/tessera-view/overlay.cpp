@@ -50,8 +50,8 @@ std::vector<std::string> overlay_lines(const OverlayInfo& i) {
     lines.push_back(format("raster %.2f  fragment %.2f ms", c.raster_ms, c.fragment_ms));
     lines.push_back("triangles " + count(i.stats.main_pass.triangles_in) + ", " +
                     count(i.stats.main_pass.triangles_rasterized) + " drawn");
-    lines.push_back(
-        format("threads %d  tile %d  %dx%d", i.threads, i.tile_size, i.width, i.height));
+    lines.push_back(format("threads %d  tile %d  %s  %dx%d", i.threads, i.tile_size,
+                           simd::isa_name(i.isa), i.width, i.height));
     const std::string shadows = i.shading != render::Shading::lit ? "-"
                                 : i.shadow_map_size > 0           ? format("%d", i.shadow_map_size)
                                                                   : "off";

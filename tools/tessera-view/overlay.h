@@ -18,6 +18,7 @@ struct OverlayInfo {
     PipelineCounters counters;  // of the frame (reset before it)
     render::FrameStats stats;
     int threads = 1, tile_size = 64, width = 0, height = 0;
+    simd::Isa isa = simd::Isa::scalar;  // the pipeline's kernels
     render::Shading shading = render::Shading::lit;
     int shadow_map_size = 0;  // 0: shadows off
     bool heat_map = false;

@@ -431,6 +431,7 @@ Status Viewer::run() {
         info_.counters = pipeline_.counters();
         info_.stats = *stats;
         info_.threads = pipeline_.thread_count();
+        info_.isa = pipeline_.isa();
         info_.tile_size = pipeline_.tile_size();
         info_.width = s.width;
         info_.height = s.height;

@@ -31,6 +31,9 @@ struct FaceShading {
     bool front_facing;
 };
 
+// Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
+inline namespace TESSERA_KERNEL_NAMESPACE {
+
 // Plane equations from the set-up triangle, in double from the exact edge coefficients (the
 // barycentric gradients), like the reference pipeline's interpolation.
 template <int K>
@@ -77,6 +80,8 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
     f.front_facing = t.front_facing;
     return f;
 }
+
+}  // namespace TESSERA_KERNEL_NAMESPACE
 
 // Bytes of one face's shading data in a FaceBuffer: FaceShading<K> rounded up to 16 bytes.
 template <int K>

@@ -15,9 +15,8 @@
 
 namespace tessera::detail {
 
-// How a fragment loop tests depth: not at all (no depth target, or always without writes), with
-// the default function less, or with any function through DepthTest.
-enum class DepthMode { none, less, any };
+// Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
+inline namespace TESSERA_KERNEL_NAMESPACE {
 
 // The depth test of any function, without a branch: each function is the set of orderings it
 // passes (<, ==, >, or unordered for a NaN), held as four uniform lane masks made once a draw.
@@ -190,4 +189,5 @@ void shade_tile(const void* shader, const TileJob& job, std::span<const Coverage
         .shade(tile_masks, counters);
 }
 
+}  // namespace TESSERA_KERNEL_NAMESPACE
 }  // namespace tessera::detail

@@ -32,6 +32,9 @@ struct ShaderKernels {
     }
 };
 
+// Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
+inline namespace TESSERA_KERNEL_NAMESPACE {
+
 template <Shader S>
 inline constexpr ShaderKernels kShaderKernels = {
     S::varying_count,
@@ -45,4 +48,5 @@ inline constexpr ShaderKernels kShaderKernels = {
       {&shade_tile<S, DepthMode::any, true, false>, &shade_tile<S, DepthMode::any, true, true>}}},
 };
 
+}  // namespace TESSERA_KERNEL_NAMESPACE
 }  // namespace tessera::detail

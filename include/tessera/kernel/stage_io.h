@@ -84,6 +84,10 @@ struct ShadeCounters {
     uint64_t fragments = 0, discarded = 0;
 };
 
+// How a fragment loop tests depth: not at all (no depth target, or always without writes), with
+// the default function less, or with any function through DepthTest.
+enum class DepthMode { none, less, any };
+
 // What the fragment stage needs to shade the tiles of one batch.
 struct TileJob {
     const FaceBuffer* const* faces;  // per worker, indexed by a mask's face >> kFaceIndexBits

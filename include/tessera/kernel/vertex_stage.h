@@ -15,6 +15,9 @@
 
 namespace tessera::detail {
 
+// Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
+inline namespace TESSERA_KERNEL_NAMESPACE {
+
 template <Shader S>
 void shade_vertices(const void* shader_ptr, VertexJob& job) {
     constexpr int K = S::varying_count;
@@ -61,4 +64,5 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
     }
 }
 
+}  // namespace TESSERA_KERNEL_NAMESPACE
 }  // namespace tessera::detail

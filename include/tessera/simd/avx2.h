@@ -15,6 +15,14 @@
 #include "tessera/simd/scalar.h"
 #include "tessera/simd/sse4.h"  // the reductions finish on the 4-lane halves
 
+// Compiled for sse4.1,avx2,fma whatever the translation unit's flags, so that any program can hold
+// these lanes and a library built for baseline x86-64 can choose them at run time; a function that
+// uses them must be compiled for the same instructions (kernels, or a TU built with the flags).
+#pragma GCC push_options
+#pragma GCC target("sse4.1,avx2,fma")
+// GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
+#define TESSERA_LANES_TARGET [[gnu::target("sse4.1,avx2,fma")]]
+
 namespace tessera::simd {
 
 template <>
@@ -33,11 +41,21 @@ struct Mask<8> {
     uint32_t bits() const { return uint32_t(_mm256_movemask_ps(v)); }
     bool lane(int i) const { return (bits() >> i) & 1u; }
 
-    friend Mask operator&(Mask a, Mask b) { return Mask(_mm256_and_ps(a.v, b.v)); }
-    friend Mask operator|(Mask a, Mask b) { return Mask(_mm256_or_ps(a.v, b.v)); }
-    friend Mask operator^(Mask a, Mask b) { return Mask(_mm256_xor_ps(a.v, b.v)); }
-    friend Mask operator~(Mask a) { return Mask(_mm256_xor_ps(a.v, Mask(true).v)); }
-    friend Mask and_not(Mask a, Mask b) { return Mask(_mm256_andnot_ps(a.v, b.v)); }  // ~a & b
+    TESSERA_LANES_TARGET friend Mask operator&(Mask a, Mask b) {
+        return Mask(_mm256_and_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask operator|(Mask a, Mask b) {
+        return Mask(_mm256_or_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask operator^(Mask a, Mask b) {
+        return Mask(_mm256_xor_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask operator~(Mask a) {
+        return Mask(_mm256_xor_ps(a.v, Mask(true).v));
+    }
+    TESSERA_LANES_TARGET friend Mask and_not(Mask a, Mask b) {
+        return Mask(_mm256_andnot_ps(a.v, b.v));
+    }  // ~a & b
     Mask& operator&=(Mask o) { return *this = *this & o; }
     Mask& operator|=(Mask o) { return *this = *this | o; }
 };
@@ -66,27 +84,55 @@ struct Int<8> {
         return t[i];
     }
 
-    friend Int operator+(Int a, Int b) { return Int(_mm256_add_epi32(a.v, b.v)); }
-    friend Int operator-(Int a, Int b) { return Int(_mm256_sub_epi32(a.v, b.v)); }
-    friend Int operator*(Int a, Int b) { return Int(_mm256_mullo_epi32(a.v, b.v)); }
-    friend Int operator-(Int a) { return Int(_mm256_sub_epi32(_mm256_setzero_si256(), a.v)); }
-    friend Int operator&(Int a, Int b) { return Int(_mm256_and_si256(a.v, b.v)); }
-    friend Int operator|(Int a, Int b) { return Int(_mm256_or_si256(a.v, b.v)); }
-    friend Int operator^(Int a, Int b) { return Int(_mm256_xor_si256(a.v, b.v)); }
-    friend Int operator~(Int a) { return Int(_mm256_xor_si256(a.v, _mm256_set1_epi32(-1))); }
-    friend Int operator<<(Int a, int n) { return Int(_mm256_slli_epi32(a.v, n)); }
-    friend Int operator>>(Int a, int n) { return Int(_mm256_srai_epi32(a.v, n)); }
-    friend Int shift_right_logical(Int a, int n) { return Int(_mm256_srli_epi32(a.v, n)); }
+    TESSERA_LANES_TARGET friend Int operator+(Int a, Int b) {
+        return Int(_mm256_add_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator-(Int a, Int b) {
+        return Int(_mm256_sub_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator*(Int a, Int b) {
+        return Int(_mm256_mullo_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator-(Int a) {
+        return Int(_mm256_sub_epi32(_mm256_setzero_si256(), a.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator&(Int a, Int b) {
+        return Int(_mm256_and_si256(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator|(Int a, Int b) {
+        return Int(_mm256_or_si256(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator^(Int a, Int b) {
+        return Int(_mm256_xor_si256(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator~(Int a) {
+        return Int(_mm256_xor_si256(a.v, _mm256_set1_epi32(-1)));
+    }
+    TESSERA_LANES_TARGET friend Int operator<<(Int a, int n) {
+        return Int(_mm256_slli_epi32(a.v, n));
+    }
+    TESSERA_LANES_TARGET friend Int operator>>(Int a, int n) {
+        return Int(_mm256_srai_epi32(a.v, n));
+    }
+    TESSERA_LANES_TARGET friend Int shift_right_logical(Int a, int n) {
+        return Int(_mm256_srli_epi32(a.v, n));
+    }
     Int& operator+=(Int o) { return *this = *this + o; }
     Int& operator-=(Int o) { return *this = *this - o; }
 
     // AVX2 has only == and > on integers; the rest are swaps and complements of those.
-    friend Mask<8> operator==(Int a, Int b) { return as_mask(_mm256_cmpeq_epi32(a.v, b.v)); }
-    friend Mask<8> operator!=(Int a, Int b) { return ~(a == b); }
-    friend Mask<8> operator<(Int a, Int b) { return as_mask(_mm256_cmpgt_epi32(b.v, a.v)); }
-    friend Mask<8> operator<=(Int a, Int b) { return ~(a > b); }
-    friend Mask<8> operator>(Int a, Int b) { return as_mask(_mm256_cmpgt_epi32(a.v, b.v)); }
-    friend Mask<8> operator>=(Int a, Int b) { return ~(a < b); }
+    TESSERA_LANES_TARGET friend Mask<8> operator==(Int a, Int b) {
+        return as_mask(_mm256_cmpeq_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator!=(Int a, Int b) { return ~(a == b); }
+    TESSERA_LANES_TARGET friend Mask<8> operator<(Int a, Int b) {
+        return as_mask(_mm256_cmpgt_epi32(b.v, a.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator<=(Int a, Int b) { return ~(a > b); }
+    TESSERA_LANES_TARGET friend Mask<8> operator>(Int a, Int b) {
+        return as_mask(_mm256_cmpgt_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator>=(Int a, Int b) { return ~(a < b); }
 
   private:
     static Mask<8> as_mask(__m256i m) { return Mask<8>(_mm256_castsi256_ps(m)); }
@@ -124,12 +170,22 @@ struct Float<8> {
         return t[i];
     }
 
-    friend Float operator+(Float a, Float b) { return Float(_mm256_add_ps(a.v, b.v)); }
-    friend Float operator-(Float a, Float b) { return Float(_mm256_sub_ps(a.v, b.v)); }
-    friend Float operator*(Float a, Float b) { return Float(_mm256_mul_ps(a.v, b.v)); }
-    friend Float operator/(Float a, Float b) { return Float(_mm256_div_ps(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Float operator+(Float a, Float b) {
+        return Float(_mm256_add_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator-(Float a, Float b) {
+        return Float(_mm256_sub_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator*(Float a, Float b) {
+        return Float(_mm256_mul_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator/(Float a, Float b) {
+        return Float(_mm256_div_ps(a.v, b.v));
+    }
     // A sign flip, not 0 - a, so that -(+0) is -0 and NaNs keep their payload, as in C++.
-    friend Float operator-(Float a) { return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f))); }
+    TESSERA_LANES_TARGET friend Float operator-(Float a) {
+        return Float(_mm256_xor_ps(a.v, _mm256_set1_ps(-0.0f)));
+    }
     Float& operator+=(Float o) { return *this = *this + o; }
     Float& operator-=(Float o) { return *this = *this - o; }
     Float& operator*=(Float o) { return *this = *this * o; }
@@ -137,12 +193,24 @@ struct Float<8> {
 
     // Ordered predicates except != (NEQ_UQ), which is true on NaN as in C++; quiet for == and !=
     // and signaling for the orderings, as C++ and the SSE compares are.
-    friend Mask<8> operator==(Float a, Float b) { return cmp<_CMP_EQ_OQ>(a, b); }
-    friend Mask<8> operator!=(Float a, Float b) { return cmp<_CMP_NEQ_UQ>(a, b); }
-    friend Mask<8> operator<(Float a, Float b) { return cmp<_CMP_LT_OS>(a, b); }
-    friend Mask<8> operator<=(Float a, Float b) { return cmp<_CMP_LE_OS>(a, b); }
-    friend Mask<8> operator>(Float a, Float b) { return cmp<_CMP_GT_OS>(a, b); }
-    friend Mask<8> operator>=(Float a, Float b) { return cmp<_CMP_GE_OS>(a, b); }
+    TESSERA_LANES_TARGET friend Mask<8> operator==(Float a, Float b) {
+        return cmp<_CMP_EQ_OQ>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator!=(Float a, Float b) {
+        return cmp<_CMP_NEQ_UQ>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator<(Float a, Float b) {
+        return cmp<_CMP_LT_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator<=(Float a, Float b) {
+        return cmp<_CMP_LE_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator>(Float a, Float b) {
+        return cmp<_CMP_GT_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<8> operator>=(Float a, Float b) {
+        return cmp<_CMP_GE_OS>(a, b);
+    }
 
   private:
     template <int predicate>
@@ -209,3 +277,6 @@ inline float reduce_max(Float<8> a) {
 }
 
 }  // namespace tessera::simd
+
+#undef TESSERA_LANES_TARGET
+#pragma GCC pop_options

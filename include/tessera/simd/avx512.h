@@ -30,6 +30,15 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
+// Compiled for sse4.1,avx2,fma,avx512f whatever the translation unit's flags, so that any program
+// can hold these lanes and a library built for baseline x86-64 can choose them at run time; a
+// function that uses them must be compiled for the same instructions (kernels, or a TU built with
+// the flags).
+#pragma GCC push_options
+#pragma GCC target("sse4.1,avx2,fma,avx512f")
+// GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
+#define TESSERA_LANES_TARGET [[gnu::target("sse4.1,avx2,fma,avx512f")]]
+
 namespace tessera::simd {
 
 template <>
@@ -47,11 +56,13 @@ struct Mask<16> {
     uint32_t bits() const { return v; }
     bool lane(int i) const { return (v >> i) & 1u; }
 
-    friend Mask operator&(Mask a, Mask b) { return from_bits(a.v & b.v); }
-    friend Mask operator|(Mask a, Mask b) { return from_bits(a.v | b.v); }
-    friend Mask operator^(Mask a, Mask b) { return from_bits(a.v ^ b.v); }
-    friend Mask operator~(Mask a) { return from_bits(~uint32_t(a.v)); }
-    friend Mask and_not(Mask a, Mask b) { return from_bits(~uint32_t(a.v) & b.v); }  // ~a & b
+    TESSERA_LANES_TARGET friend Mask operator&(Mask a, Mask b) { return from_bits(a.v & b.v); }
+    TESSERA_LANES_TARGET friend Mask operator|(Mask a, Mask b) { return from_bits(a.v | b.v); }
+    TESSERA_LANES_TARGET friend Mask operator^(Mask a, Mask b) { return from_bits(a.v ^ b.v); }
+    TESSERA_LANES_TARGET friend Mask operator~(Mask a) { return from_bits(~uint32_t(a.v)); }
+    TESSERA_LANES_TARGET friend Mask and_not(Mask a, Mask b) {
+        return from_bits(~uint32_t(a.v) & b.v);
+    }  // ~a & b
     Mask& operator&=(Mask o) { return *this = *this & o; }
     Mask& operator|=(Mask o) { return *this = *this | o; }
 };
@@ -80,38 +91,60 @@ struct Int<16> {
         return t[i];
     }
 
-    friend Int operator+(Int a, Int b) { return Int(_mm512_add_epi32(a.v, b.v)); }
-    friend Int operator-(Int a, Int b) { return Int(_mm512_sub_epi32(a.v, b.v)); }
-    friend Int operator*(Int a, Int b) { return Int(_mm512_mullo_epi32(a.v, b.v)); }
-    friend Int operator-(Int a) { return Int(_mm512_sub_epi32(_mm512_setzero_si512(), a.v)); }
-    friend Int operator&(Int a, Int b) { return Int(_mm512_and_si512(a.v, b.v)); }
-    friend Int operator|(Int a, Int b) { return Int(_mm512_or_si512(a.v, b.v)); }
-    friend Int operator^(Int a, Int b) { return Int(_mm512_xor_si512(a.v, b.v)); }
-    friend Int operator~(Int a) { return Int(_mm512_xor_si512(a.v, _mm512_set1_epi32(-1))); }
+    TESSERA_LANES_TARGET friend Int operator+(Int a, Int b) {
+        return Int(_mm512_add_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator-(Int a, Int b) {
+        return Int(_mm512_sub_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator*(Int a, Int b) {
+        return Int(_mm512_mullo_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator-(Int a) {
+        return Int(_mm512_sub_epi32(_mm512_setzero_si512(), a.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator&(Int a, Int b) {
+        return Int(_mm512_and_si512(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator|(Int a, Int b) {
+        return Int(_mm512_or_si512(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator^(Int a, Int b) {
+        return Int(_mm512_xor_si512(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator~(Int a) {
+        return Int(_mm512_xor_si512(a.v, _mm512_set1_epi32(-1)));
+    }
     // The count goes in a register: GCC's immediate-count forms are macros that need a constant
     // when not optimizing. With a constant n the optimizer still emits the immediate form.
-    friend Int operator<<(Int a, int n) { return Int(_mm512_sll_epi32(a.v, count(n))); }
-    friend Int operator>>(Int a, int n) { return Int(_mm512_sra_epi32(a.v, count(n))); }
-    friend Int shift_right_logical(Int a, int n) { return Int(_mm512_srl_epi32(a.v, count(n))); }
+    TESSERA_LANES_TARGET friend Int operator<<(Int a, int n) {
+        return Int(_mm512_sll_epi32(a.v, count(n)));
+    }
+    TESSERA_LANES_TARGET friend Int operator>>(Int a, int n) {
+        return Int(_mm512_sra_epi32(a.v, count(n)));
+    }
+    TESSERA_LANES_TARGET friend Int shift_right_logical(Int a, int n) {
+        return Int(_mm512_srl_epi32(a.v, count(n)));
+    }
     Int& operator+=(Int o) { return *this = *this + o; }
     Int& operator-=(Int o) { return *this = *this - o; }
 
-    friend Mask<16> operator==(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator==(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmpeq_epi32_mask(a.v, b.v));
     }
-    friend Mask<16> operator!=(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator!=(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmpneq_epi32_mask(a.v, b.v));
     }
-    friend Mask<16> operator<(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator<(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmplt_epi32_mask(a.v, b.v));
     }
-    friend Mask<16> operator<=(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator<=(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmple_epi32_mask(a.v, b.v));
     }
-    friend Mask<16> operator>(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator>(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmpgt_epi32_mask(a.v, b.v));
     }
-    friend Mask<16> operator>=(Int a, Int b) {
+    TESSERA_LANES_TARGET friend Mask<16> operator>=(Int a, Int b) {
         return Mask<16>::from_bits(_mm512_cmpge_epi32_mask(a.v, b.v));
     }
 
@@ -152,13 +185,21 @@ struct Float<16> {
         return t[i];
     }
 
-    friend Float operator+(Float a, Float b) { return Float(_mm512_add_ps(a.v, b.v)); }
-    friend Float operator-(Float a, Float b) { return Float(_mm512_sub_ps(a.v, b.v)); }
-    friend Float operator*(Float a, Float b) { return Float(_mm512_mul_ps(a.v, b.v)); }
-    friend Float operator/(Float a, Float b) { return Float(_mm512_div_ps(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Float operator+(Float a, Float b) {
+        return Float(_mm512_add_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator-(Float a, Float b) {
+        return Float(_mm512_sub_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator*(Float a, Float b) {
+        return Float(_mm512_mul_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator/(Float a, Float b) {
+        return Float(_mm512_div_ps(a.v, b.v));
+    }
     // A sign flip, not 0 - a, so that -(+0) is -0 and NaNs keep their payload, as in C++.
     // (_mm512_xor_ps is AVX-512DQ; the integer xor is the same bits.)
-    friend Float operator-(Float a) {
+    TESSERA_LANES_TARGET friend Float operator-(Float a) {
         return Float(_mm512_castsi512_ps(
             _mm512_xor_si512(_mm512_castps_si512(a.v), _mm512_set1_epi32(INT32_MIN))));
     }
@@ -169,12 +210,24 @@ struct Float<16> {
 
     // Ordered predicates except != (NEQ_UQ), which is true on NaN as in C++; quiet for == and !=
     // and signaling for the orderings, as C++ and the SSE compares are.
-    friend Mask<16> operator==(Float a, Float b) { return cmp<_CMP_EQ_OQ>(a, b); }
-    friend Mask<16> operator!=(Float a, Float b) { return cmp<_CMP_NEQ_UQ>(a, b); }
-    friend Mask<16> operator<(Float a, Float b) { return cmp<_CMP_LT_OS>(a, b); }
-    friend Mask<16> operator<=(Float a, Float b) { return cmp<_CMP_LE_OS>(a, b); }
-    friend Mask<16> operator>(Float a, Float b) { return cmp<_CMP_GT_OS>(a, b); }
-    friend Mask<16> operator>=(Float a, Float b) { return cmp<_CMP_GE_OS>(a, b); }
+    TESSERA_LANES_TARGET friend Mask<16> operator==(Float a, Float b) {
+        return cmp<_CMP_EQ_OQ>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<16> operator!=(Float a, Float b) {
+        return cmp<_CMP_NEQ_UQ>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<16> operator<(Float a, Float b) {
+        return cmp<_CMP_LT_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<16> operator<=(Float a, Float b) {
+        return cmp<_CMP_LE_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<16> operator>(Float a, Float b) {
+        return cmp<_CMP_GT_OS>(a, b);
+    }
+    TESSERA_LANES_TARGET friend Mask<16> operator>=(Float a, Float b) {
+        return cmp<_CMP_GE_OS>(a, b);
+    }
 
   private:
     template <int predicate>
@@ -235,6 +288,9 @@ inline float reduce_max(Float<16> a) {
 }
 
 }  // namespace tessera::simd
+
+#undef TESSERA_LANES_TARGET
+#pragma GCC pop_options
 
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop

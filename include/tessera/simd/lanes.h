@@ -1,18 +1,35 @@
-// Entry point of the SIMD layer: every lane width the build's ISA allows, and the default width
-// the pipeline shades with.
+// Entry point of the SIMD layer: every lane width this translation unit's instructions allow,
+// and the width the kernels compiled here shade with.
 //
-// The build chooses an ISA at configure time (-DTESSERA_SIMD=auto|scalar|sse4|avx2|avx512), which
-// sets TESSERA_SIMD_WIDTH to 1, 4, 8 or 16 and the matching compiler flags. Widths at or below
-// the chosen one are all available (an AVX-512 build also has Float<4> and Float<8>), so code
-// can be written once over Float<N> and instantiated for any of them.
+// The width follows the compiler's target: 16 (AVX-512F) where __AVX512F__, __AVX2__ and
+// __FMA__ are defined, 8 (AVX2+FMA), 4 (SSE4.1), otherwise 1 (plain C++, any x86-64). Widths at
+// or below it are all available (an AVX-512 unit also has Float<4> and Float<8>), so code is
+// written once over Float<N> and instantiated for any of them. The library itself is built for
+// baseline x86-64 and picks kernels at run time (Pipeline::isa); a user's shader gets kernels
+// for every ISA through tessera_add_shaders (cmake/TesseraShaders.cmake), or for the flags of
+// the unit that draws it otherwise.
 #pragma once
 
 #include "tessera/simd/isa.h"
 #include "tessera/simd/lane_types.h"
 #include "tessera/simd/scalar.h"
 
-#ifndef TESSERA_SIMD_WIDTH
+#if defined(__AVX512F__) && defined(__AVX2__) && defined(__FMA__)
+#define TESSERA_SIMD_WIDTH 16
+#define TESSERA_KERNEL_NAMESPACE kernels16
+#define TESSERA_KERNEL_ENTRY lanes16
+#elif defined(__AVX2__) && defined(__FMA__)
+#define TESSERA_SIMD_WIDTH 8
+#define TESSERA_KERNEL_NAMESPACE kernels8
+#define TESSERA_KERNEL_ENTRY lanes8
+#elif defined(__SSE4_1__)
+#define TESSERA_SIMD_WIDTH 4
+#define TESSERA_KERNEL_NAMESPACE kernels4
+#define TESSERA_KERNEL_ENTRY lanes4
+#else
 #define TESSERA_SIMD_WIDTH 1
+#define TESSERA_KERNEL_NAMESPACE kernels1
+#define TESSERA_KERNEL_ENTRY lanes1
 #endif
 
 #if TESSERA_SIMD_WIDTH >= 4
@@ -27,13 +44,13 @@
 
 namespace tessera::simd {
 
-// The widest lane this build supports; the fast pipeline shades this many fragments at once.
+// The widest lane this translation unit supports; its kernels shade this many fragments at once.
 inline constexpr int kWidth = TESSERA_SIMD_WIDTH;
 using FloatN = Float<kWidth>;
 using IntN = Int<kWidth>;
 using MaskN = Mask<kWidth>;
 
-// True for every width this build can instantiate.
+// True for every width this translation unit can instantiate.
 template <int N>
 inline constexpr bool kWidthAvailable = (N == 1 || N == 4 || N == 8 || N == 16) && N <= kWidth;
 

@@ -16,6 +16,14 @@
 #include "tessera/simd/lane_types.h"
 #include "tessera/simd/scalar.h"
 
+// Compiled for sse4.1 whatever the translation unit's flags, so that any program can hold these
+// lanes and a library built for baseline x86-64 can choose them at run time; a function that uses
+// them must be compiled for the same instructions (kernels, or a TU built with the flags).
+#pragma GCC push_options
+#pragma GCC target("sse4.1")
+// GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
+#define TESSERA_LANES_TARGET [[gnu::target("sse4.1")]]
+
 namespace tessera::simd {
 
 template <>
@@ -35,11 +43,19 @@ struct Mask<4> {
     uint32_t bits() const { return uint32_t(_mm_movemask_ps(v)); }
     bool lane(int i) const { return (bits() >> i) & 1u; }
 
-    friend Mask operator&(Mask a, Mask b) { return Mask(_mm_and_ps(a.v, b.v)); }
-    friend Mask operator|(Mask a, Mask b) { return Mask(_mm_or_ps(a.v, b.v)); }
-    friend Mask operator^(Mask a, Mask b) { return Mask(_mm_xor_ps(a.v, b.v)); }
-    friend Mask operator~(Mask a) { return Mask(_mm_xor_ps(a.v, Mask(true).v)); }
-    friend Mask and_not(Mask a, Mask b) { return Mask(_mm_andnot_ps(a.v, b.v)); }  // ~a & b
+    TESSERA_LANES_TARGET friend Mask operator&(Mask a, Mask b) {
+        return Mask(_mm_and_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask operator|(Mask a, Mask b) { return Mask(_mm_or_ps(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Mask operator^(Mask a, Mask b) {
+        return Mask(_mm_xor_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask operator~(Mask a) {
+        return Mask(_mm_xor_ps(a.v, Mask(true).v));
+    }
+    TESSERA_LANES_TARGET friend Mask and_not(Mask a, Mask b) {
+        return Mask(_mm_andnot_ps(a.v, b.v));
+    }  // ~a & b
     Mask& operator&=(Mask o) { return *this = *this & o; }
     Mask& operator|=(Mask o) { return *this = *this | o; }
 };
@@ -68,27 +84,41 @@ struct Int<4> {
         return t[i];
     }
 
-    friend Int operator+(Int a, Int b) { return Int(_mm_add_epi32(a.v, b.v)); }
-    friend Int operator-(Int a, Int b) { return Int(_mm_sub_epi32(a.v, b.v)); }
-    friend Int operator*(Int a, Int b) { return Int(_mm_mullo_epi32(a.v, b.v)); }
-    friend Int operator-(Int a) { return Int(_mm_sub_epi32(_mm_setzero_si128(), a.v)); }
-    friend Int operator&(Int a, Int b) { return Int(_mm_and_si128(a.v, b.v)); }
-    friend Int operator|(Int a, Int b) { return Int(_mm_or_si128(a.v, b.v)); }
-    friend Int operator^(Int a, Int b) { return Int(_mm_xor_si128(a.v, b.v)); }
-    friend Int operator~(Int a) { return Int(_mm_xor_si128(a.v, _mm_set1_epi32(-1))); }
-    friend Int operator<<(Int a, int n) { return Int(_mm_slli_epi32(a.v, n)); }
-    friend Int operator>>(Int a, int n) { return Int(_mm_srai_epi32(a.v, n)); }
-    friend Int shift_right_logical(Int a, int n) { return Int(_mm_srli_epi32(a.v, n)); }
+    TESSERA_LANES_TARGET friend Int operator+(Int a, Int b) { return Int(_mm_add_epi32(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Int operator-(Int a, Int b) { return Int(_mm_sub_epi32(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Int operator*(Int a, Int b) {
+        return Int(_mm_mullo_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator-(Int a) {
+        return Int(_mm_sub_epi32(_mm_setzero_si128(), a.v));
+    }
+    TESSERA_LANES_TARGET friend Int operator&(Int a, Int b) { return Int(_mm_and_si128(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Int operator|(Int a, Int b) { return Int(_mm_or_si128(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Int operator^(Int a, Int b) { return Int(_mm_xor_si128(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Int operator~(Int a) {
+        return Int(_mm_xor_si128(a.v, _mm_set1_epi32(-1)));
+    }
+    TESSERA_LANES_TARGET friend Int operator<<(Int a, int n) { return Int(_mm_slli_epi32(a.v, n)); }
+    TESSERA_LANES_TARGET friend Int operator>>(Int a, int n) { return Int(_mm_srai_epi32(a.v, n)); }
+    TESSERA_LANES_TARGET friend Int shift_right_logical(Int a, int n) {
+        return Int(_mm_srli_epi32(a.v, n));
+    }
     Int& operator+=(Int o) { return *this = *this + o; }
     Int& operator-=(Int o) { return *this = *this - o; }
 
     // SSE has only == and > on integers; the rest are swaps and complements of those.
-    friend Mask<4> operator==(Int a, Int b) { return as_mask(_mm_cmpeq_epi32(a.v, b.v)); }
-    friend Mask<4> operator!=(Int a, Int b) { return ~(a == b); }
-    friend Mask<4> operator<(Int a, Int b) { return as_mask(_mm_cmpgt_epi32(b.v, a.v)); }
-    friend Mask<4> operator<=(Int a, Int b) { return ~(a > b); }
-    friend Mask<4> operator>(Int a, Int b) { return as_mask(_mm_cmpgt_epi32(a.v, b.v)); }
-    friend Mask<4> operator>=(Int a, Int b) { return ~(a < b); }
+    TESSERA_LANES_TARGET friend Mask<4> operator==(Int a, Int b) {
+        return as_mask(_mm_cmpeq_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator!=(Int a, Int b) { return ~(a == b); }
+    TESSERA_LANES_TARGET friend Mask<4> operator<(Int a, Int b) {
+        return as_mask(_mm_cmpgt_epi32(b.v, a.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator<=(Int a, Int b) { return ~(a > b); }
+    TESSERA_LANES_TARGET friend Mask<4> operator>(Int a, Int b) {
+        return as_mask(_mm_cmpgt_epi32(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator>=(Int a, Int b) { return ~(a < b); }
 
   private:
     static Mask<4> as_mask(__m128i m) { return Mask<4>(_mm_castsi128_ps(m)); }
@@ -139,24 +169,46 @@ struct Float<4> {
         return t[i];
     }
 
-    friend Float operator+(Float a, Float b) { return Float(_mm_add_ps(a.v, b.v)); }
-    friend Float operator-(Float a, Float b) { return Float(_mm_sub_ps(a.v, b.v)); }
-    friend Float operator*(Float a, Float b) { return Float(_mm_mul_ps(a.v, b.v)); }
-    friend Float operator/(Float a, Float b) { return Float(_mm_div_ps(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Float operator+(Float a, Float b) {
+        return Float(_mm_add_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator-(Float a, Float b) {
+        return Float(_mm_sub_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator*(Float a, Float b) {
+        return Float(_mm_mul_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Float operator/(Float a, Float b) {
+        return Float(_mm_div_ps(a.v, b.v));
+    }
     // A sign flip, not 0 - a, so that -(+0) is -0 and NaNs keep their payload, as in C++.
-    friend Float operator-(Float a) { return Float(_mm_xor_ps(a.v, _mm_set1_ps(-0.0f))); }
+    TESSERA_LANES_TARGET friend Float operator-(Float a) {
+        return Float(_mm_xor_ps(a.v, _mm_set1_ps(-0.0f)));
+    }
     Float& operator+=(Float o) { return *this = *this + o; }
     Float& operator-=(Float o) { return *this = *this - o; }
     Float& operator*=(Float o) { return *this = *this * o; }
     Float& operator/=(Float o) { return *this = *this / o; }
 
     // cmpneq is the unordered predicate, hence true on NaN; the others are ordered.
-    friend Mask<4> operator==(Float a, Float b) { return Mask<4>(_mm_cmpeq_ps(a.v, b.v)); }
-    friend Mask<4> operator!=(Float a, Float b) { return Mask<4>(_mm_cmpneq_ps(a.v, b.v)); }
-    friend Mask<4> operator<(Float a, Float b) { return Mask<4>(_mm_cmplt_ps(a.v, b.v)); }
-    friend Mask<4> operator<=(Float a, Float b) { return Mask<4>(_mm_cmple_ps(a.v, b.v)); }
-    friend Mask<4> operator>(Float a, Float b) { return Mask<4>(_mm_cmpgt_ps(a.v, b.v)); }
-    friend Mask<4> operator>=(Float a, Float b) { return Mask<4>(_mm_cmpge_ps(a.v, b.v)); }
+    TESSERA_LANES_TARGET friend Mask<4> operator==(Float a, Float b) {
+        return Mask<4>(_mm_cmpeq_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator!=(Float a, Float b) {
+        return Mask<4>(_mm_cmpneq_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator<(Float a, Float b) {
+        return Mask<4>(_mm_cmplt_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator<=(Float a, Float b) {
+        return Mask<4>(_mm_cmple_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator>(Float a, Float b) {
+        return Mask<4>(_mm_cmpgt_ps(a.v, b.v));
+    }
+    TESSERA_LANES_TARGET friend Mask<4> operator>=(Float a, Float b) {
+        return Mask<4>(_mm_cmpge_ps(a.v, b.v));
+    }
 };
 
 inline Float<4> min(Float<4> a, Float<4> b) { return Float<4>(_mm_min_ps(a.v, b.v)); }
@@ -228,3 +280,6 @@ inline float reduce_max(Float<4> a) {
 }
 
 }  // namespace tessera::simd
+
+#undef TESSERA_LANES_TARGET
+#pragma GCC pop_options

@@ -1,15 +1,17 @@
 // Rasterization (seed section 3.3): per tile, the faces of every worker's bin in worker order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
 // pixels at a time. Output: coverage masks for the fragment stage.
-#include "raster/rasterizer.h"
-
+//
+// Included once by each rasterizer_<isa>.cpp, after that file has included everything this
+// needs and switched the compiler to its instructions, so each gets its own copy for its lane
+// width (internal linkage: the copies never meet at link time).
 #include <algorithm>
 
 #include "geometry/edge_bounds.h"
+#include "pipeline/pipeline_context.h"
 #include "tessera/simd/pixel_group.h"
 
 namespace tessera::detail {
-
 namespace {
 
 using simd::PixelGroup;
@@ -93,9 +95,8 @@ class MaskWriter {
     std::vector<CoverageSpan>& spans_;
 };
 
-}  // namespace
-
-void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
+template <int N>
+void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& out) {
     TileGrid& grid = context.grid;
     const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
     const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
@@ -145,7 +146,7 @@ void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
                     for (int i = 0; i < 3 && bits; ++i) {
                         if (!(crossing & (1u << i))) continue;
                         const EdgeFunction& e = face.edge[i];
-                        bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<simd::kWidth>(e, bx, by)
+                        bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<N>(e, bx, by)
                                                     : edge_block_mask_scalar(e, bx, by);
                     }
                     if (bits == 0) continue;  // never emit a mask of invisible pixels
@@ -157,4 +158,5 @@ void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
     }
 }
 
+}  // namespace
 }  // namespace tessera::detail

@@ -1,0 +1,24 @@
+// rasterize_tile for avx2: 8-lane pixel groups, compiled for sse4.1,avx2,fma whatever the library's
+// flags (Pipeline::create picks it when the CPU has them).
+#include <algorithm>
+
+#include "geometry/edge_bounds.h"
+#include "pipeline/pipeline_context.h"
+#include "raster/rasterizer.h"
+#include "tessera/simd/avx2.h"
+#include "tessera/simd/pixel_group.h"
+
+#pragma GCC push_options
+#pragma GCC target("sse4.1,avx2,fma")
+
+#include "raster/rasterize_tile.h"
+
+namespace tessera::detail {
+
+void rasterize_tile_avx2(uint32_t tile, PipelineContext& context, WorkerState& out) {
+    rasterize_tile_lanes<8>(tile, context, out);
+}
+
+}  // namespace tessera::detail
+
+#pragma GCC pop_options

@@ -1,0 +1,12 @@
+// rasterize_tile for any x86-64: one pixel at a time, in the lanes' scalar form.
+#include "raster/rasterizer.h"
+
+#include "raster/rasterize_tile.h"
+
+namespace tessera::detail {
+
+void rasterize_tile_scalar(uint32_t tile, PipelineContext& context, WorkerState& out) {
+    rasterize_tile_lanes<1>(tile, context, out);
+}
+
+}  // namespace tessera::detail
