@@ -9,8 +9,8 @@
 #   --quick        2 rounds of 4 frames, up to 1M triangles (about 6 minutes of measuring)
 #   --only SWEEPS  comma-separated subset of: threads,stages,batch,tile,simd,triangles,resolution
 # The default (5 rounds of 8 frames, up to 10M triangles) measures for about 15-20 minutes on a
-# 2-core machine; the first run also builds five configurations (a release build and one per
-# SIMD level the CPU has).
+# 2-core machine; the first run also builds a release configuration (one build serves every SIMD
+# level: TESSERA_ISA picks the kernels).
 # Environment: BENCH_BUILD_DIR overrides build/bench-figures, BENCH_IMAGES_DIR docs/images.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -69,7 +69,8 @@ elif ! cmake --build "$main" -j"$(jobs)" --target tessera-gl-render >"$main.gl-b
     gl=""
 fi
 
-# One build per SIMD level this CPU can run.
+# One point per ISA this CPU can run, all from the one build: TESSERA_ISA caps the kernels the
+# binary picks (through a two-line wrapper, so plot_figures.py runs it as any binary).
 cpu_flags=$(grep -m1 '^flags' /proc/cpuinfo)
 simd_args=()
 for level in scalar sse4 avx2 avx512; do
@@ -80,10 +81,10 @@ for level in scalar sse4 avx2 avx512; do
         echo "NOTE: this CPU lacks $need: no $level point" >&2
         continue
     fi
-    dir=$root/simd-$level
-    configure "$dir" "$level"
-    cmake --build "$dir" -j"$(jobs)" --target tessera-render >/dev/null
-    simd_args+=(--simd "$level=$dir/tools/tessera-render/tessera-render")
+    wrapper=$root/render-$level.sh
+    printf '#!/bin/sh\nTESSERA_ISA=%s exec "%s" "$@"\n' "$level" "$(realpath "$render")" >"$wrapper"
+    chmod +x "$wrapper"
+    simd_args+=(--simd "$level=$wrapper")
 done
 echo "   built in $((SECONDS - start)) s" >&2
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds the benchmarks in Release for the best SIMD level of this machine and for scalar code,
-# runs them, and prints the ratios the project tracks: 2 threads against 1, and the widest
-# SIMD build against the scalar build on one thread (medians of 5 repetitions).
+# Builds the benchmarks in Release for the best SIMD level of this machine, runs them, and prints
+# the ratios the project tracks: 2 threads against 1, and the widest kernels against the scalar
+# ones on one thread (TESSERA_ISA=scalar caps the demo's kernels; medians of 5 repetitions).
 # Extra arguments go to the Google Benchmark binary of the SIMD build (e.g. --benchmark_filter=Fill).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,10 +15,9 @@ build_for() {  # build_for DIR SIMD
     cmake --build "$1" -j"$(jobs)" --target tessera_bench tessera_memory_bench >/dev/null
 }
 build_for build/bench auto
-build_for build/bench-scalar scalar
 
-median_ms() {  # median_ms BINARY FILTER -> the median real time in ms
-    "$1" --benchmark_filter="$2" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+median_ms() {  # median_ms BINARY FILTER [ISA] -> the median real time in ms
+    TESSERA_ISA=${3:-} "$1" --benchmark_filter="$2" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
         --benchmark_min_time=0.5 2>/dev/null | awk '/_median/ {print $2; exit}'
 }
 
@@ -32,10 +31,10 @@ echo
 echo "== Ratios (medians of 5) =="
 one=$(median_ms build/bench/bench/tessera_bench 'BM_DemoFrame_Threads/1/')
 two=$(median_ms build/bench/bench/tessera_bench 'BM_DemoFrame_Threads/2/')
-scalar=$(median_ms build/bench-scalar/bench/tessera_bench 'BM_DemoFrame_Threads/1/')
+scalar=$(median_ms build/bench/bench/tessera_bench 'BM_DemoFrame_Threads/1/' scalar)
 awk -v a="$one" -v b="$two" -v s="$scalar" 'BEGIN {
     printf "1 thread %.1f ms, 2 threads %.1f ms: %.2fx\n", a, b, a / b
-    printf "scalar build 1 thread %.1f ms, SIMD build 1 thread %.1f ms: %.2fx\n", s, a, s / a
+    printf "scalar kernels 1 thread %.1f ms, widest kernels 1 thread %.1f ms: %.2fx\n", s, a, s / a
 }'
 echo
 echo "== One draw of 10 million triangles =="

@@ -4,7 +4,8 @@
 # invalid read or write, fails. This is how a decoder handing back pixels it never wrote is
 # caught (the fuzz_image CI failure of issue 20); MSan cannot be used here, since Debian's
 # libspng, libjpeg-turbo and zlib are not built with it.
-# valgrind 3.19 cannot run AVX-512 code, so this build is scalar (build/memcheck).
+# valgrind 3.19 cannot run AVX-512 code, so this build is scalar (build/memcheck), and the
+# kernels the library picks at run time are capped at AVX2 (TESSERA_ISA).
 # Usage: scripts/memcheck.sh [ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,4 +18,4 @@ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
     -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON >/dev/null
 cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_gltf replay_fuzz_obj \
     test_io
-ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"
+TESSERA_ISA=avx2 ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"

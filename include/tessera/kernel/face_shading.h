@@ -50,7 +50,10 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
                                    int64_t(min_y) * kSubPixelScale + kPixelCentre)) *
                inv_area;
     }
-    auto plane_d = [&](const double value[3], double& at_ref, double& d_dx, double& d_dy) {
+    // Always inlined: called once per varying, and GCC's unit-growth limits leave them out of
+    // line in a unit of many kernels, which costs the vertex stage a tenth.
+    auto plane_d = [&](const double value[3], double& at_ref, double& d_dx, double& d_dy)
+        __attribute__((always_inline)) {
         at_ref = d_dx = d_dy = 0;
         for (int i = 0; i < 3; ++i) {
             at_ref += l[i] * value[i];
@@ -58,7 +61,8 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
             d_dy += dl_dy[i] * value[i];
         }
     };
-    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy) {
+    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy)
+        __attribute__((always_inline)) {
         double r, gx, gy;
         plane_d(value, r, gx, gy);
         at_ref = float(r), d_dx = float(gx), d_dy = float(gy);
