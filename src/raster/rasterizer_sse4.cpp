@@ -7,9 +7,9 @@
 #include "raster/rasterizer.h"
 #include "tessera/simd/pixel_group.h"
 #include "tessera/simd/sse4.h"
+#include "tessera/simd/target.h"
 
-#pragma GCC push_options
-#pragma GCC target("sse4.1")
+TESSERA_TARGET_PUSH("sse4.1")
 
 #include "raster/rasterize_tile.h"
 
@@ -21,4 +21,4 @@ void rasterize_tile_sse4(uint32_t tile, PipelineContext& context, WorkerState& o
 
 }  // namespace tessera::detail
 
-#pragma GCC pop_options
+TESSERA_TARGET_POP()

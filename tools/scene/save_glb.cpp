@@ -1,5 +1,7 @@
-// Binary glTF out, built here rather than through tinygltf's writer so that images keep their
-// encoded bytes and every float is written so that it reads back bit for bit.
+// Binary glTF out, built here rather than through tinygltf's writer, which cannot write a camera
+// without a far plane and throws on a name that is not UTF-8 (docs/reliability.md,
+// tests/scene/library_defects_test.cpp). Images keep their encoded bytes, and every float is
+// written as the shortest decimal that reads back bit for bit.
 #include <algorithm>
 #include <charconv>
 #include <cstring>

@@ -14,12 +14,12 @@
 #include "tessera/simd/lane_types.h"
 #include "tessera/simd/scalar.h"
 #include "tessera/simd/sse4.h"  // the reductions finish on the 4-lane halves
+#include "tessera/simd/target.h"
 
 // Compiled for sse4.1,avx2,fma whatever the translation unit's flags, so that any program can hold
 // these lanes and a library built for baseline x86-64 can choose them at run time; a function that
 // uses them must be compiled for the same instructions (kernels, or a TU built with the flags).
-#pragma GCC push_options
-#pragma GCC target("sse4.1,avx2,fma")
+TESSERA_TARGET_PUSH("sse4.1,avx2,fma")
 // GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
 #define TESSERA_LANES_TARGET [[gnu::target("sse4.1,avx2,fma")]]
 
@@ -279,4 +279,4 @@ inline float reduce_max(Float<8> a) {
 }  // namespace tessera::simd
 
 #undef TESSERA_LANES_TARGET
-#pragma GCC pop_options
+TESSERA_TARGET_POP()

@@ -20,6 +20,7 @@
 #include "tessera/simd/avx2.h"  // the reductions finish on the 8-lane halves
 #include "tessera/simd/lane_types.h"
 #include "tessera/simd/scalar.h"
+#include "tessera/simd/target.h"
 
 // GCC 12's _mm512_undefined_*(), used inside most AVX-512 intrinsics, trips a false
 // -W(maybe-)uninitialized once inlined (GCC PR 105593, fixed in 13). GCC honours the pragma at
@@ -34,8 +35,7 @@
 // can hold these lanes and a library built for baseline x86-64 can choose them at run time; a
 // function that uses them must be compiled for the same instructions (kernels, or a TU built with
 // the flags).
-#pragma GCC push_options
-#pragma GCC target("sse4.1,avx2,fma,avx512f")
+TESSERA_TARGET_PUSH("sse4.1,avx2,fma,avx512f")
 // GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
 #define TESSERA_LANES_TARGET [[gnu::target("sse4.1,avx2,fma,avx512f")]]
 
@@ -290,7 +290,7 @@ inline float reduce_max(Float<16> a) {
 }  // namespace tessera::simd
 
 #undef TESSERA_LANES_TARGET
-#pragma GCC pop_options
+TESSERA_TARGET_POP()
 
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop

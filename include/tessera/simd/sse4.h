@@ -15,12 +15,12 @@
 
 #include "tessera/simd/lane_types.h"
 #include "tessera/simd/scalar.h"
+#include "tessera/simd/target.h"
 
 // Compiled for sse4.1 whatever the translation unit's flags, so that any program can hold these
 // lanes and a library built for baseline x86-64 can choose them at run time; a function that uses
 // them must be compiled for the same instructions (kernels, or a TU built with the flags).
-#pragma GCC push_options
-#pragma GCC target("sse4.1")
+TESSERA_TARGET_PUSH("sse4.1")
 // GCC does not apply the pragma to friend functions defined in a class: they say it themselves.
 #define TESSERA_LANES_TARGET [[gnu::target("sse4.1")]]
 
@@ -282,4 +282,4 @@ inline float reduce_max(Float<4> a) {
 }  // namespace tessera::simd
 
 #undef TESSERA_LANES_TARGET
-#pragma GCC pop_options
+TESSERA_TARGET_POP()
