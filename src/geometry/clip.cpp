@@ -89,8 +89,13 @@ unsigned outcode(const vec4& p, const ClipSpace& space) {
 ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                          int varying_count, const ClipSpace& space,
                          std::array<ClipVertex, kMaxClippedVertices>& out, int& out_count) {
-    const unsigned ca = outcode(a.position, space), cb = outcode(b.position, space),
-                   cc = outcode(c.position, space);
+    return clip_triangle(a, b, c, outcode(a.position, space), outcode(b.position, space),
+                         outcode(c.position, space), varying_count, space, out, out_count);
+}
+
+ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, unsigned ca,
+                         unsigned cb, unsigned cc, int varying_count, const ClipSpace& space,
+                         std::array<ClipVertex, kMaxClippedVertices>& out, int& out_count) {
     if ((ca | cb | cc) == 0) return ClipResult::inside;
     if (ca & cb & cc) return ClipResult::outside;
 

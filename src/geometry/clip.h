@@ -28,5 +28,10 @@ unsigned outcode(const vec4& clip_position, const ClipSpace& space);
 ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                          int varying_count, const ClipSpace& space,
                          std::array<ClipVertex, kMaxClippedVertices>& out, int& out_count);
+// The same with the corners' outcodes already known (outcode of a, b and c).
+ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
+                         unsigned code_a, unsigned code_b, unsigned code_c, int varying_count,
+                         const ClipSpace& space, std::array<ClipVertex, kMaxClippedVertices>& out,
+                         int& out_count);
 
 }  // namespace tessera::detail

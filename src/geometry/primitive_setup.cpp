@@ -8,42 +8,72 @@
 
 namespace tessera::detail {
 
+VertexClass classify_vertex(const vec4& p, const TargetShape& target) {
+    VertexClass c{};
+    for (int i = 0; i < 4; ++i) {
+        if (!std::isfinite(p[i])) {
+            c.outcode = VertexClass::kInvalid;
+            return c;
+        }
+    }
+    c.outcode = uint8_t(outcode(p, target.space));
+    c.positive_w = p.w > 0.0f;
+    if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
+    return c;
+}
+
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
                     const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
                     DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]) {
-    for (const ClipVertex& c : corner) {
-        for (int i = 0; i < 4; ++i) {
-            if (!std::isfinite(c.position[i])) {
-                ++stats.triangles_invalid;
-                return 0;
-            }
-        }
+    const VertexClass vertex_class[3] = {classify_vertex(corner[0].position, target),
+                                         classify_vertex(corner[1].position, target),
+                                         classify_vertex(corner[2].position, target)};
+    return setup_primitive(corner, vertex_class, varying_count, cull, target, polygon, stats, out);
+}
+
+int setup_primitive(const ClipVertex (&corner)[3], const VertexClass (&vertex_class)[3],
+                    int varying_count, CullMode cull, const TargetShape& target,
+                    std::array<ClipVertex, kMaxClippedVertices>& polygon, DrawStats& stats,
+                    SetUpTriangle (&out)[kMaxSetUpTriangles]) {
+    const unsigned ca = vertex_class[0].outcode, cb = vertex_class[1].outcode,
+                   cc = vertex_class[2].outcode;
+    if ((ca | cb | cc) & VertexClass::kInvalid) {
+        ++stats.triangles_invalid;
+        return 0;
     }
 
     int count = 3;
     const ClipVertex* poly[kMaxClippedVertices] = {&corner[0], &corner[1], &corner[2]};
-    switch (clip_triangle(corner[0], corner[1], corner[2], varying_count, target.space, polygon,
-                          count)) {
+    WindowVertex window[kMaxClippedVertices];
+    switch (clip_triangle(corner[0], corner[1], corner[2], ca, cb, cc, varying_count, target.space,
+                          polygon, count)) {
         case ClipResult::outside:
             ++stats.triangles_culled;
             return 0;
         case ClipResult::inside:
+            // The corners' own windows (w == 0 only for the degenerate clip-space origin).
+            for (int i = 0; i < 3; ++i) {
+                if (!vertex_class[i].positive_w) {
+                    ++stats.triangles_culled;
+                    return 0;
+                }
+                window[i] = vertex_class[i].window;
+            }
             break;
         case ClipResult::clipped:
             ++stats.triangles_clipped;
-            for (int i = 0; i < count; ++i) poly[i] = &polygon[i];
+            for (int i = 0; i < count; ++i) {
+                poly[i] = &polygon[i];
+                // After clipping w >= 0; w == 0 only for the degenerate clip-space origin.
+                if (!(polygon[i].position.w > 0.0f)) {
+                    ++stats.triangles_culled;
+                    return 0;
+                }
+                window[i] = to_window(polygon[i].position, target.width, target.height);
+            }
             break;
     }
 
-    WindowVertex window[kMaxClippedVertices];
-    for (int i = 0; i < count; ++i) {
-        // After clipping w >= 0; w == 0 only for the degenerate clip-space origin.
-        if (!(poly[i]->position.w > 0.0f)) {
-            ++stats.triangles_culled;
-            return 0;
-        }
-        window[i] = to_window(poly[i]->position, target.width, target.height);
-    }
     int emitted = 0;
     for (int i = 1; i + 1 < count; ++i) {
         SetUpTriangle& t = out[emitted];

@@ -84,6 +84,7 @@ void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void
                   shape,
                   worker.cache_tags.data(),
                   worker.cache_data.data(),
+                  worker.cache_class.data(),
                   &worker.faces,
                   &worker.stats};
     kernels.shade_vertices(shader, job);

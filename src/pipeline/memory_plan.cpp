@@ -30,7 +30,8 @@ size_t DrawMemoryPlan::grid_bytes() const {
 size_t DrawMemoryPlan::worker_fixed_bytes() const {
     const size_t n = size_t(tiles);
     return n * (sizeof(std::vector<uint32_t>) + sizeof(uint32_t)) +
-           kVertexCacheSize * sizeof(uint32_t) + cache_floats() * sizeof(float);
+           kVertexCacheSize * (sizeof(uint32_t) + sizeof(VertexClass)) +
+           cache_floats() * sizeof(float);
 }
 
 size_t DrawMemoryPlan::bytes_per_triangle() const { return sizeof(RasterFace) + shading_stride; }
@@ -115,6 +116,8 @@ void prepare_draw(PipelineContext& context, int width, int height, int varying_c
         w.cache_tags.assign(kVertexCacheSize, kNoVertex);
         if (w.cache_data.size() != plan.cache_floats())
             w.cache_data = std::vector<float>(plan.cache_floats());
+        if (w.cache_class.size() != kVertexCacheSize)
+            w.cache_class = std::vector<VertexClass>(kVertexCacheSize);
         const size_t slice = plan.slice(int(i));
         w.faces.raster.reserve(slice);
         w.faces.shading.reserve(slice * shading_stride);

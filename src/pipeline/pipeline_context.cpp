@@ -74,6 +74,7 @@ size_t held_memory_bytes(const PipelineContext& context) {
         for (const auto& bin : w.bins) bytes += bin.capacity() * sizeof(uint32_t);
         bytes += w.coverage.segment_count() * kCoverageSegmentBytes;
         bytes += w.cache_tags.capacity() * 4 + w.cache_data.capacity() * sizeof(float);
+        bytes += w.cache_class.capacity() * sizeof(VertexClass);
     }
     bytes += context.tile_stats.tiles.capacity() * sizeof(TileStats);
     const TileGrid& grid = context.grid;

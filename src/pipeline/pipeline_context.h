@@ -68,6 +68,7 @@ struct alignas(128) WorkerState {
     // Direct-mapped post-transform vertex cache: tag = vertex index, data laid out by the shader.
     std::vector<uint32_t> cache_tags;
     std::vector<float> cache_data;
+    std::vector<VertexClass> cache_class;
 
     // Counters of the current batch.
     uint64_t cache_lookups = 0, cache_hits = 0;

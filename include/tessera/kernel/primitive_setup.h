@@ -77,6 +77,19 @@ struct TriangleSetup {
     int min_x, min_y, max_x, max_y;
 };
 
+// What setup needs of one shaded vertex, computed once per vertex (the vertex stage keeps it in
+// its cache beside the vertex, so a vertex shared by several triangles is classified once).
+struct VertexClass {
+    static constexpr uint8_t kInvalid = 0x80;  // a NaN or infinite position component
+    uint8_t outcode;  // bit i: outside clip plane i (-x, +x, -y, +y, near, far); or kInvalid
+    bool positive_w;  // w > 0
+    // The viewport transform, when the vertex is inside every plane with w > 0: what the
+    // triangle's setup uses unless clipping makes new vertices.
+    WindowVertex window;
+};
+
+VertexClass classify_vertex(const vec4& clip_position, const TargetShape& target);
+
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.
 struct SetUpTriangle {
@@ -91,5 +104,11 @@ struct SetUpTriangle {
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
                     const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
                     DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]);
+// The same, with the corners already classified (classify_vertex of each corner's position):
+// the same triangles, the same counts.
+int setup_primitive(const ClipVertex (&corner)[3], const VertexClass (&vertex_class)[3],
+                    int varying_count, CullMode cull, const TargetShape& target,
+                    std::array<ClipVertex, kMaxClippedVertices>& polygon, DrawStats& stats,
+                    SetUpTriangle (&out)[kMaxSetUpTriangles]);
 
 }  // namespace tessera::detail

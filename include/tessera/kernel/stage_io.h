@@ -65,7 +65,8 @@ inline constexpr uint32_t kNoVertex = ~0u;
 
 // The vertex stage of one worker's slice [begin, end) of a batch: the vertices shaded through
 // the worker's direct-mapped cache (kVertexCacheSize entries of 4 + K floats, tagged by index),
-// every triangle set up, and the faces to rasterize appended to `faces`.
+// with each cached vertex's classification (VertexClass) beside it, every triangle set up, and
+// the faces to rasterize appended to `faces`.
 struct VertexJob {
     const void* vertices;  // the draw's array of the shader's Vertex
     const Indices* indices;
@@ -74,6 +75,7 @@ struct VertexJob {
     TargetShape shape;
     uint32_t* cache_tags;
     float* cache_data;
+    VertexClass* cache_class;
     FaceBuffer* faces;
     DrawStats* stats;
     uint64_t cache_lookups = 0, cache_hits = 0;  // out

@@ -1,5 +1,7 @@
 // The vertex stage (seed section 3.1) of one worker's slice of a batch: indices through a
-// direct-mapped post-transform vertex cache to the user's vertex shader, every triangle set up
+// direct-mapped post-transform vertex cache to the user's vertex shader (the cache also keeps
+// each vertex's outcode and window position, so a shared vertex is classified once), every
+// triangle set up
 // (setup_primitive: NaN check, clip, snap, setup, cull), and the faces to rasterize appended to
 // the worker's face buffer with the plane equations the fragment stage interpolates.
 #pragma once
@@ -31,6 +33,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
 
     for (size_t t = job.begin; t < job.end; ++t) {
         ClipVertex corner[3];
+        VertexClass corner_class[3];
         for (int i = 0; i < 3; ++i) {
             const uint32_t index = indices[3 * t + size_t(i)];
             const uint32_t slot = index & (kVertexCacheSize - 1);
@@ -42,13 +45,15 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
                 const VertexOutput<K> out = shader.vertex(vertices[index]);
                 for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
                 for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
+                job.cache_class[slot] = classify_vertex(out.position, job.shape);
                 job.cache_tags[slot] = index;
             }
+            corner_class[i] = job.cache_class[slot];
             corner[i].position = {entry[0], entry[1], entry[2], entry[3]};
             for (int j = 0; j < K; ++j) corner[i].varyings[j] = entry[4 + j];
         }
-        const int count =
-            setup_primitive(corner, K, job.cull, job.shape, polygon, *job.stats, triangles);
+        const int count = setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
+                                          *job.stats, triangles);
         for (int k = 0; k < count; ++k) {
             const TriangleSetup& setup = triangles[k].setup;
             RasterFace face;
