@@ -93,7 +93,8 @@ class StageRig {
               w.indices.size() / 3,
               default_batch_triangles(
                   1, sizeof(RasterFace) + kStride + 3 * 4 * (4 + StageShader::varying_count)))),
-          context_(std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0})),
+          context_(
+              std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0}, simd::best_cpu_isa())),
           color_(ColorImage::create(kWidth, kHeight).value()),
           depth_(DepthImage::create(kWidth, kHeight).value()),
           shape_{kWidth, kHeight, ClipSpace::for_target(kWidth, kHeight)} {

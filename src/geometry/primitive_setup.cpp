@@ -8,35 +8,34 @@
 
 namespace tessera::detail {
 
-VertexClass classify_vertex(const vec4& p, const TargetShape& target) {
-    VertexClass c{};
+void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
+    c.positive_w = false;
     for (int i = 0; i < 4; ++i) {
         if (!std::isfinite(p[i])) {
             c.outcode = VertexClass::kInvalid;
-            return c;
+            return;
         }
     }
     c.outcode = uint8_t(outcode(p, target.space));
     c.positive_w = p.w > 0.0f;
     if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
-    return c;
 }
 
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
                     const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
                     DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]) {
-    const VertexClass vertex_class[3] = {classify_vertex(corner[0].position, target),
-                                         classify_vertex(corner[1].position, target),
-                                         classify_vertex(corner[2].position, target)};
+    VertexClass classes[3];
+    for (int i = 0; i < 3; ++i) classify_vertex(corner[i].position, target, classes[i]);
+    const VertexClass* const vertex_class[3] = {&classes[0], &classes[1], &classes[2]};
     return setup_primitive(corner, vertex_class, varying_count, cull, target, polygon, stats, out);
 }
 
-int setup_primitive(const ClipVertex (&corner)[3], const VertexClass (&vertex_class)[3],
+int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&vertex_class)[3],
                     int varying_count, CullMode cull, const TargetShape& target,
                     std::array<ClipVertex, kMaxClippedVertices>& polygon, DrawStats& stats,
                     SetUpTriangle (&out)[kMaxSetUpTriangles]) {
-    const unsigned ca = vertex_class[0].outcode, cb = vertex_class[1].outcode,
-                   cc = vertex_class[2].outcode;
+    const unsigned ca = vertex_class[0]->outcode, cb = vertex_class[1]->outcode,
+                   cc = vertex_class[2]->outcode;
     if ((ca | cb | cc) & VertexClass::kInvalid) {
         ++stats.triangles_invalid;
         return 0;
@@ -53,11 +52,11 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass (&vertex_cl
         case ClipResult::inside:
             // The corners' own windows (w == 0 only for the degenerate clip-space origin).
             for (int i = 0; i < 3; ++i) {
-                if (!vertex_class[i].positive_w) {
+                if (!vertex_class[i]->positive_w) {
                     ++stats.triangles_culled;
                     return 0;
                 }
-                window[i] = vertex_class[i].window;
+                window[i] = vertex_class[i]->window;
             }
             break;
         case ClipResult::clipped:

@@ -31,11 +31,15 @@ unsigned expected_outcode(const vec4& p) {
 TEST(VertexClass, OutcodeAndWindowOfEachKindOfVertex) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
-    for (const vec4& bad : {vec4(nan, 0, 0, 1), vec4(0, 0, 0, inf), vec4(0, -inf, 0, 1)})
-        EXPECT_EQ(classify_vertex(bad, kShape).outcode, VertexClass::kInvalid);
+    for (const vec4& bad : {vec4(nan, 0, 0, 1), vec4(0, 0, 0, inf), vec4(0, -inf, 0, 1)}) {
+        VertexClass c;
+        classify_vertex(bad, kShape, c);
+        EXPECT_EQ(c.outcode, VertexClass::kInvalid);
+    }
 
     const vec4 inside(0.25f, -0.5f, 0.1f, 2.0f);
-    const VertexClass in = classify_vertex(inside, kShape);
+    VertexClass in;
+    classify_vertex(inside, kShape, in);
     EXPECT_EQ(in.outcode, 0u);
     EXPECT_TRUE(in.positive_w);
     const WindowVertex w = to_window(inside, kWidth, kHeight);
@@ -47,13 +51,15 @@ TEST(VertexClass, OutcodeAndWindowOfEachKindOfVertex) {
     // Behind the eye, beyond the far plane, far out of the guard band.
     for (const vec4& p : {vec4(0, 0, -3, 1), vec4(0, 0, 2, 1), vec4(1e9f, 0, 0, 1),
                           vec4(0, -1e9f, 0.5f, 1), vec4(1, 1, 1, -1)}) {
-        const VertexClass c = classify_vertex(p, kShape);
+        VertexClass c;
+        classify_vertex(p, kShape, c);
         EXPECT_EQ(c.outcode, expected_outcode(p)) << p.x << " " << p.y << " " << p.z << " " << p.w;
         EXPECT_NE(c.outcode, 0u);
         EXPECT_EQ(c.positive_w, p.w > 0.0f);
     }
     // The degenerate clip-space origin is inside every plane, with w = 0.
-    const VertexClass origin = classify_vertex(vec4(0, 0, 0, 0), kShape);
+    VertexClass origin;
+    classify_vertex(vec4(0, 0, 0, 0), kShape, origin);
     EXPECT_EQ(origin.outcode, 0u);
     EXPECT_FALSE(origin.positive_w);
 }
@@ -123,15 +129,16 @@ TEST(VertexClass, ClassifiedCornersSetUpAsFromScratch) {
             if (k == 3) p = vec4(0, 0, 0, 0);
             corner[i].position = p;
             corner[i].varyings[0] = float(i);
-            vertex_class[i] = classify_vertex(p, kShape);
+            classify_vertex(p, kShape, vertex_class[i]);
         }
         const CullMode cull = t % 3 == 0 ? CullMode::back : CullMode::none;
         std::array<ClipVertex, kMaxClippedVertices> polygon;
         SetUpTriangle got[kMaxSetUpTriangles];
         TriangleSetup want[kMaxSetUpTriangles];
         DrawStats got_stats, want_stats;
-        const int n =
-            setup_primitive(corner, vertex_class, 1, cull, kShape, polygon, got_stats, got);
+        const VertexClass* const classes[3] = {&vertex_class[0], &vertex_class[1],
+                                               &vertex_class[2]};
+        const int n = setup_primitive(corner, classes, 1, cull, kShape, polygon, got_stats, got);
         const int m = set_up_from_scratch(corner, cull, want_stats, want);
         ASSERT_EQ(n, m) << "triangle " << t;
         for (int k = 0; k < n; ++k) ASSERT_TRUE(same(got[k].setup, want[k])) << "triangle " << t;

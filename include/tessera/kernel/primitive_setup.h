@@ -88,7 +88,10 @@ struct VertexClass {
     WindowVertex window;
 };
 
-VertexClass classify_vertex(const vec4& clip_position, const TargetShape& target);
+// Writes the class in place: the vertex stage classifies into its cache and reads the fields
+// back one by one (a copy of the whole struct just after its field-wise stores would stall on
+// store forwarding).
+void classify_vertex(const vec4& clip_position, const TargetShape& target, VertexClass& out);
 
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.
@@ -106,7 +109,7 @@ int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode c
                     DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]);
 // The same, with the corners already classified (classify_vertex of each corner's position):
 // the same triangles, the same counts.
-int setup_primitive(const ClipVertex (&corner)[3], const VertexClass (&vertex_class)[3],
+int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&vertex_class)[3],
                     int varying_count, CullMode cull, const TargetShape& target,
                     std::array<ClipVertex, kMaxClippedVertices>& polygon, DrawStats& stats,
                     SetUpTriangle (&out)[kMaxSetUpTriangles]);

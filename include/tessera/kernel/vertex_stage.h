@@ -33,7 +33,10 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
 
     for (size_t t = job.begin; t < job.end; ++t) {
         ClipVertex corner[3];
-        VertexClass corner_class[3];
+        // The corners' classes stay in the cache; a corner that maps to the slot of an earlier
+        // corner of the same triangle (indices 256 apart) first moves that one's class aside.
+        const VertexClass* corner_class[3];
+        VertexClass moved[3];
         for (int i = 0; i < 3; ++i) {
             const uint32_t index = indices[3 * t + size_t(i)];
             const uint32_t slot = index & (kVertexCacheSize - 1);
@@ -42,13 +45,19 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
             if (job.cache_tags[slot] == index) {
                 ++job.cache_hits;
             } else {
+                for (int k = 0; k < i; ++k) {
+                    if (corner_class[k] == &job.cache_class[slot]) {
+                        moved[k] = job.cache_class[slot];
+                        corner_class[k] = &moved[k];
+                    }
+                }
                 const VertexOutput<K> out = shader.vertex(vertices[index]);
                 for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
                 for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
-                job.cache_class[slot] = classify_vertex(out.position, job.shape);
+                classify_vertex(out.position, job.shape, job.cache_class[slot]);
                 job.cache_tags[slot] = index;
             }
-            corner_class[i] = job.cache_class[slot];
+            corner_class[i] = &job.cache_class[slot];
             corner[i].position = {entry[0], entry[1], entry[2], entry[3]};
             for (int j = 0; j < K; ++j) corner[i].varyings[j] = entry[4 + j];
         }
