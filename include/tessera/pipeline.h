@@ -37,8 +37,9 @@ struct PipelineContext;  // threads, tile grid, bins, face and mask buffers: src
 class Pipeline {
   public:
     // Errors: threads < 0 or > 256, tile size not a power of two in [8, 256], batch < 0 or
-    // > 2^21, a memory budget too small for the smallest draw (invalid_argument), or no memory
-    // or threads to start the pool (out_of_memory).
+    // > 2^21, a memory budget too small for the smallest draw, a TESSERA_ISA environment
+    // variable that is not scalar, sse4, avx2 or avx512 (invalid_argument), or no memory or
+    // threads to start the pool (out_of_memory).
     static Result<Pipeline> create(const PipelineConfig& config = {});
     Pipeline(Pipeline&&) noexcept;
     Pipeline& operator=(Pipeline&&) noexcept;
