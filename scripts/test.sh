@@ -21,18 +21,23 @@ phases=("$@")
 ensure_packages cmake make g++ libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev \
     assimp-testmodels qemu-user libsdl2-dev xvfb xauth valgrind "${asan_packages[@]}"
 
-suite() {
-    local build=build/test
-    cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_WERROR=ON >/dev/null
+# The plain build, optimised as released. Line tables only (-g1): backtraces and perf still name
+# file and line, and the build takes a quarter less time than with full debug information.
+build=build/test
+configure_and_build() {
+    cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DTESSERA_WERROR=ON >/dev/null
     cmake --build "$build" -j"$(jobs)"
+}
+
+suite() {
+    configure_and_build
     ctest --test-dir "$build" --output-on-failure -j"$(jobs)"
 }
 
 # One label of the plain build's tests.
 labelled() {
-    local build=build/test
-    cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_WERROR=ON >/dev/null
-    cmake --build "$build" -j"$(jobs)"
+    configure_and_build
     ctest --test-dir "$build" --output-on-failure -j"$(jobs)" -L "^$1\$"
 }
 

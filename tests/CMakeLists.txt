@@ -12,6 +12,18 @@ include(GoogleTest)
 # Test folders not built at all: the ThreadSanitizer run (scripts/tsan.sh) leaves out those whose
 # code starts no thread, which ASan and the plain suite cover.
 set(TESSERA_SKIP_TEST_MODULES "" CACHE STRING "test folders (tests/<name>) not to build")
+# GoogleTest's and the standard library's headers, parsed once per build instead of once per test
+# file (a quarter of a test file's compile time, and the tests are most of a build's). The first
+# module built makes the header; the others reuse it, as they compile with the same flags. Not
+# Tessera's own headers: GCC 12 then reports its own intrinsics headers' self-initialisations.
+# GCC 12 also loses track, through a precompiled header, of which inlined code came from a system
+# header, and reports its known false -Warray-bounds and -Wstringop-overflow in std::string's
+# operator+ (AddressSanitizer checks the tests' bounds for real).
+set(tessera_test_pch "")
+set(tessera_test_warnings ${TESSERA_WARNINGS})
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND tessera_test_warnings -Wno-array-bounds -Wno-stringop-overflow)
+endif()
 function(tessera_test_module module label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT sources OR module IN_LIST TESSERA_SKIP_TEST_MODULES)
@@ -21,9 +33,16 @@ function(tessera_test_module module label)
   # Compiled for the build machine's ISA (TESSERA_SIMD), so the tests' own shaders run on its lanes.
   target_link_libraries(test_${module} PRIVATE tessera tessera_native GTest::gtest_main ${ARGN})
   target_include_directories(test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_options(test_${module} PRIVATE ${TESSERA_WARNINGS})
+  target_compile_options(test_${module} PRIVATE ${tessera_test_warnings})
   target_compile_definitions(test_${module} PRIVATE TESSERA_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
                              TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(NOT tessera_test_pch)
+    target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <algorithm> <array> <cmath>
+                              <cstdint> <cstring> <filesystem> <fstream> <random> <string> <vector>)
+    set(tessera_test_pch test_${module} PARENT_SCOPE)
+  else()
+    target_precompile_headers(test_${module} REUSE_FROM ${tessera_test_pch})
+  endif()
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 240 LABELS ${label})
 endfunction()
 
