@@ -77,6 +77,50 @@ uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by) {
     return bits;
 }
 
+// A face of a few pixels (most faces of detailed scenes): its pixel box lies inside one 8x8 block
+// and its vertices are under 16 pixels apart (edge coefficients below 2^12; the box alone does not
+// say so, as it is clamped to the target). Its edges' values over the block are then below 2^26,
+// so 32-bit lanes hold them all.
+bool is_small_face(const RasterFace& face) {
+    constexpr int64_t kLimit = int64_t(1) << 12;
+    for (const EdgeFunction& e : face.edge) {
+        if (e.a >= kLimit || e.a <= -kLimit || e.b >= kLimit || e.b <= -kLimit) return false;
+    }
+    return face.min_x / kBlockSize == face.max_x / kBlockSize &&
+           face.min_y / kBlockSize == face.max_y / kBlockSize;
+}
+
+// The pixels of such a face, in the block (bx, by) that holds it: the three edges tested together,
+// only on the groups of lanes that meet the face's box. The same set of pixels as the general walk
+// finds (a triangle covers no pixel centre outside its box).
+template <int N>
+uint64_t small_face_mask(const RasterFace& face, int bx, int by) {
+    using G = PixelGroup<N>;
+    static const GroupLanes<N> lanes;
+    int32_t origin[3], step_x[3], step_y[3];
+    Int<N> lane_offset[3];
+    for (int i = 0; i < 3; ++i) {
+        const EdgeFunction& e = face.edge[i];
+        origin[i] = int32_t(e.at(centre(bx), centre(by)) + e.bias);
+        step_x[i] = int32_t(e.a * kSubPixelScale);
+        step_y[i] = int32_t(e.b * kSubPixelScale);
+        lane_offset[i] = Int<N>(step_x[i]) * lanes.x + Int<N>(step_y[i]) * lanes.y;
+    }
+    auto covered = [&](int i, int gx, int gy) {
+        return Int<N>(origin[i] + step_x[i] * gx + step_y[i] * gy) + lane_offset[i] >= Int<N>(0);
+    };
+    const int gx0 = (face.min_x - bx) & ~(G::width - 1), gx1 = face.max_x - bx;
+    const int gy0 = (face.min_y - by) & ~(G::height - 1), gy1 = face.max_y - by;
+    uint64_t bits = 0;
+    for (int gy = gy0; gy <= gy1; gy += G::height) {
+        for (int gx = gx0; gx <= gx1; gx += G::width) {
+            const Mask<N> m = covered(0, gx, gy) & covered(1, gx, gy) & covered(2, gx, gy);
+            bits |= uint64_t(m.bits()) << (gy * kBlockSize + gx);
+        }
+    }
+    return bits;
+}
+
 // Collects one tile's masks as spans of the worker's segmented buffer.
 class MaskWriter {
   public:
@@ -115,6 +159,18 @@ void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& 
                 continue;
             }
             const RasterFace& face = worker.faces.raster[index];
+            if (is_small_face(face)) {
+                const int bx = face.min_x & ~(kBlockSize - 1), by = face.min_y & ~(kBlockSize - 1);
+                const bool interior =
+                    bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
+                uint64_t bits = small_face_mask<N>(face, bx, by);
+                if (!interior) bits &= target_mask(bx, by, grid.width, grid.height);
+                if (bits == 0) continue;
+                // (A triangle inside a block's box cannot cover all its 64 pixel centres.)
+                writer.emit(bits, face_id, bx, by, MaskKind::partial);
+                ++out.masks_partial;
+                continue;
+            }
             const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
