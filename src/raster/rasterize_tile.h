@@ -1,6 +1,7 @@
 // Rasterization (seed section 3.3): per tile, the faces of every worker's bin in worker order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
-// pixels at a time. Output: coverage masks for the fragment stage.
+// pixels at a time. Faces of a few pixels skip the block bounds: their three edges are tested
+// together on the lanes that meet the face's box. Output: coverage masks for the fragment stage.
 //
 // Included once by each rasterizer_<isa>.cpp, after that file has included everything this
 // needs and switched the compiler to its instructions, so each gets its own copy for its lane
@@ -77,24 +78,22 @@ uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by) {
     return bits;
 }
 
-// A face of a few pixels (most faces of detailed scenes): its pixel box lies inside one 8x8 block
-// and its vertices are under 16 pixels apart (edge coefficients below 2^12; the box alone does not
-// say so, as it is clamped to the target). Its edges' values over the block are then below 2^26,
-// so 32-bit lanes hold them all.
-bool is_small_face(const RasterFace& face) {
+// A face of a few pixels (most faces of detailed scenes): edges under 16 pixels long along each
+// axis (coefficients below 2^12; the face's box cannot tell, as it is clamped to the target). Over
+// any block its box meets, its edges' values are then below 2^26, so 32-bit lanes hold them all.
+bool has_short_edges(const RasterFace& face) {
     constexpr int64_t kLimit = int64_t(1) << 12;
     for (const EdgeFunction& e : face.edge) {
         if (e.a >= kLimit || e.a <= -kLimit || e.b >= kLimit || e.b <= -kLimit) return false;
     }
-    return face.min_x / kBlockSize == face.max_x / kBlockSize &&
-           face.min_y / kBlockSize == face.max_y / kBlockSize;
+    return true;
 }
 
-// The pixels of such a face, in the block (bx, by) that holds it: the three edges tested together,
-// only on the groups of lanes that meet the face's box. The same set of pixels as the general walk
-// finds (a triangle covers no pixel centre outside its box).
+// The pixels of such a face in the block (bx, by): the three edges tested together, only on the
+// groups of lanes that meet the face's box, with no bounds of the edges over the block first.
+// The same pixels as the general walk finds (a triangle covers no pixel centre outside its box).
 template <int N>
-uint64_t small_face_mask(const RasterFace& face, int bx, int by) {
+uint64_t short_edged_face_mask(const RasterFace& face, int bx, int by) {
     using G = PixelGroup<N>;
     static const GroupLanes<N> lanes;
     int32_t origin[3], step_x[3], step_y[3];
@@ -109,8 +108,10 @@ uint64_t small_face_mask(const RasterFace& face, int bx, int by) {
     auto covered = [&](int i, int gx, int gy) {
         return Int<N>(origin[i] + step_x[i] * gx + step_y[i] * gy) + lane_offset[i] >= Int<N>(0);
     };
-    const int gx0 = (face.min_x - bx) & ~(G::width - 1), gx1 = face.max_x - bx;
-    const int gy0 = (face.min_y - by) & ~(G::height - 1), gy1 = face.max_y - by;
+    const int gx0 = std::max(face.min_x - bx, 0) & ~(G::width - 1);
+    const int gx1 = std::min(face.max_x - bx, kBlockSize - 1);
+    const int gy0 = std::max(face.min_y - by, 0) & ~(G::height - 1);
+    const int gy1 = std::min(face.max_y - by, kBlockSize - 1);
     uint64_t bits = 0;
     for (int gy = gy0; gy <= gy1; gy += G::height) {
         for (int gx = gx0; gx <= gx1; gx += G::width) {
@@ -159,23 +160,24 @@ void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& 
                 continue;
             }
             const RasterFace& face = worker.faces.raster[index];
-            if (is_small_face(face)) {
-                const int bx = face.min_x & ~(kBlockSize - 1), by = face.min_y & ~(kBlockSize - 1);
-                const bool interior =
-                    bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
-                uint64_t bits = small_face_mask<N>(face, bx, by);
-                if (!interior) bits &= target_mask(bx, by, grid.width, grid.height);
-                if (bits == 0) continue;
-                // (A triangle inside a block's box cannot cover all its 64 pixel centres.)
-                writer.emit(bits, face_id, bx, by, MaskKind::partial);
-                ++out.masks_partial;
-                continue;
-            }
             const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
+            const bool short_edges = has_short_edges(face);
             for (int by = y0; by <= y1; by += kBlockSize) {
                 for (int bx = x0; bx <= x1; bx += kBlockSize) {
+                    const bool interior =
+                        bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
+                    if (short_edges) {
+                        uint64_t bits = short_edged_face_mask<N>(face, bx, by);
+                        if (!interior) bits &= target_mask(bx, by, grid.width, grid.height);
+                        if (bits == 0) continue;
+                        // All 64 pixels: what the general walk calls a block mask.
+                        const MaskKind kind = bits == ~0ull ? MaskKind::block : MaskKind::partial;
+                        writer.emit(bits, face_id, bx, by, kind);
+                        ++(kind == MaskKind::block ? out.masks_block : out.masks_partial);
+                        continue;
+                    }
                     const int bx1 = std::min(bx + kBlockSize, grid.width) - 1;
                     const int by1 = std::min(by + kBlockSize, grid.height) - 1;
                     bool rejected = false;
@@ -189,8 +191,6 @@ void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& 
                         if (edge_min(e, bx, by, bx1, by1) < 0) crossing |= 1u << i;
                     }
                     if (rejected) continue;
-                    const bool interior =
-                        bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
                     const uint64_t inside =
                         interior ? ~0ull : target_mask(bx, by, grid.width, grid.height);
                     if (crossing == 0 && inside == ~0ull) {

@@ -1,4 +1,4 @@
-// Faces of a few pixels take the rasterizer's small-face path (src/raster/rasterize_tile.h: one
+// Faces of a few pixels take the rasterizer's short-edge path (src/raster/rasterize_tile.h: per
 // 8x8 block, three edges at once, only the lanes that meet the face's box). Against the
 // reference, pixel for pixel and triangle for triangle, with the kernels of every ISA this CPU
 // has: faces at every offset from a block's corner, across a target whose border cuts its
