@@ -91,8 +91,8 @@ TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
         // The corner cuts do reach the target, and only a few pixels of each corner.
         ASSERT_GT(check.per_draw.at(1).fragments_shaded, 4u);
         ASSERT_LT(check.per_draw.at(1).fragments_shaded, 4u * 12u);
-        expect_matches_reference("small faces on " + std::to_string(w) + "x" + std::to_string(h),
-                                 w, h, scene, configs_for_every_isa());
+        expect_matches_reference("small faces on " + std::to_string(w) + "x" + std::to_string(h), w,
+                                 h, scene, configs_for_every_isa());
     }
 }
 
