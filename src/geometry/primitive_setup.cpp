@@ -21,6 +21,17 @@ void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
     if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
 }
 
+bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
+                           const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
+    if (setup_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
+                       cull, target.width, target.height, setup) != SetupResult::ok) {
+        ++stats.triangles_culled;
+        return false;
+    }
+    ++stats.triangles_rasterized;
+    return true;
+}
+
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
                     const TargetShape& target, std::array<ClipVertex, kMaxClippedVertices>& polygon,
                     DrawStats& stats, SetUpTriangle (&out)[kMaxSetUpTriangles]) {
@@ -39,6 +50,13 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
     if ((ca | cb | cc) & VertexClass::kInvalid) {
         ++stats.triangles_invalid;
         return 0;
+    }
+
+    if (is_inside(*vertex_class[0]) && is_inside(*vertex_class[1]) && is_inside(*vertex_class[2])) {
+        SetUpTriangle& t = out[0];
+        if (!setup_inside_triangle(vertex_class, cull, target, stats, t.setup)) return 0;
+        for (int k = 0; k < 3; ++k) t.v[k] = &corner[t.setup.order[k]];
+        return 1;
     }
 
     int count = 3;

@@ -35,10 +35,11 @@ struct FaceShading {
 inline namespace TESSERA_KERNEL_NAMESPACE {
 
 // Plane equations from the set-up triangle, in double from the exact edge coefficients (the
-// barycentric gradients), like the reference pipeline's interpolation.
+// barycentric gradients), like the reference pipeline's interpolation. varyings[i]: the K
+// varyings of t.v[i].
 template <int K>
-FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const v[3], int min_x,
-                                 int min_y) {
+FaceShading<K> make_face_shading(const TriangleSetup& t, const float* const (&varyings)[3],
+                                 int min_x, int min_y) {
     FaceShading<K> f;
     const double inv_area = 1.0 / double(t.area);
     const double rx = double(min_x) + 0.5, ry = double(min_y) + 0.5;
@@ -77,8 +78,8 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const ClipVertex* const
     const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
     plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
     for (int j = 0; j < K; ++j) {
-        const double p[3] = {q[0] * v[0]->varyings[j], q[1] * v[1]->varyings[j],
-                             q[2] * v[2]->varyings[j]};
+        const double p[3] = {q[0] * varyings[0][j], q[1] * varyings[1][j],
+                             q[2] * varyings[2][j]};
         plane(p, f.p0[j], f.gradients.dx[j], f.gradients.dy[j]);
     }
     f.front_facing = t.front_facing;

@@ -93,6 +93,16 @@ struct VertexClass {
 // store forwarding).
 void classify_vertex(const vec4& clip_position, const TargetShape& target, VertexClass& out);
 
+// The common case of setup_primitive, for a triangle whose three corners are inside every clip
+// plane with w > 0 (each class's outcode is 0 and positive_w is set: is_inside): sets it up from
+// the corners' window positions alone, no vertex needed. Returns whether it is to be rasterized
+// (setup.order then says which corner each setup.v[i] is), counting it in `stats` as
+// setup_primitive would (triangles_rasterized, or triangles_culled when culled by facing, of zero
+// area or covering no pixel centre of the target).
+bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
+                           const TargetShape& target, DrawStats& stats, TriangleSetup& setup);
+inline bool is_inside(const VertexClass& c) { return c.outcode == 0 && c.positive_w; }
+
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.
 struct SetUpTriangle {

@@ -25,9 +25,16 @@ struct RasterFace {
 
 // One worker's faces of the current batch: for face i, raster[i] for binning and rasterization,
 // and the shader's plane equations (FaceShading<K>) at shading[i * stride].
+// A byte that a vector's resize() leaves as it is: the vertex stage writes each face's shading
+// data whole right after adding its bytes, so zero-filling them first would be work thrown away.
+struct ShadingByte {
+    std::byte value;
+    ShadingByte() {}  // NOLINT: deliberately leaves `value` unset
+};
+
 struct FaceBuffer {
     std::vector<RasterFace> raster;
-    std::vector<std::byte> shading;
+    std::vector<ShadingByte> shading;  // FaceShading<K> records, `stride` bytes apart
     size_t stride = 0;
 
     size_t size() const { return raster.size(); }

@@ -1,9 +1,10 @@
 // The vertex stage (seed section 3.1) of one worker's slice of a batch: indices through a
 // direct-mapped post-transform vertex cache to the user's vertex shader (the cache also keeps
-// each vertex's outcode and window position, so a shared vertex is classified once), every
-// triangle set up
-// (setup_primitive: NaN check, clip, snap, setup, cull), and the faces to rasterize appended to
-// the worker's face buffer with the plane equations the fragment stage interpolates.
+// each vertex's outcode and window position, so a shared vertex is classified once); a triangle
+// whose corners are all inside the clip volume is set up from their window positions alone
+// (setup_inside_triangle) with its varyings read in the cache, any other through setup_primitive
+// (NaN check, clip, snap, setup, cull) from copies of its corners; the faces to rasterize are
+// appended to the worker's face buffer with the plane equations the fragment stage interpolates.
 #pragma once
 
 #include <array>
@@ -20,10 +21,25 @@ namespace tessera::detail {
 // Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
 inline namespace TESSERA_KERNEL_NAMESPACE {
 
+// Appends one set-up triangle to the face buffer: its edges and box for the rasterizer, its
+// plane equations for the fragment stage. `varyings[i]` are the varyings of setup.v[i].
+template <int K>
+void append_face(const TriangleSetup& setup, const float* const (&varyings)[3], FaceBuffer& faces) {
+    RasterFace face;
+    for (int e = 0; e < 3; ++e) face.edge[e] = setup.edge[e];
+    face.min_x = setup.min_x, face.min_y = setup.min_y;
+    face.max_x = setup.max_x, face.max_y = setup.max_y;
+    faces.raster.push_back(face);
+    const size_t offset = faces.shading.size();
+    faces.shading.resize(offset + faces.stride);
+    new (static_cast<void*>(faces.shading.data() + offset))
+        FaceShading<K>(make_face_shading<K>(setup, varyings, setup.min_x, setup.min_y));
+}
+
 template <Shader S>
 void shade_vertices(const void* shader_ptr, VertexJob& job) {
     constexpr int K = S::varying_count;
-    constexpr size_t kEntry = 4 + K;  // floats per cached vertex
+    constexpr size_t kEntry = 4 + K;  // floats per cached vertex: position, then varyings
     const S& shader = *static_cast<const S*>(shader_ptr);
     const auto* vertices = static_cast<const typename S::Vertex*>(job.vertices);
     const Indices& indices = *job.indices;
@@ -31,50 +47,88 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
     std::array<ClipVertex, kMaxClippedVertices> polygon;
     SetUpTriangle triangles[kMaxSetUpTriangles];
 
+    // The cache slot of `index`, shading and classifying the vertex on a miss.
+    auto look_up = [&](uint32_t index) __attribute__((always_inline)) {
+        const uint32_t slot = index & (kVertexCacheSize - 1);
+        ++job.cache_lookups;
+        if (job.cache_tags[slot] == index) {
+            ++job.cache_hits;
+        } else {
+            const VertexOutput<K> out = shader.vertex(vertices[index]);
+            float* entry = job.cache_data + slot * kEntry;
+            for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
+            for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
+            classify_vertex(out.position, job.shape, job.cache_class[slot]);
+            job.cache_tags[slot] = index;
+        }
+        return slot;
+    };
+    auto copy_corner = [&](uint32_t slot, ClipVertex& corner) __attribute__((always_inline)) {
+        const float* entry = job.cache_data + slot * kEntry;
+        corner.position = {entry[0], entry[1], entry[2], entry[3]};
+        for (int j = 0; j < K; ++j) corner.varyings[j] = entry[4 + j];
+    };
+    auto append_set_up = [&](int count) __attribute__((always_inline)) {
+        for (int k = 0; k < count; ++k) {
+            const float* const varyings[3] = {triangles[k].v[0]->varyings.data(),
+                                              triangles[k].v[1]->varyings.data(),
+                                              triangles[k].v[2]->varyings.data()};
+            append_face<K>(triangles[k].setup, varyings, faces);
+        }
+    };
+
     for (size_t t = job.begin; t < job.end; ++t) {
+        const uint32_t index[3] = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
+        const uint32_t slot_of[3] = {index[0] & (kVertexCacheSize - 1),
+                                     index[1] & (kVertexCacheSize - 1),
+                                     index[2] & (kVertexCacheSize - 1)};
+        const bool own_slots = (slot_of[0] != slot_of[1] || index[0] == index[1]) &&
+                               (slot_of[0] != slot_of[2] || index[0] == index[2]) &&
+                               (slot_of[1] != slot_of[2] || index[1] == index[2]);
+        if (own_slots) {
+            // The usual case: the three corners stay in the cache while the triangle is set up.
+            uint32_t slot[3];
+            for (int i = 0; i < 3; ++i) slot[i] = look_up(index[i]);
+            const VertexClass* const corner_class[3] = {
+                &job.cache_class[slot[0]], &job.cache_class[slot[1]], &job.cache_class[slot[2]]};
+            if (is_inside(*corner_class[0]) && is_inside(*corner_class[1]) &&
+                is_inside(*corner_class[2])) {
+                // Set up from the window positions alone, the varyings read in the cache.
+                TriangleSetup setup;
+                if (!setup_inside_triangle(corner_class, job.cull, job.shape, *job.stats, setup))
+                    continue;
+                const float* const varyings[3] = {
+                    job.cache_data + slot[setup.order[0]] * kEntry + 4,
+                    job.cache_data + slot[setup.order[1]] * kEntry + 4,
+                    job.cache_data + slot[setup.order[2]] * kEntry + 4};
+                append_face<K>(setup, varyings, faces);
+                continue;
+            }
+            ClipVertex corner[3];
+            for (int i = 0; i < 3; ++i) copy_corner(slot[i], corner[i]);
+            append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
+                                          *job.stats, triangles));
+            continue;
+        }
+        // Corners 256 indices apart share a slot: each is copied out before the next one's miss
+        // takes the slot, and a class the next miss would overwrite is moved aside first.
         ClipVertex corner[3];
-        // The corners' classes stay in the cache; a corner that maps to the slot of an earlier
-        // corner of the same triangle (indices 256 apart) first moves that one's class aside.
         const VertexClass* corner_class[3];
         VertexClass moved[3];
         for (int i = 0; i < 3; ++i) {
-            const uint32_t index = indices[3 * t + size_t(i)];
-            const uint32_t slot = index & (kVertexCacheSize - 1);
-            float* entry = job.cache_data + slot * kEntry;
-            ++job.cache_lookups;
-            if (job.cache_tags[slot] == index) {
-                ++job.cache_hits;
-            } else {
-                for (int k = 0; k < i; ++k) {
-                    if (corner_class[k] == &job.cache_class[slot]) {
-                        moved[k] = job.cache_class[slot];
-                        corner_class[k] = &moved[k];
-                    }
+            for (int k = 0; k < i; ++k) {
+                if (corner_class[k] == &job.cache_class[slot_of[i]] &&
+                    job.cache_tags[slot_of[i]] != index[i]) {
+                    moved[k] = job.cache_class[slot_of[i]];
+                    corner_class[k] = &moved[k];
                 }
-                const VertexOutput<K> out = shader.vertex(vertices[index]);
-                for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
-                for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
-                classify_vertex(out.position, job.shape, job.cache_class[slot]);
-                job.cache_tags[slot] = index;
             }
+            const uint32_t slot = look_up(index[i]);
             corner_class[i] = &job.cache_class[slot];
-            corner[i].position = {entry[0], entry[1], entry[2], entry[3]};
-            for (int j = 0; j < K; ++j) corner[i].varyings[j] = entry[4 + j];
+            copy_corner(slot, corner[i]);
         }
-        const int count = setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
-                                          *job.stats, triangles);
-        for (int k = 0; k < count; ++k) {
-            const TriangleSetup& setup = triangles[k].setup;
-            RasterFace face;
-            for (int e = 0; e < 3; ++e) face.edge[e] = setup.edge[e];
-            face.min_x = setup.min_x, face.min_y = setup.min_y;
-            face.max_x = setup.max_x, face.max_y = setup.max_y;
-            faces.raster.push_back(face);
-            const size_t offset = faces.shading.size();
-            faces.shading.resize(offset + faces.stride);
-            new (faces.shading.data() + offset) FaceShading<K>(
-                make_face_shading<K>(setup, triangles[k].v, setup.min_x, setup.min_y));
-        }
+        append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
+                                      *job.stats, triangles));
     }
 }
 
