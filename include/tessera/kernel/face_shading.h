@@ -78,8 +78,7 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const float* const (&va
     const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
     plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
     for (int j = 0; j < K; ++j) {
-        const double p[3] = {q[0] * varyings[0][j], q[1] * varyings[1][j],
-                             q[2] * varyings[2][j]};
+        const double p[3] = {q[0] * varyings[0][j], q[1] * varyings[1][j], q[2] * varyings[2][j]};
         plane(p, f.p0[j], f.gradients.dx[j], f.gradients.dy[j]);
     }
     f.front_facing = t.front_facing;

@@ -63,10 +63,10 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
         }
         return slot;
     };
-    auto copy_corner = [&](uint32_t slot, ClipVertex& corner) __attribute__((always_inline)) {
+    auto copy_corner = [&](uint32_t slot, ClipVertex* corner) __attribute__((always_inline)) {
         const float* entry = job.cache_data + slot * kEntry;
-        corner.position = {entry[0], entry[1], entry[2], entry[3]};
-        for (int j = 0; j < K; ++j) corner.varyings[j] = entry[4 + j];
+        corner->position = {entry[0], entry[1], entry[2], entry[3]};
+        for (int j = 0; j < K; ++j) corner->varyings[j] = entry[4 + j];
     };
     auto append_set_up = [&](int count) __attribute__((always_inline)) {
         for (int k = 0; k < count; ++k) {
@@ -105,7 +105,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
                 continue;
             }
             ClipVertex corner[3];
-            for (int i = 0; i < 3; ++i) copy_corner(slot[i], corner[i]);
+            for (int i = 0; i < 3; ++i) copy_corner(slot[i], &corner[i]);
             append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
                                           *job.stats, triangles));
             continue;
@@ -125,7 +125,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
             }
             const uint32_t slot = look_up(index[i]);
             corner_class[i] = &job.cache_class[slot];
-            copy_corner(slot, corner[i]);
+            copy_corner(slot, &corner[i]);
         }
         append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
                                       *job.stats, triangles));
