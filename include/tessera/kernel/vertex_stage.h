@@ -63,10 +63,13 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
         }
         return slot;
     };
-    auto copy_corner = [&](uint32_t slot, ClipVertex* corner) __attribute__((always_inline)) {
+    // A copy of the cached vertex in `slot`, for the clipper (the rare case: no hot loop).
+    auto corner_at = [&](uint32_t slot) {
         const float* entry = job.cache_data + slot * kEntry;
-        corner->position = {entry[0], entry[1], entry[2], entry[3]};
-        for (int j = 0; j < K; ++j) corner->varyings[j] = entry[4 + j];
+        ClipVertex corner;
+        corner.position = {entry[0], entry[1], entry[2], entry[3]};
+        for (int j = 0; j < K; ++j) corner.varyings[j] = entry[4 + j];
+        return corner;
     };
     auto append_set_up = [&](int count) __attribute__((always_inline)) {
         for (int k = 0; k < count; ++k) {
@@ -105,7 +108,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
                 continue;
             }
             ClipVertex corner[3];
-            for (int i = 0; i < 3; ++i) copy_corner(slot[i], &corner[i]);
+            for (int i = 0; i < 3; ++i) corner[i] = corner_at(slot[i]);
             append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
                                           *job.stats, triangles));
             continue;
@@ -125,7 +128,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
             }
             const uint32_t slot = look_up(index[i]);
             corner_class[i] = &job.cache_class[slot];
-            copy_corner(slot, &corner[i]);
+            corner[i] = corner_at(slot);
         }
         append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
                                       *job.stats, triangles));
