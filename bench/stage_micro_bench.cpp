@@ -12,10 +12,13 @@
 //                          interpolation, the fragment shader, masked writes
 //
 // Each runs on one batch of the size the pipeline picks by itself (default_batch_triangles: a
-// worker's faces, bins and vertex cache fill its L2 cache), of one of two workloads at
-// 1920x1080: /0 triangles of ~3 px at random places (the front end's case) and /1 triangles of
-// ~2,000 px (the back end's case). Every benchmark runs its stage once before timing, so that
-// buffers have grown. A regression in one stage shows in its own benchmark only.
+// worker's faces, bins and vertex cache fill its L2 cache), of one workload at 1920x1080
+// (workload:0 triangles of ~3 px at random places, the front end's case; workload:1 triangles
+// of ~2,000 px, the back end's; for the vertex stage also workload:2, small triangles facing
+// away, all culled, and workload:3, small triangles with a corner behind the near plane, all
+// clipped), with the kernels and rasterizer of one ISA (isa:0 scalar, 1 sse4, 2 avx2,
+// 3 avx512; skipped where the CPU lacks it). Every benchmark runs its stage once before timing,
+// so that buffers have grown. A regression in one stage shows in its own benchmark only.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -30,6 +33,8 @@
 #include "tessera/math/mat4.h"
 #include "tessera/pipeline.h"
 
+#include "stage_shader.h"
+
 namespace {
 
 using namespace tessera;
@@ -37,31 +42,19 @@ using namespace tessera::detail;
 
 constexpr int kWidth = 1920, kHeight = 1080;
 
-// A little of the lit shader's work: a matrix per vertex, a normalised direction and a
-// diffuse term per fragment.
-struct StageShader {
-    using Vertex = vec4;
-    static constexpr int varying_count = 4;
-    mat4 transform = mat4::identity();
-    VertexOutput<4> vertex(const Vertex& v) const {
-        return {transform * v, {v.x, v.y, v.z + 2.0f, 1.0f}};
-    }
-    template <int N>
-    void fragment(const FragmentInput<N, 4>& in, FragmentOutput<N>& out) const {
-        using F = Float<N>;
-        const Vec3<F> n = normalize(in.vec3_at(0));
-        const F diffuse = max(dot(n, Vec3<F>(F(0.3f), F(0.5f), F(0.8f))), F(0.0f));
-        out.color = Vec4<F>(diffuse, diffuse * F(0.8f), in[3] * F(0.5f), F(1.0f));
-    }
-};
+using bench::StageShader;
 
 struct Workload {
     std::vector<vec4> vertices;
     std::vector<uint32_t> indices;
 };
 
-// `count` triangles of about `size` x `size` / 2 pixels at random places of the target.
-Workload soup(int count, float size) {
+enum class Facing { front, back };
+
+// `count` triangles of about `size` x `size` / 2 pixels at random places of the target, facing
+// the viewer or away from it; with `cross_near`, each has one corner behind the near plane, so
+// that every triangle goes through the clipper.
+Workload soup(int count, float size, Facing facing = Facing::front, bool cross_near = false) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> pos(-1.0f, 1.0f);
     Workload w;
@@ -69,32 +62,53 @@ Workload soup(int count, float size) {
     for (int i = 0; i < count; ++i) {
         const float x = pos(rng), y = pos(rng), z = pos(rng) * 0.9f;
         const float jx = 1.0f + 0.3f * pos(rng), jy = 1.0f + 0.3f * pos(rng);
-        w.vertices.push_back({x, y, z, 1});
+        w.vertices.push_back({x, y, cross_near ? -1.5f : z, 1});
         w.vertices.push_back({x + dx * jx, y, z, 1});
         w.vertices.push_back({x, y + dy * jy, z, 1});
-        for (int k = 0; k < 3; ++k) w.indices.push_back(uint32_t(3 * i + k));
+        const uint32_t base = uint32_t(3 * i);
+        if (facing == Facing::front) {
+            w.indices.insert(w.indices.end(), {base, base + 1, base + 2});
+        } else {
+            w.indices.insert(w.indices.end(), {base, base + 2, base + 1});
+        }
     }
     return w;
 }
 
+// 0: small triangles (the front end's case), 1: large ones (the back end's), 2: small ones
+// facing away (all culled), 3: small ones crossing the near plane (all clipped).
 const Workload& workload(int which) {
     static const Workload small = soup(100000, 2.5f);
     static const Workload large = soup(20000, 63.0f);
-    return which == 0 ? small : large;
+    static const Workload back = soup(100000, 2.5f, Facing::back);
+    static const Workload clipped = soup(100000, 2.5f, Facing::front, true);
+    const Workload* all[] = {&small, &large, &back, &clipped};
+    return *all[which];
+}
+
+constexpr simd::Isa kIsas[] = {simd::Isa::scalar, simd::Isa::sse4, simd::Isa::avx2,
+                               simd::Isa::avx512};
+
+// The ISA of argument 1; false (and the benchmark skipped) when this CPU lacks it.
+bool isa_of(benchmark::State& state, simd::Isa& isa) {
+    isa = kIsas[state.range(1)];
+    if (simd::cpu_supports(isa)) return true;
+    state.SkipWithError((std::string("this CPU has no ") + simd::isa_name(isa)).c_str());
+    return false;
 }
 
 // One worker's pipeline state for one batch holding the whole workload, brought to the phase
 // each benchmark starts from.
 class StageRig {
   public:
-    explicit StageRig(const Workload& w)
-        : work_(w),
+    StageRig(const Workload& w, simd::Isa isa)
+        : kernels_(detail::IsaKernels<StageShader>::for_lanes(simd::isa_lanes(isa))),
+          work_(w),
           triangles_(std::min(
               w.indices.size() / 3,
               default_batch_triangles(
                   1, sizeof(RasterFace) + kStride + 3 * 4 * (4 + StageShader::varying_count)))),
-          context_(
-              std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0}, simd::best_cpu_isa())),
+          context_(std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0}, isa)),
           color_(ColorImage::create(kWidth, kHeight).value()),
           depth_(DepthImage::create(kWidth, kHeight).value()),
           shape_{kWidth, kHeight, ClipSpace::for_target(kWidth, kHeight)} {
@@ -103,7 +117,6 @@ class StageRig {
     }
 
     static constexpr size_t kStride = shading_stride<StageShader::varying_count>();
-    static constexpr const ShaderKernels& kKernels = kShaderKernels<StageShader>;
 
     WorkerState& worker() { return context_->workers[0]; }
     TileGrid& grid() { return context_->grid; }
@@ -113,7 +126,7 @@ class StageRig {
         begin_batch(*context_);
         worker().cache_tags.assign(kVertexCacheSize, kNoVertex);
         worker().stats = {};
-        vertex_and_bin(kKernels, &shader_, work_.vertices.data(), indices_, 0, triangles_,
+        vertex_and_bin(kernels_, &shader_, work_.vertices.data(), indices_, 0, triangles_,
                        DrawState{}, shape_, worker(), grid());
     }
 
@@ -143,7 +156,7 @@ class StageRig {
         TileGrid& g = grid();
         const Framebuffer target{&color_, &depth_};
         const ShaderKernels::TileKernel shade_tile =
-            choose_tile_kernel(kKernels, DrawState{}, target);
+            choose_tile_kernel(kernels_, DrawState{}, target);
         const TileJob job{context_->worker_faces.data(), g.tile_size, &target, DepthFunc::less};
         const uint32_t active = g.queue_size.load();
         for (uint32_t i = 0; i < active; ++i)
@@ -154,6 +167,7 @@ class StageRig {
     size_t triangles() const { return triangles_; }
 
   private:
+    const ShaderKernels& kernels_;  // the rig's ISA's
     const Workload& work_;
     Indices indices_{std::span<const uint32_t>(work_.indices)};
     size_t triangles_;  // the batch: the workload's first triangles
@@ -165,7 +179,9 @@ class StageRig {
 };
 
 void BM_Stage_VertexAndBin(benchmark::State& state) {
-    StageRig rig(workload(int(state.range(0))));
+    simd::Isa isa;
+    if (!isa_of(state, isa)) return;
+    StageRig rig(workload(int(state.range(0))), isa);
     rig.vertex_and_bin_all();
     double vertex_ms = 0, binning_ms = 0;
     for (auto _ : state) {
@@ -179,10 +195,15 @@ void BM_Stage_VertexAndBin(benchmark::State& state) {
     state.counters["faces"] = double(rig.worker().faces.size());
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.triangles()));
 }
-BENCHMARK(BM_Stage_VertexAndBin)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Stage_VertexAndBin)
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1, 2, 3}})
+    ->ArgNames({"workload", "isa"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Stage_Binning(benchmark::State& state) {
-    StageRig rig(workload(int(state.range(0))));
+    simd::Isa isa;
+    if (!isa_of(state, isa)) return;
+    StageRig rig(workload(int(state.range(0))), isa);
     rig.vertex_and_bin_all();
     rig.rebin_all();
     for (auto _ : state) rig.rebin_all();
@@ -191,10 +212,15 @@ void BM_Stage_Binning(benchmark::State& state) {
                                              double(std::max<size_t>(1, rig.worker().faces.size()));
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.worker().faces.size()));
 }
-BENCHMARK(BM_Stage_Binning)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Stage_Binning)
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
+    ->ArgNames({"workload", "isa"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Stage_Rasterize(benchmark::State& state) {
-    StageRig rig(workload(int(state.range(0))));
+    simd::Isa isa;
+    if (!isa_of(state, isa)) return;
+    StageRig rig(workload(int(state.range(0))), isa);
     rig.vertex_and_bin_all();
     rig.rasterize_all();
     const uint64_t masks0 =
@@ -205,10 +231,15 @@ void BM_Stage_Rasterize(benchmark::State& state) {
     state.counters["masks"] = double(masks) / double(state.iterations());
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.worker().faces.size()));
 }
-BENCHMARK(BM_Stage_Rasterize)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Stage_Rasterize)
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
+    ->ArgNames({"workload", "isa"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Stage_Fragment(benchmark::State& state) {
-    StageRig rig(workload(int(state.range(0))));
+    simd::Isa isa;
+    if (!isa_of(state, isa)) return;
+    StageRig rig(workload(int(state.range(0))), isa);
     rig.vertex_and_bin_all();
     rig.rasterize_all();
     rig.shade_all();
@@ -223,6 +254,9 @@ void BM_Stage_Fragment(benchmark::State& state) {
     state.counters["fragments"] = double(fragments) / double(state.iterations());
     state.SetItemsProcessed(int64_t(fragments));
 }
-BENCHMARK(BM_Stage_Fragment)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Stage_Fragment)
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
+    ->ArgNames({"workload", "isa"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -17,14 +17,17 @@ void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileG
         const int py0 = ty << shift, py1 = std::min(py0 + size, grid.height) - 1;
         for (int tx = tx0; tx <= tx1; ++tx) {
             const int px0 = tx << shift, px1 = std::min(px0 + size, grid.width) - 1;
-            bool rejected = false, accepted = true;
+            // A tile cut by the target's border is never "whole": its blocks are tested. Nor is
+            // one the face's box does not cover (a pixel centre outside the box is outside the
+            // face), which spares small faces the test.
+            bool accepted = px1 - px0 + 1 == size && py1 - py0 + 1 == size && face.min_x <= px0 &&
+                            face.max_x >= px1 && face.min_y <= py0 && face.max_y >= py1;
+            bool rejected = false;
             for (const EdgeFunction& e : face.edge) {
                 if (edge_max(e, px0, py0, px1, py1) < 0) rejected = true;
-                if (edge_min(e, px0, py0, px1, py1) < 0) accepted = false;
+                if (accepted && edge_min(e, px0, py0, px1, py1) < 0) accepted = false;
             }
             if (rejected) continue;
-            // A tile cut by the target's border is never "whole": its blocks are tested.
-            accepted = accepted && px1 - px0 + 1 == size && py1 - py0 + 1 == size;
 
             const uint32_t tile = uint32_t(ty * grid.columns + tx);
             std::vector<uint32_t>& bin = worker.bins[tile];
