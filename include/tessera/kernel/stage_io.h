@@ -23,8 +23,6 @@ struct RasterFace {
     int min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the target
 };
 
-// One worker's faces of the current batch: for face i, raster[i] for binning and rasterization,
-// and the shader's plane equations (FaceShading<K>) at shading[i * stride].
 // A byte that a vector's resize() leaves as it is: the vertex stage writes each face's shading
 // data whole right after adding its bytes, so zero-filling them first would be work thrown away.
 struct ShadingByte {
@@ -32,6 +30,8 @@ struct ShadingByte {
     ShadingByte() {}  // NOLINT: deliberately leaves `value` unset
 };
 
+// One worker's faces of the current batch: for face i, raster[i] for binning and rasterization,
+// and the shader's plane equations (FaceShading<K>) at shading[i * stride].
 struct FaceBuffer {
     std::vector<RasterFace> raster;
     std::vector<ShadingByte> shading;  // FaceShading<K> records, `stride` bytes apart
