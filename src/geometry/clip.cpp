@@ -79,13 +79,6 @@ ClipSpace ClipSpace::for_target(int width, int height) {
             1.0f + 2.0f * float(kGuardBandPixels) / float(height)};
 }
 
-unsigned outcode(const vec4& p, const ClipSpace& space) {
-    unsigned code = 0;
-    for (int plane = 0; plane < kPlaneCount; ++plane)
-        if (!(plane_distance(plane, p, space) >= 0.0)) code |= 1u << plane;
-    return code;
-}
-
 ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
                          int varying_count, const ClipSpace& space,
                          std::array<ClipVertex, kMaxClippedVertices>& out, int& out_count) {

@@ -11,6 +11,7 @@
 #include <array>
 
 #include "tessera/kernel/primitive_setup.h"
+#include "tessera/kernel/vertex_class.h"  // outcode
 
 namespace tessera::detail {
 
@@ -19,9 +20,6 @@ enum class ClipResult {
     outside,  // entirely outside one plane (or degenerate after clipping): draw nothing
     clipped,  // cut: draw the polygon written to `out` as a fan from out[0]
 };
-
-// Bit i set when the position is outside plane i (order: -x, +x, -y, +y, near, far).
-unsigned outcode(const vec4& clip_position, const ClipSpace& space);
 
 // Clips the triangle (a, b, c) interpolating `varying_count` varyings; on `clipped`, writes the
 // polygon's vertices to `out` (in the triangle's winding) and their number to `out_count`.

@@ -5,21 +5,9 @@
 
 #include "geometry/clip.h"
 #include "geometry/triangle_setup.h"
+#include "tessera/kernel/vertex_class.h"
 
 namespace tessera::detail {
-
-void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
-    c.positive_w = false;
-    for (int i = 0; i < 4; ++i) {
-        if (!std::isfinite(p[i])) {
-            c.outcode = VertexClass::kInvalid;
-            return;
-        }
-    }
-    c.outcode = uint8_t(outcode(p, target.space));
-    c.positive_w = p.w > 0.0f;
-    if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
-}
 
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
@@ -30,6 +18,14 @@ bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode
     }
     ++stats.triangles_rasterized;
     return true;
+}
+
+void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
+                            int min_x, int min_y, int max_x, int max_y, TriangleSetup& setup) {
+    orient_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
+                    signed_area, setup);
+    setup.min_x = min_x, setup.min_y = min_y;
+    setup.max_x = max_x, setup.max_y = max_y;
 }
 
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,

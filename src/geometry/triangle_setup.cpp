@@ -7,14 +7,6 @@ namespace tessera::detail {
 
 namespace {
 
-// Keeps lrint defined for any input; real post-clip values are far inside this range.
-int32_t snap(double fixed) {
-    constexpr double kLimit = double(1 << 24);
-    if (!(fixed > -kLimit)) return -(1 << 24);  // also NaN
-    if (fixed > kLimit) return 1 << 24;
-    return int32_t(std::lrint(fixed));
-}
-
 EdgeFunction make_edge(const WindowVertex& from, const WindowVertex& to) {
     const int64_t dx = int64_t(to.x) - from.x, dy = int64_t(to.y) - from.y;
     EdgeFunction e;
@@ -36,31 +28,9 @@ int last_pixel_at_or_before(int64_t v) { return int((v - kPixelCentre) >> kSubPi
 
 }  // namespace
 
-WindowVertex to_window(const vec4& clip, int width, int height) {
-    // x / w in double, not x * (1 / w) in float: for w below 2^-128 (denormal, or from a
-    // vertex scaled down as a whole) 1 / w overflows float, and 0 * inf would be NaN; for w
-    // near the float maximum 1 / w is denormal and loses bits. The quotients of a post-clip
-    // vertex are bounded by the guard band whatever w is.
-    const double w = clip.w;
-    const double half_w = double(width) * double(kSubPixelScale / 2);
-    const double half_h = double(height) * double(kSubPixelScale / 2);
-    WindowVertex v;
-    v.x = snap(double(clip.x) / w * half_w + half_w);
-    v.y = snap(half_h - double(clip.y) / w * half_h);
-    v.z = float(double(clip.z) / w * 0.5 + 0.5);
-    v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
-    return v;
-}
-
-SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
-                           CullMode cull, int width, int height, TriangleSetup& out) {
-    const int64_t area = make_edge(b, c).at(a.x, a.y);
-    if (area == 0) return SetupResult::degenerate;
-    out.front_facing = area > 0;
-    if ((cull == CullMode::back && !out.front_facing) ||
-        (cull == CullMode::front && out.front_facing))
-        return SetupResult::culled;
-
+void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                     int64_t signed_area, TriangleSetup& out) {
+    out.front_facing = signed_area > 0;
     out.v[0] = a;
     out.order[0] = 0;
     if (out.front_facing) {
@@ -70,8 +40,18 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
         out.v[1] = c, out.v[2] = b;
         out.order[1] = 2, out.order[2] = 1;
     }
-    out.area = area > 0 ? area : -area;
+    out.area = out.front_facing ? signed_area : -signed_area;
     for (int i = 0; i < 3; ++i) out.edge[i] = make_edge(out.v[(i + 1) % 3], out.v[(i + 2) % 3]);
+}
+
+SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                           CullMode cull, int width, int height, TriangleSetup& out) {
+    const int64_t area = make_edge(b, c).at(a.x, a.y);
+    if (area == 0) return SetupResult::degenerate;
+    if ((cull == CullMode::back && area < 0) || (cull == CullMode::front && area > 0))
+        return SetupResult::culled;
+
+    orient_triangle(a, b, c, area, out);
 
     const int64_t x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
     const int64_t y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});

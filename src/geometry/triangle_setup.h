@@ -5,13 +5,9 @@
 
 #include "tessera/draw.h"
 #include "tessera/kernel/primitive_setup.h"
+#include "tessera/kernel/vertex_class.h"  // to_window
 
 namespace tessera::detail {
-
-// The viewport transform of a clip-space position (w > 0) onto a width x height target:
-// x_win = (x/w * 0.5 + 0.5) * width, y_win = (0.5 - y/w * 0.5) * height (NDC +y is the top row),
-// computed in double and rounded to the nearest 1/256 pixel (ties to even).
-WindowVertex to_window(const vec4& clip, int width, int height);
 
 enum class SetupResult {
     ok,
@@ -19,6 +15,11 @@ enum class SetupResult {
     degenerate,  // zero area after snapping
     empty,       // no pixel centre of the target inside the bounding box
 };
+
+// The part of setup_triangle after facing and culling, for a triangle of nonzero signed area
+// (edge b->c at a): the vertices in positive order, facing, area and edge functions; not the box.
+void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                     int64_t signed_area, TriangleSetup& out);
 
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, int width, int height, TriangleSetup& out);

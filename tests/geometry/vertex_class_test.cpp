@@ -1,4 +1,4 @@
-// classify_vertex (src/geometry/primitive_setup.cpp), what the vertex stage keeps in its cache:
+// classify_vertex (kernel/vertex_class.h), what the vertex stage keeps in its cache:
 // the outcode is the plane inequalities' answer, computed here in double; the window position is
 // the viewport transform's; and setting up a triangle from its classified corners gives what
 // clipping and setting up its corners from scratch gives, counts included.

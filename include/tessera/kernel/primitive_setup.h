@@ -88,10 +88,7 @@ struct VertexClass {
     WindowVertex window;
 };
 
-// Writes the class in place: the vertex stage classifies into its cache and reads the fields
-// back one by one (a copy of the whole struct just after its field-wise stores would stall on
-// store forwarding).
-void classify_vertex(const vec4& clip_position, const TargetShape& target, VertexClass& out);
+// classify_vertex (kernel/vertex_class.h) computes it.
 
 // The common case of setup_primitive, for a triangle whose three corners are inside every clip
 // plane with w > 0 (each class's outcode is 0 and positive_w is set: is_inside): sets it up from
@@ -102,6 +99,11 @@ void classify_vertex(const vec4& clip_position, const TargetShape& target, Verte
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup);
 inline bool is_inside(const VertexClass& c) { return c.outcode == 0 && c.positive_w; }
+// The rest of setup_inside_triangle for a triangle whose signed area and clamped box are known
+// (cull_and_bound computed them in lanes and kept it): its vertices in order, its edge functions
+// and the box, as setup_triangle writes them.
+void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
+                            int min_x, int min_y, int max_x, int max_y, TriangleSetup& setup);
 
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.

@@ -1,10 +1,12 @@
 // The vertex stage (seed section 3.1) of one worker's slice of a batch: indices through a
 // direct-mapped post-transform vertex cache to the user's vertex shader (the cache also keeps
-// each vertex's outcode and window position, so a shared vertex is classified once); a triangle
-// whose corners are all inside the clip volume is set up from their window positions alone
-// (setup_inside_triangle) with its varyings read in the cache, any other through setup_primitive
-// (NaN check, clip, snap, setup, cull) from copies of its corners; the faces to rasterize are
-// appended to the worker's face buffer with the plane equations the fragment stage interpolates.
+// each vertex's outcode and window position, so a shared vertex is classified once); triangles
+// whose corners are all inside the clip volume wait in a list and are culled and bounded a lane
+// width at a time from their window positions alone (triangle_lanes.h), their varyings read in
+// the cache; any other triangle goes through setup_primitive (NaN check, clip, snap, setup, cull)
+// from copies of its corners, after the waiting ones, so faces keep the order of the draw. The
+// faces to rasterize are appended to the worker's face buffer with the plane equations the
+// fragment stage interpolates.
 #pragma once
 
 #include <array>
@@ -14,6 +16,8 @@
 #include "tessera/kernel/face_shading.h"
 #include "tessera/kernel/primitive_setup.h"
 #include "tessera/kernel/stage_io.h"
+#include "tessera/kernel/triangle_lanes.h"
+#include "tessera/kernel/vertex_class.h"
 #include "tessera/shader.h"
 
 namespace tessera::detail {
@@ -46,14 +50,30 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
     FaceBuffer& faces = *job.faces;
     std::array<ClipVertex, kMaxClippedVertices> polygon;
     SetUpTriangle triangles[kMaxSetUpTriangles];
+    PendingTriangles<simd::kWidth> pending;
 
-    // The cache slot of `index`, shading and classifying the vertex on a miss.
+    // Sets up the waiting inside triangles and appends the faces among them.
+    auto set_up_pending = [&]() {
+        pending.set_up(
+            job.cache_class, job.cull, job.shape,
+            *job.stats, [&](int l, const TriangleSetup& setup) __attribute__((always_inline)) {
+                const uint32_t(&slot)[3] = pending.slot[l];
+                const float* const varyings[3] = {
+                    job.cache_data + slot[setup.order[0]] * kEntry + 4,
+                    job.cache_data + slot[setup.order[1]] * kEntry + 4,
+                    job.cache_data + slot[setup.order[2]] * kEntry + 4};
+                append_face<K>(setup, varyings, faces);
+            });
+    };
+    // The cache slot of `index`, shading and classifying the vertex on a miss (after setting up
+    // the waiting triangles if one of them has a corner in that slot).
     auto look_up = [&](uint32_t index) __attribute__((always_inline)) {
         const uint32_t slot = index & (kVertexCacheSize - 1);
         ++job.cache_lookups;
         if (job.cache_tags[slot] == index) {
             ++job.cache_hits;
         } else {
+            if (pending.holds(slot)) set_up_pending();
             const VertexOutput<K> out = shader.vertex(vertices[index]);
             float* entry = job.cache_data + slot * kEntry;
             for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
@@ -96,17 +116,11 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
                 &job.cache_class[slot[0]], &job.cache_class[slot[1]], &job.cache_class[slot[2]]};
             if (is_inside(*corner_class[0]) && is_inside(*corner_class[1]) &&
                 is_inside(*corner_class[2])) {
-                // Set up from the window positions alone, the varyings read in the cache.
-                TriangleSetup setup;
-                if (!setup_inside_triangle(corner_class, job.cull, job.shape, *job.stats, setup))
-                    continue;
-                const float* const varyings[3] = {
-                    job.cache_data + slot[setup.order[0]] * kEntry + 4,
-                    job.cache_data + slot[setup.order[1]] * kEntry + 4,
-                    job.cache_data + slot[setup.order[2]] * kEntry + 4};
-                append_face<K>(setup, varyings, faces);
+                pending.add(slot, corner_class);
+                if (pending.full()) set_up_pending();
                 continue;
             }
+            set_up_pending();
             ClipVertex corner[3];
             for (int i = 0; i < 3; ++i) corner[i] = corner_at(slot[i]);
             append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
@@ -115,6 +129,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
         }
         // Corners 256 indices apart share a slot: each is copied out before the next one's miss
         // takes the slot, and a class the next miss would overwrite is moved aside first.
+        set_up_pending();
         ClipVertex corner[3];
         const VertexClass* corner_class[3];
         VertexClass moved[3];
@@ -133,6 +148,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
         append_set_up(setup_primitive(corner, corner_class, K, job.cull, job.shape, polygon,
                                       *job.stats, triangles));
     }
+    set_up_pending();
 }
 
 }  // namespace TESSERA_KERNEL_NAMESPACE

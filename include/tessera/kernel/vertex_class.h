@@ -1,0 +1,75 @@
+// A shaded vertex's classification, computed once per vertex (the vertex stage keeps it in its
+// cache): its outcode against the clip planes and, when it is inside them all, its window
+// position. Inline, so that the kernels compiled for each ISA do it without a call per vertex;
+// the arithmetic is the same IEEE double arithmetic at every ISA (the library is built with
+// -ffp-contract=off), so every pipeline classifies and snaps a vertex to the same bits.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "tessera/kernel/primitive_setup.h"
+#include "tessera/simd/lanes.h"
+
+namespace tessera::detail {
+
+// Compiled once per lane width (lanes.h): each ISA's copy is a distinct function.
+inline namespace TESSERA_KERNEL_NAMESPACE {
+
+// Bit i set when the position is outside plane i (order: -x, +x, -y, +y, near, far), or for a
+// NaN component on the planes of its axis. The signed distance to a plane, sign * p[axis] +
+// weight * w, is in double: the product of two floats is exact there, so the distance is
+// correctly rounded and its sign is the exact one.
+inline unsigned outcode(const vec4& p, const ClipSpace& space) {
+    const double x = p.x, y = p.y, z = p.z, w = p.w;
+    const double gx = double(space.guard_x) * w, gy = double(space.guard_y) * w;
+    return unsigned(!(x + gx >= 0.0)) | unsigned(!(gx - x >= 0.0)) << 1 |
+           unsigned(!(y + gy >= 0.0)) << 2 | unsigned(!(gy - y >= 0.0)) << 3 |
+           unsigned(!(z + w >= 0.0)) << 4 | unsigned(!(w - z >= 0.0)) << 5;
+}
+
+// Fixed point from double, defined for any input; real post-clip values are far inside the
+// limits.
+inline int32_t snap_to_fixed(double fixed) {
+    constexpr double kLimit = double(1 << 24);
+    if (!(fixed > -kLimit)) return -(1 << 24);  // also NaN
+    if (fixed > kLimit) return 1 << 24;
+    return int32_t(std::lrint(fixed));
+}
+
+// The viewport transform of a clip-space position (w > 0) onto a width x height target:
+// x_win = (x/w * 0.5 + 0.5) * width, y_win = (0.5 - y/w * 0.5) * height (NDC +y is the top row),
+// computed in double and rounded to the nearest 1/256 pixel (ties to even).
+//
+// x / w in double, not x * (1 / w) in float: for w below 2^-128 (denormal, or from a vertex
+// scaled down as a whole) 1 / w overflows float, and 0 * inf would be NaN; for w near the float
+// maximum 1 / w is denormal and loses bits. The quotients of a post-clip vertex are bounded by
+// the guard band whatever w is.
+inline WindowVertex to_window(const vec4& clip, int width, int height) {
+    const double w = clip.w;
+    const double half_w = double(width) * double(kSubPixelScale / 2);
+    const double half_h = double(height) * double(kSubPixelScale / 2);
+    WindowVertex v;
+    v.x = snap_to_fixed(double(clip.x) / w * half_w + half_w);
+    v.y = snap_to_fixed(half_h - double(clip.y) / w * half_h);
+    v.z = float(double(clip.z) / w * 0.5 + 0.5);
+    v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
+    return v;
+}
+
+// Writes the class in place: the vertex stage classifies into its cache and reads the fields
+// back one by one (a copy of the whole struct just after its field-wise stores would stall on
+// store forwarding).
+inline void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
+    c.positive_w = false;
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w))) {
+        c.outcode = VertexClass::kInvalid;
+        return;
+    }
+    c.outcode = uint8_t(outcode(p, target.space));
+    c.positive_w = p.w > 0.0f;
+    if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
+}
+
+}  // namespace TESSERA_KERNEL_NAMESPACE
+}  // namespace tessera::detail
