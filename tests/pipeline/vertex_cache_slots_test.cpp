@@ -1,6 +1,8 @@
-// Triangles whose three indices fall in the same slot of the direct-mapped vertex cache (indices
-// 256 apart): each corner's shaded vertex and classification must survive the next corner's
-// miss in that slot, so the fast pipeline still draws the reference's picture.
+// Indices that fall in the same slot of the direct-mapped vertex cache (256 apart): within one
+// triangle, each corner's shaded vertex and classification must survive the next corner's miss
+// in that slot; across triangles, a triangle waiting for setup in lanes must be set up before a
+// later triangle's miss takes one of its slots. Either way the fast pipeline still draws the
+// reference's picture.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,6 +61,54 @@ TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
                                     Framebuffer{&fast, nullptr});
         ASSERT_TRUE(stats.ok());
         EXPECT_GT(stats->triangles_clipped, 0u);
+        int differ = 0;
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x) differ += !(fast.at(x, y) == expected.at(x, y));
+        EXPECT_EQ(differ, 0) << threads << " threads";
+    }
+}
+
+TEST(VertexCacheSlots, WaitingTrianglesAreSetUpBeforeALaterMissTakesTheirSlots) {
+    // Triangle t has corners 3u + k + 256 (t % 2), u = t / 2: consecutive triangles take the
+    // same three slots with other vertices, while the first still waits for its setup.
+    constexpr int kTriangles = 300, kSize = 96;
+    std::vector<ColourShader::Vertex> vertices(2 * 256 + 3 * kTriangles);
+    std::vector<uint32_t> indices;
+    for (int t = 0; t < kTriangles; ++t) {
+        const uint32_t base = uint32_t(3 * (t / 2) + 256 * (t % 2));
+        const float cx = -0.8f + 1.6f * float((t * 37) % 29) / 28.0f;
+        const float cy = -0.8f + 1.6f * float((t * 11) % 23) / 22.0f;
+        const float flip = t % 5 == 0 ? -1.0f : 1.0f;  // some back faces, culled
+        for (int k = 0; k < 3; ++k) {
+            const float angle = 0.7f * float(t) + flip * 2.1f * float(k);
+            const float r = 0.05f + 0.02f * float(t % 7);
+            // One shade per triangle, in the middle of an 8-bit step: a pixel's colour names the
+            // triangle that drew it (exactly, where varyings in general match within 1/255).
+            vertices[base + uint32_t(k)] = {
+                vec4(cx + r * std::cos(angle), cy + r * std::sin(angle), 0.3f, 1.0f),
+                (float(t % 250) + 0.5f) / 255.0f};
+            indices.push_back(base + uint32_t(k));
+        }
+    }
+    DrawState state;
+    state.cull = CullMode::back;
+    auto expected = ColorImage::create(kSize, kSize).value();
+    auto fast = ColorImage::create(kSize, kSize).value();
+    expected.clear(Rgba8{});
+    const std::span<const ColourShader::Vertex> vs(vertices);
+    auto reference_stats = reference::draw(ColourShader{}, vs, std::span<const uint32_t>(indices),
+                                           state, Framebuffer{&expected, nullptr});
+    ASSERT_TRUE(reference_stats.ok());
+    EXPECT_GT(reference_stats->triangles_culled, 0u);
+    for (int threads : {1, 2}) {
+        auto pipeline = Pipeline::create({threads, 16, 0});
+        ASSERT_TRUE(pipeline.ok());
+        fast.clear(Rgba8{});
+        auto stats = pipeline->draw(ColourShader{}, vs, std::span<const uint32_t>(indices), state,
+                                    Framebuffer{&fast, nullptr});
+        ASSERT_TRUE(stats.ok());
+        EXPECT_EQ(stats->triangles_culled, reference_stats->triangles_culled);
+        EXPECT_EQ(stats->triangles_rasterized, reference_stats->triangles_rasterized);
         int differ = 0;
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) differ += !(fast.at(x, y) == expected.at(x, y));
