@@ -34,8 +34,9 @@ mat4 inverse(const mat4& m);
 float determinant(const mat4& m);
 
 // Transforms a vector of any lane type: each matrix entry is broadcast to the lanes.
+// Always inlined (see dot in vec.h).
 template <class T>
-inline Vec4<T> operator*(const mat4& m, const Vec4<T>& v) {
+[[gnu::always_inline]] inline Vec4<T> operator*(const mat4& m, const Vec4<T>& v) {
     Vec4<T> r;
     for (int i = 0; i < 4; ++i) {
         r[i] = T(m.col[0][i]) * v.x + T(m.col[1][i]) * v.y + T(m.col[2][i]) * v.z +

@@ -182,20 +182,25 @@ inline V select(const M& m, const V& a, const V& b) {
     return map(a, b, [&](auto p, auto q) { return select(m, p, q); });
 }
 
+// dot, length, normalize and the matrix product below are always inlined: on lanes they are a
+// few instructions, and an out-of-line call per pixel group (where GCC's unit-growth limits put
+// them in a unit of many kernels) costs more than the arithmetic.
 template <Vector V>
-inline typename V::scalar dot(const V& a, const V& b) {
+[[gnu::always_inline]] inline typename V::scalar dot(const V& a, const V& b) {
     typename V::scalar r = a[0] * b[0];
     for (int i = 1; i < V::size; ++i) r = r + a[i] * b[i];
     return r;
 }
 template <Vector V>
-inline typename V::scalar length(const V& a) {
+[[gnu::always_inline]] inline typename V::scalar length(const V& a) {
     return sqrt(dot(a, a));
 }
-// Divides by the length; a zero vector gives NaN components, as in GLSL.
+// Scales by the reciprocal of the length: one division, not one per component (the result is
+// within an ulp of dividing each). A zero vector gives NaN components, as in GLSL.
 template <Vector V>
-inline V normalize(const V& a) {
-    return a / length(a);
+[[gnu::always_inline]] inline V normalize(const V& a) {
+    using T = typename V::scalar;
+    return a * (T(1.0f) / length(a));
 }
 template <class T>
 inline Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
