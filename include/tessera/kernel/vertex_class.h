@@ -5,6 +5,8 @@
 // -ffp-contract=off), so every pipeline classifies and snaps a vertex to the same bits.
 #pragma once
 
+#include <emmintrin.h>
+
 #include <cmath>
 #include <cstdint>
 
@@ -29,12 +31,13 @@ inline unsigned outcode(const vec4& p, const ClipSpace& space) {
 }
 
 // Fixed point from double, defined for any input; real post-clip values are far inside the
-// limits.
+// limits. Rounded as lrint rounds (to nearest, ties to even, the default mode), by the SSE2
+// conversion itself: std::lrint is a call into libm here (it may set errno).
 inline int32_t snap_to_fixed(double fixed) {
     constexpr double kLimit = double(1 << 24);
     if (!(fixed > -kLimit)) return -(1 << 24);  // also NaN
     if (fixed > kLimit) return 1 << 24;
-    return int32_t(std::lrint(fixed));
+    return _mm_cvtsd_si32(_mm_set_sd(fixed));
 }
 
 // The viewport transform of a clip-space position (w > 0) onto a width x height target:
@@ -59,8 +62,8 @@ inline WindowVertex to_window(const vec4& clip, int width, int height) {
 
 // Writes the class in place: the vertex stage classifies into its cache and reads the fields
 // back one by one (a copy of the whole struct just after its field-wise stores would stall on
-// store forwarding).
-inline void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
+// store forwarding). Always inlined: once per vertex shaded.
+[[gnu::always_inline]] inline void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
     c.positive_w = false;
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w))) {
         c.outcode = VertexClass::kInvalid;
