@@ -77,9 +77,16 @@ FaceShading<K> make_face_shading(const TriangleSetup& t, const float* const (&va
     f.steep_depth = (std::fabs(f.z_ref_dx) + std::fabs(f.z_ref_dy)) * 7.0 > 2.0;
     const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
     plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
+    // The varyings' planes are those of varying * q: the barycentric gradients are scaled by
+    // each corner's q once, not once per varying (within double rounding of the same planes).
+    double lq[3], lq_dx[3], lq_dy[3];
+    for (int i = 0; i < 3; ++i)
+        lq[i] = l[i] * q[i], lq_dx[i] = dl_dx[i] * q[i], lq_dy[i] = dl_dy[i] * q[i];
     for (int j = 0; j < K; ++j) {
-        const double p[3] = {q[0] * varyings[0][j], q[1] * varyings[1][j], q[2] * varyings[2][j]};
-        plane(p, f.p0[j], f.gradients.dx[j], f.gradients.dy[j]);
+        const double v0 = varyings[0][j], v1 = varyings[1][j], v2 = varyings[2][j];
+        f.p0[j] = float(lq[0] * v0 + lq[1] * v1 + lq[2] * v2);
+        f.gradients.dx[j] = float(lq_dx[0] * v0 + lq_dx[1] * v1 + lq_dx[2] * v2);
+        f.gradients.dy[j] = float(lq_dy[0] * v0 + lq_dy[1] * v1 + lq_dy[2] * v2);
     }
     f.front_facing = t.front_facing;
     return f;
