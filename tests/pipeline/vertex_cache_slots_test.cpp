@@ -27,6 +27,38 @@ struct ColourShader {
     }
 };
 
+// The draw through the fast pipeline with `threads` workers onto a cleared size x size target:
+// the number of pixels that differ from `expected`, and the draw's counters.
+struct FastDraw {
+    int differing_pixels = -1;
+    DrawStats stats;
+};
+FastDraw draw_fast(int threads, const std::vector<ColourShader::Vertex>& vertices,
+                   const std::vector<uint32_t>& indices, const DrawState& state,
+                   const ColorImage& expected) {
+    FastDraw out;
+    auto pipeline = Pipeline::create({threads, 16, 0});
+    auto fast = ColorImage::create(expected.width(), expected.height());
+    if (!pipeline.ok() || !fast.ok()) {
+        ADD_FAILURE() << "cannot create the pipeline or its target";
+        return out;
+    }
+    fast->clear(Rgba8{});
+    auto stats =
+        pipeline->draw(ColourShader{}, std::span<const ColourShader::Vertex>(vertices),
+                       std::span<const uint32_t>(indices), state, Framebuffer{&*fast, nullptr});
+    if (!stats.ok()) {
+        ADD_FAILURE() << stats.status().message();
+        return out;
+    }
+    out.stats = *stats;
+    out.differing_pixels = 0;
+    for (int y = 0; y < expected.height(); ++y)
+        for (int x = 0; x < expected.width(); ++x)
+            out.differing_pixels += !(fast->at(x, y) == expected.at(x, y));
+    return out;
+}
+
 TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
     constexpr int kTriangles = 200, kSize = 96;
     std::vector<ColourShader::Vertex> vertices(3 * 256);
@@ -46,25 +78,15 @@ TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
     DrawState state;
     state.cull = CullMode::none;
     auto expected = ColorImage::create(kSize, kSize).value();
-    auto fast = ColorImage::create(kSize, kSize).value();
     expected.clear(Rgba8{});
-    fast.clear(Rgba8{});
-    const std::span<const ColourShader::Vertex> vs(vertices);
-    ASSERT_TRUE(reference::draw(ColourShader{}, vs, std::span<const uint32_t>(indices), state,
+    ASSERT_TRUE(reference::draw(ColourShader{}, std::span<const ColourShader::Vertex>(vertices),
+                                std::span<const uint32_t>(indices), state,
                                 Framebuffer{&expected, nullptr})
                     .ok());
     for (int threads : {1, 2}) {
-        auto pipeline = Pipeline::create({threads, 16, 0});
-        ASSERT_TRUE(pipeline.ok());
-        fast.clear(Rgba8{});
-        auto stats = pipeline->draw(ColourShader{}, vs, std::span<const uint32_t>(indices), state,
-                                    Framebuffer{&fast, nullptr});
-        ASSERT_TRUE(stats.ok());
-        EXPECT_GT(stats->triangles_clipped, 0u);
-        int differ = 0;
-        for (int y = 0; y < kSize; ++y)
-            for (int x = 0; x < kSize; ++x) differ += !(fast.at(x, y) == expected.at(x, y));
-        EXPECT_EQ(differ, 0) << threads << " threads";
+        const FastDraw fast = draw_fast(threads, vertices, indices, state, expected);
+        EXPECT_GT(fast.stats.triangles_clipped, 0u);
+        EXPECT_EQ(fast.differing_pixels, 0) << threads << " threads";
     }
 }
 
@@ -93,26 +115,17 @@ TEST(VertexCacheSlots, WaitingTrianglesAreSetUpBeforeALaterMissTakesTheirSlots) 
     DrawState state;
     state.cull = CullMode::back;
     auto expected = ColorImage::create(kSize, kSize).value();
-    auto fast = ColorImage::create(kSize, kSize).value();
     expected.clear(Rgba8{});
-    const std::span<const ColourShader::Vertex> vs(vertices);
-    auto reference_stats = reference::draw(ColourShader{}, vs, std::span<const uint32_t>(indices),
-                                           state, Framebuffer{&expected, nullptr});
+    auto reference_stats =
+        reference::draw(ColourShader{}, std::span<const ColourShader::Vertex>(vertices),
+                        std::span<const uint32_t>(indices), state, Framebuffer{&expected, nullptr});
     ASSERT_TRUE(reference_stats.ok());
     EXPECT_GT(reference_stats->triangles_culled, 0u);
     for (int threads : {1, 2}) {
-        auto pipeline = Pipeline::create({threads, 16, 0});
-        ASSERT_TRUE(pipeline.ok());
-        fast.clear(Rgba8{});
-        auto stats = pipeline->draw(ColourShader{}, vs, std::span<const uint32_t>(indices), state,
-                                    Framebuffer{&fast, nullptr});
-        ASSERT_TRUE(stats.ok());
-        EXPECT_EQ(stats->triangles_culled, reference_stats->triangles_culled);
-        EXPECT_EQ(stats->triangles_rasterized, reference_stats->triangles_rasterized);
-        int differ = 0;
-        for (int y = 0; y < kSize; ++y)
-            for (int x = 0; x < kSize; ++x) differ += !(fast.at(x, y) == expected.at(x, y));
-        EXPECT_EQ(differ, 0) << threads << " threads";
+        const FastDraw fast = draw_fast(threads, vertices, indices, state, expected);
+        EXPECT_EQ(fast.stats.triangles_culled, reference_stats->triangles_culled);
+        EXPECT_EQ(fast.stats.triangles_rasterized, reference_stats->triangles_rasterized);
+        EXPECT_EQ(fast.differing_pixels, 0) << threads << " threads";
     }
 }
 

@@ -63,7 +63,8 @@ inline WindowVertex to_window(const vec4& clip, int width, int height) {
 // Writes the class in place: the vertex stage classifies into its cache and reads the fields
 // back one by one (a copy of the whole struct just after its field-wise stores would stall on
 // store forwarding). Always inlined: once per vertex shaded.
-[[gnu::always_inline]] inline void classify_vertex(const vec4& p, const TargetShape& target, VertexClass& c) {
+[[gnu::always_inline]] inline void classify_vertex(const vec4& p, const TargetShape& target,
+                                                   VertexClass& c) {
     c.positive_w = false;
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.w))) {
         c.outcode = VertexClass::kInvalid;
