@@ -91,8 +91,8 @@ struct PendingTriangles {
         for (uint64_t& word : slots_held) word = 0;
     }
 
-    // Calls set_up(l, setup) for each pending triangle l to rasterize, in order, and counts all
-    // of them in `stats` as setup_inside_triangle would; then empties the list.
+    // Calls set_up_one(l, setup) for each pending triangle l to rasterize, in order, and counts
+    // all of them in `stats` as setup_inside_triangle would; then empties the list.
     template <class SetUp>
     void set_up(const VertexClass* cache_class, CullMode cull, const TargetShape& target,
                 DrawStats& stats, SetUp&& set_up_one) {
