@@ -1,10 +1,14 @@
 // The fragment stage (seed section 3.4): after rasterization, each tile's coverage masks in
 // order; for every pixel group with covered pixels, the early depth test, interpolation with
-// one perspective divide per lane, the user's shader on a full lane, and masked writes.
+// one perspective divide per lane, the user's shader on a full lane, and masked writes. A mask
+// with at most N covered pixels spread over several groups (a small face) has them packed into
+// one register instead (simd::PackedPixels).
 // The depth mode and the write masks are template parameters, any depth function but the
 // default four lane masks (DepthTest): the loop carries no branch on any of them.
 #pragma once
 
+#include <bit>
+#include <cstddef>
 #include <span>
 
 #include "tessera/image.h"
@@ -109,6 +113,15 @@ class TileShader {
         const float z_block =
             float(face.z_ref + face.z_ref_dx * (double(bx) + 0.5 - double(face.x0)) +
                   face.z_ref_dy * (double(by) + 0.5 - double(face.y0)));
+        if constexpr (N > 1) {
+            // A few pixels spread over several groups (a small face across a group's rows):
+            // shaded in one register, not one mostly idle register per group.
+            if (std::popcount(bits) <= N &&
+                std::countr_zero(bits) / N != (63 - std::countl_zero(bits)) / N) {
+                shade_packed(face, bx, by, bits, z_block, counters);
+                return;
+            }
+        }
         for (int gy = 0; gy < kBlockSize; gy += G::height) {
             for (int gx = 0; gx < kBlockSize; gx += G::width) {
                 const uint64_t group = (bits >> (gy * kBlockSize + gx)) & kGroupBits;
@@ -117,24 +130,79 @@ class TileShader {
         }
     }
 
+    // Depth and colour of a pixel group: its rows of the targets, read and written with masks.
+    struct GroupPixels {
+        float* depth;
+        int32_t* color;
+        ptrdiff_t depth_stride, color_stride;
+        F load_depth(Mask<N> m) const { return simd::load_group<N>(depth, depth_stride, m); }
+        void store_depth(Mask<N> m, F z) const { simd::store_group<N>(depth, depth_stride, m, z); }
+        void store_color(Mask<N> m, Int<N> c) const {
+            simd::store_group<N>(color, color_stride, m, c);
+        }
+    };
+    // The same for pixels of one block packed into lanes, one pixel at a time.
+    struct BlockPixels {
+        float* depth;
+        int32_t* color;
+        ptrdiff_t depth_stride, color_stride;
+        const simd::PackedPixels<N>& pixels;
+        F load_depth(Mask<N> m) const {
+            return simd::load_packed<N>(depth, depth_stride, pixels, m);
+        }
+        void store_depth(Mask<N> m, F z) const {
+            simd::store_packed<N>(depth, depth_stride, pixels, m, z);
+        }
+        void store_color(Mask<N> m, Int<N> c) const {
+            simd::store_packed<N>(color, color_stride, pixels, m, c);
+        }
+    };
+
+    // Row pointers of the targets at pixel (x, y), null for a target that is not used.
+    float* depth_at(int x, int y) const {
+        if constexpr (Depth != DepthMode::none) return target_.depth->row(y) + x;
+        return nullptr;
+    }
+    int32_t* color_at(int x, int y) const {
+        if constexpr (ColorWrite) return reinterpret_cast<int32_t*>(target_.color->row(y) + x);
+        return nullptr;
+    }
+    ptrdiff_t depth_stride() const { return target_.depth ? target_.depth->width() : 0; }
+    ptrdiff_t color_stride() const { return target_.color ? target_.color->width() : 0; }
+
     void shade_group(const FaceShading<K>& face, int bx, int by, int gx, int gy, float z_block,
                      uint32_t group_bits, ShadeCounters& counters) {
         const int x = bx + gx, y = by + gy;
-        const Mask<N> covered = Mask<N>::from_bits(group_bits);
         const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;  // in the block
+        const GroupPixels pixels{depth_at(x, y), color_at(x, y), depth_stride(), color_stride()};
+        shade_lanes(face, bx, by, lx, ly, Mask<N>::from_bits(group_bits), z_block, pixels,
+                    counters);
+    }
+
+    void shade_packed(const FaceShading<K>& face, int bx, int by, uint64_t bits, float z_block,
+                      ShadeCounters& counters) {
+        const simd::PackedPixels<N> packed = simd::pack_pixels<N>(bits);
+        const BlockPixels pixels{depth_at(bx, by), color_at(bx, by), depth_stride(), color_stride(),
+                                 packed};
+        shade_lanes(face, bx, by, F::load(packed.column), F::load(packed.row),
+                    Mask<N>::from_bits((1u << packed.count) - 1u), z_block, pixels, counters);
+    }
+
+    // The covered lanes, at (lx, ly) in the block at (bx, by): early depth test, interpolation,
+    // the shader, masked writes. Every lane's arithmetic depends on its own pixel alone, so a
+    // pixel gets the same bits in a group as packed with others.
+    template <class Pixels>
+    void shade_lanes(const FaceShading<K>& face, int bx, int by, F lx, F ly, Mask<N> covered,
+                     float z_block, const Pixels& pixels, ShadeCounters& counters) {
         const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
         const F dx = px - F(face.x0), dy = py - F(face.y0);
         F z_plane = F(z_block) + F(face.z_dx) * lx + F(face.z_dy) * ly;
-        if (face.steep_depth) z_plane = steep_depth(face, x, y);
+        if (face.steep_depth) z_plane = steep_depth(face, bx, by, lx, ly);
         const F z = min(max(z_plane, F(0.0f)), F(1.0f));
 
         Mask<N> pass = covered;
-        float* depth_row = nullptr;
-        const ptrdiff_t stride = target_.depth ? target_.depth->width() : 0;
         if constexpr (Depth != DepthMode::none) {
-            depth_row = target_.depth->row(y) + x;
-            pass = pass & depth_test_.template passes<Depth>(
-                              z, simd::load_group<N>(depth_row, stride, covered));
+            pass = pass & depth_test_.template passes<Depth>(z, pixels.load_depth(covered));
             if (none(pass)) return;
         }
 
@@ -156,18 +224,17 @@ class TileShader {
         counters.fragments += uint64_t(popcount(pass));
         counters.discarded += uint64_t(popcount(pass & out.discarded));
 
-        if constexpr (DepthWrite) simd::store_group<N>(depth_row, stride, write, z);
-        if constexpr (ColorWrite) {
-            int32_t* color_row = reinterpret_cast<int32_t*>(target_.color->row(y) + x);
-            simd::store_group<N>(color_row, target_.color->width(), write, pack_rgba8(out.color));
-        }
+        if constexpr (DepthWrite) pixels.store_depth(write, z);
+        if constexpr (ColorWrite) pixels.store_color(write, pack_rgba8(out.color));
     }
 
-    // Depth of each lane of the group at (x, y) straight from the double-precision plane.
-    static F steep_depth(const FaceShading<K>& face, int x, int y) {
-        alignas(64) float z[N];
+    // Depth of each lane at (lx, ly) in the block at (bx, by) straight from the double-precision
+    // plane.
+    static F steep_depth(const FaceShading<K>& face, int bx, int by, F lx, F ly) {
+        alignas(64) float ox[N], oy[N], z[N];
+        lx.store(ox), ly.store(oy);
         for (int l = 0; l < N; ++l) {
-            const double px = double(x + l % G::width) + 0.5, py = double(y + l / G::width) + 0.5;
+            const double px = double(bx + int(ox[l])) + 0.5, py = double(by + int(oy[l])) + 0.5;
             z[l] = float(face.z_ref + face.z_ref_dx * (px - double(face.x0)) +
                          face.z_ref_dy * (py - double(face.y0)));
         }

@@ -8,9 +8,11 @@
 // group at the border of an image never touches memory outside it.
 #pragma once
 
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "tessera/simd/lanes.h"
 
@@ -130,5 +132,56 @@ inline void store_group(int32_t* p, ptrdiff_t stride, Mask<16> m, Int<16> x) {
     _mm512_mask_storeu_epi32(p + stride - 8, __mmask16(m.v & 0xFF00), x.v);
 }
 #endif
+
+// Up to N pixels of one 8x8 block in any arrangement, one per lane: lane l is pixel
+// (column[l], row[l]) of the block, for the first `count` lanes. A face that covers only a few
+// pixels of a block, spread over several pixel groups, is shaded in one register this way.
+// Lanes from `count` on repeat lane 0's pixel (a position inside the face), and are neither
+// read nor written.
+template <int N>
+struct PackedPixels {
+    int count = 0;
+    alignas(64) float column[N], row[N];
+    int offset[N];  // row * 8 + column: the pixel's bit in the block's coverage mask
+};
+
+// The pixels of a block mask with between 1 and N bits set, in mask order.
+template <int N>
+inline PackedPixels<N> pack_pixels(uint64_t bits) {
+    PackedPixels<N> p;
+    for (; bits != 0; bits &= bits - 1) {
+        const int bit = std::countr_zero(bits);
+        p.column[p.count] = float(bit % 8), p.row[p.count] = float(bit / 8);
+        p.offset[p.count++] = bit;
+    }
+    for (int l = p.count; l < N; ++l)
+        p.column[l] = p.column[0], p.row[l] = p.row[0], p.offset[l] = p.offset[0];
+    return p;
+}
+
+// Loads the lanes of m from the block whose top-left pixel is at `block`, rows `stride`
+// elements apart; other lanes read as 0.
+template <int N, class T>
+inline auto load_packed(const T* block, ptrdiff_t stride, const PackedPixels<N>& p, Mask<N> m) {
+    alignas(64) T v[N] = {};
+    for (uint32_t bits = m.bits(); bits != 0; bits &= bits - 1) {
+        const int l = std::countr_zero(bits);
+        std::memcpy(&v[l], block + (p.offset[l] / 8) * stride + p.offset[l] % 8, sizeof(T));
+    }
+    if constexpr (std::is_same_v<T, float>)
+        return Float<N>::load(v);
+    else
+        return Int<N>::load(v);
+}
+// Stores the lanes of m of x to their pixels (through memcpy: colour targets hold Rgba8).
+template <int N, class T, class V>
+inline void store_packed(T* block, ptrdiff_t stride, const PackedPixels<N>& p, Mask<N> m, V x) {
+    alignas(64) T v[N];
+    x.store(v);
+    for (uint32_t bits = m.bits(); bits != 0; bits &= bits - 1) {
+        const int l = std::countr_zero(bits);
+        std::memcpy(block + (p.offset[l] / 8) * stride + p.offset[l] % 8, &v[l], sizeof(T));
+    }
+}
 
 }  // namespace tessera::simd
