@@ -45,8 +45,13 @@ struct FragmentInput {
     F depth;           // window depth in [0, 1]
     F w;               // clip-space w, interpolated perspective-correctly
     std::array<F, K> varyings;
+    // The gradients of each lane's face: lane l's are at gradients + gradient_index[l]. The
+    // pixels of several small faces may share one call (their lanes then index different
+    // faces); all lanes use gradients[0] when one_face is set.
     const VaryingGradients<K>* gradients = nullptr;
-    bool front_facing = true;
+    Int<N> gradient_index{0};
+    bool one_face = true;
+    bool front_facing = true;  // of every lane's face: faces of both facings never share a call
     // Lanes that hold a covered fragment that passed the depth test. The other lanes run the
     // shader too (their results are thrown away); a shader with side effects checks this.
     Mask<N> active{true};
@@ -59,10 +64,22 @@ struct FragmentInput {
     }
 
     // Exact screen-space derivatives of varying i: d(P/q) = (dP - v dq) / q, with 1/q = w.
-    F ddx(int i) const { return (F(gradients->dx[i]) - varyings[i] * F(gradients->dq_dx)) * w; }
-    F ddy(int i) const { return (F(gradients->dy[i]) - varyings[i] * F(gradients->dq_dy)) * w; }
+    F ddx(int i) const {
+        return (gradient(gradients->dx[i]) - varyings[i] * gradient(gradients->dq_dx)) * w;
+    }
+    F ddy(int i) const {
+        return (gradient(gradients->dy[i]) - varyings[i] * gradient(gradients->dq_dy)) * w;
+    }
     Vec2<F> ddx2(int i) const { return {ddx(i), ddx(i + 1)}; }
     Vec2<F> ddy2(int i) const { return {ddy(i), ddy(i + 1)}; }
+
+    // One gradient (a member of gradients[0]) on every lane, from each lane's own face.
+    F gradient(const float& of_first_face) const {
+        if (one_face) return F(of_first_face);
+        return gather(&of_first_face, gradient_index * Int<N>(kGradientFloats));
+    }
+    static constexpr int kGradientFloats = int(sizeof(VaryingGradients<K>) / sizeof(float));
+    static_assert(sizeof(VaryingGradients<K>) % sizeof(float) == 0);
 };
 
 template <int N>

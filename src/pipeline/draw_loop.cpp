@@ -50,9 +50,11 @@ void collect_batch_counters(PipelineContext& context, DrawStats& stats, double r
         c.masks_partial += w.masks_partial;
         c.fragments_shaded += w.shaded.fragments;
         c.fragments_discarded += w.shaded.discarded;
+        c.shader_calls += w.shaded.calls;
         stats.fragments_shaded += w.shaded.fragments;
         stats.fragments_discarded += w.shaded.discarded;
     }
+    c.simd_width = simd::isa_lanes(context.isa);
     clear_batch_counters(context);
     c.vertex_ms += vertex_ms;
     c.binning_ms += binning_ms;

@@ -136,6 +136,8 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
                                          .integer("masks_partial", c.masks_partial)
                                          .integer("fragments_shaded", c.fragments_shaded)
                                          .integer("fragments_discarded", c.fragments_discarded)
+                                         .integer("shader_calls", c.shader_calls)
+                                         .real("lane_utilisation", c.lane_utilisation())
                                          .real("vertex_cache_hit_rate", c.vertex_cache_hit_rate())
                                          .str());
     }

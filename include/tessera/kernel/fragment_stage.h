@@ -1,18 +1,20 @@
 // The fragment stage (seed section 3.4): after rasterization, each tile's coverage masks in
 // order; for every pixel group with covered pixels, the early depth test, interpolation with
-// one perspective divide per lane, the user's shader on a full lane, and masked writes. A mask
-// with at most N covered pixels spread over several groups (a small face) has them packed into
-// one register instead (simd::PackedPixels).
+// one perspective divide per lane, the user's shader on a full lane, and masked writes. The
+// few pixels of small faces are interpolated at once and queued (fragment_queue.h), several
+// faces' pixels to one register, so that the shader runs on full lanes there too.
 // The depth mode and the write masks are template parameters, any depth function but the
 // default four lane masks (DepthTest): the loop carries no branch on any of them.
 #pragma once
 
 #include <bit>
 #include <cstddef>
+#include <cstring>
 #include <span>
 
 #include "tessera/image.h"
 #include "tessera/kernel/face_shading.h"
+#include "tessera/kernel/fragment_queue.h"
 #include "tessera/kernel/stage_io.h"
 #include "tessera/shader.h"
 #include "tessera/simd/pixel_group.h"
@@ -84,7 +86,12 @@ class TileShader {
     using G = simd::PixelGroup<N>;
 
     TileShader(const S& shader, const TileJob& job)
-        : shader_(shader), job_(job), target_(*job.target), depth_test_(job.depth_func) {}
+        : shader_(shader),
+          job_(job),
+          target_(*job.target),
+          depth_test_(job.depth_func),
+          tile_mask_(job.tile_size - 1),
+          queued_pixels_(job.tile_size) {}
 
     void shade(std::span<const CoverageSpan> tile_masks, ShadeCounters& counters) {
         for (const CoverageSpan& span : tile_masks) {
@@ -95,6 +102,7 @@ class TileShader {
                 const auto& face = *reinterpret_cast<const FaceShading<K>*>(owner.shading.data() +
                                                                             index * owner.stride);
                 if (m.kind == MaskKind::tile) {
+                    shade_queue(counters);  // the tile covers every queued pixel
                     // Whole tiles are walked block by block, to stay in the L1 cache.
                     for (int by = 0; by < job_.tile_size; by += kBlockSize)
                         for (int bx = 0; bx < job_.tile_size; bx += kBlockSize)
@@ -104,24 +112,22 @@ class TileShader {
                 }
             }
         }
+        shade_queue(counters);
     }
 
   private:
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      ShadeCounters& counters) {
-        constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
-        const float z_block =
-            float(face.z_ref + face.z_ref_dx * (double(bx) + 0.5 - double(face.x0)) +
-                  face.z_ref_dy * (double(by) + 0.5 - double(face.y0)));
         if constexpr (N > 1) {
-            // A few pixels spread over several groups (a small face across a group's rows):
-            // shaded in one register, not one mostly idle register per group.
-            if (std::popcount(bits) <= N &&
-                std::countr_zero(bits) / N != (63 - std::countl_zero(bits)) / N) {
-                shade_packed(face, bx, by, bits, z_block, counters);
+            // A face's few pixels (a small face) wait in the queue for other faces' pixels.
+            if (std::popcount(bits) <= N) {
+                queue_face(face, bx, by, bits, counters);
                 return;
             }
+            if (queue_.count > 0 && queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
         }
+        constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
+        const float z_block = block_depth(face, bx, by);
         for (int gy = 0; gy < kBlockSize; gy += G::height) {
             for (int gx = 0; gx < kBlockSize; gx += G::width) {
                 const uint64_t group = (bits >> (gy * kBlockSize + gx)) & kGroupBits;
@@ -129,34 +135,6 @@ class TileShader {
             }
         }
     }
-
-    // Depth and colour of a pixel group: its rows of the targets, read and written with masks.
-    struct GroupPixels {
-        float* depth;
-        int32_t* color;
-        ptrdiff_t depth_stride, color_stride;
-        F load_depth(Mask<N> m) const { return simd::load_group<N>(depth, depth_stride, m); }
-        void store_depth(Mask<N> m, F z) const { simd::store_group<N>(depth, depth_stride, m, z); }
-        void store_color(Mask<N> m, Int<N> c) const {
-            simd::store_group<N>(color, color_stride, m, c);
-        }
-    };
-    // The same for pixels of one block packed into lanes, one pixel at a time.
-    struct BlockPixels {
-        float* depth;
-        int32_t* color;
-        ptrdiff_t depth_stride, color_stride;
-        const simd::PackedPixels<N>& pixels;
-        F load_depth(Mask<N> m) const {
-            return simd::load_packed<N>(depth, depth_stride, pixels, m);
-        }
-        void store_depth(Mask<N> m, F z) const {
-            simd::store_packed<N>(depth, depth_stride, pixels, m, z);
-        }
-        void store_color(Mask<N> m, Int<N> c) const {
-            simd::store_packed<N>(color, color_stride, pixels, m, c);
-        }
-    };
 
     // Row pointers of the targets at pixel (x, y), null for a target that is not used.
     float* depth_at(int x, int y) const {
@@ -170,51 +148,54 @@ class TileShader {
     ptrdiff_t depth_stride() const { return target_.depth ? target_.depth->width() : 0; }
     ptrdiff_t color_stride() const { return target_.color ? target_.color->width() : 0; }
 
+    // Depth at the first pixel of the block at (bx, by), from the double-precision plane.
+    static float block_depth(const FaceShading<K>& face, int bx, int by) {
+        return float(face.z_ref + face.z_ref_dx * (double(bx) + 0.5 - double(face.x0)) +
+                     face.z_ref_dy * (double(by) + 0.5 - double(face.y0)));
+    }
+
+    // Window depth of the lanes at (lx, ly) in the block at (bx, by), clamped to [0, 1].
+    static F lane_depth(const FaceShading<K>& face, int bx, int by, F lx, F ly, float z_block) {
+        F z_plane = F(z_block) + F(face.z_dx) * lx + F(face.z_dy) * ly;
+        if (face.steep_depth) z_plane = steep_depth(face, bx, by, lx, ly);
+        return min(max(z_plane, F(0.0f)), F(1.0f));
+    }
+
+    // 1/q and the perspective-correct varyings at the pixel centres (px, py). Every lane's
+    // arithmetic depends on its own pixel alone, so a pixel gets the same bits whichever lane
+    // and whichever register shades it.
+    static void interpolate(const FaceShading<K>& face, F px, F py, F& w,
+                            std::array<F, K>& varyings) {
+        const F dx = px - F(face.x0), dy = py - F(face.y0);
+        const VaryingGradients<K>& g = face.gradients;
+        const F q = F(face.q0) + F(g.dq_dx) * dx + F(g.dq_dy) * dy;
+        w = F(1.0f) / q;
+        for (int j = 0; j < K; ++j)
+            varyings[j] = (F(face.p0[j]) + F(g.dx[j]) * dx + F(g.dy[j]) * dy) * w;
+    }
+
+    // The covered lanes of one pixel group: early depth test, interpolation, the shader,
+    // masked writes.
     void shade_group(const FaceShading<K>& face, int bx, int by, int gx, int gy, float z_block,
                      uint32_t group_bits, ShadeCounters& counters) {
         const int x = bx + gx, y = by + gy;
         const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;  // in the block
-        const GroupPixels pixels{depth_at(x, y), color_at(x, y), depth_stride(), color_stride()};
-        shade_lanes(face, bx, by, lx, ly, Mask<N>::from_bits(group_bits), z_block, pixels,
-                    counters);
-    }
-
-    void shade_packed(const FaceShading<K>& face, int bx, int by, uint64_t bits, float z_block,
-                      ShadeCounters& counters) {
-        const simd::PackedPixels<N> packed = simd::pack_pixels<N>(bits);
-        const BlockPixels pixels{depth_at(bx, by), color_at(bx, by), depth_stride(), color_stride(),
-                                 packed};
-        shade_lanes(face, bx, by, F::load(packed.column), F::load(packed.row),
-                    Mask<N>::from_bits((1u << packed.count) - 1u), z_block, pixels, counters);
-    }
-
-    // The covered lanes, at (lx, ly) in the block at (bx, by): early depth test, interpolation,
-    // the shader, masked writes. Every lane's arithmetic depends on its own pixel alone, so a
-    // pixel gets the same bits in a group as packed with others.
-    template <class Pixels>
-    void shade_lanes(const FaceShading<K>& face, int bx, int by, F lx, F ly, Mask<N> covered,
-                     float z_block, const Pixels& pixels, ShadeCounters& counters) {
-        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
-        const F dx = px - F(face.x0), dy = py - F(face.y0);
-        F z_plane = F(z_block) + F(face.z_dx) * lx + F(face.z_dy) * ly;
-        if (face.steep_depth) z_plane = steep_depth(face, bx, by, lx, ly);
-        const F z = min(max(z_plane, F(0.0f)), F(1.0f));
-
+        float* const depth = depth_at(x, y);
+        int32_t* const color = color_at(x, y);
+        const F z = lane_depth(face, bx, by, lx, ly, z_block);
+        const Mask<N> covered = Mask<N>::from_bits(group_bits);
         Mask<N> pass = covered;
         if constexpr (Depth != DepthMode::none) {
-            pass = pass & depth_test_.template passes<Depth>(z, pixels.load_depth(covered));
+            const F stored = simd::load_group<N>(depth, depth_stride(), covered);
+            pass = pass & depth_test_.template passes<Depth>(z, stored);
             if (none(pass)) return;
         }
 
-        const VaryingGradients<K>& g = face.gradients;
-        const F q = F(face.q0) + F(g.dq_dx) * dx + F(g.dq_dy) * dy;
         FragmentInput<N, K> in;
-        in.position = {px, py};
+        in.position = {F(float(bx) + 0.5f) + lx, F(float(by) + 0.5f) + ly};
         in.depth = z;
-        in.w = F(1.0f) / q;
-        for (int j = 0; j < K; ++j)
-            in.varyings[j] = (F(face.p0[j]) + F(g.dx[j]) * dx + F(g.dy[j]) * dy) * in.w;
-        in.gradients = &g;
+        interpolate(face, in.position.x, in.position.y, in.w, in.varyings);
+        in.gradients = &face.gradients;
         in.front_facing = face.front_facing;
         in.active = pass;
 
@@ -223,9 +204,100 @@ class TileShader {
         const Mask<N> write = and_not(out.discarded, pass);
         counters.fragments += uint64_t(popcount(pass));
         counters.discarded += uint64_t(popcount(pass & out.discarded));
+        ++counters.calls;
 
-        if constexpr (DepthWrite) pixels.store_depth(write, z);
-        if constexpr (ColorWrite) pixels.store_color(write, pack_rgba8(out.color));
+        if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
+        if constexpr (ColorWrite)
+            simd::store_group<N>(color, color_stride(), write, pack_rgba8(out.color));
+    }
+
+    // The pixels `bits` (at most N) of a face in the block at (bx, by): early depth test and
+    // interpolation now, in one register; the shader when the queue is full or must be
+    // emptied. Lanes that fail the depth test stay queued, idle.
+    void queue_face(const FaceShading<K>& face, int bx, int by, uint64_t bits,
+                    ShadeCounters& counters) {
+        // The face's depth test must see the writes of the queued faces before it.
+        if (queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
+        const simd::PackedPixels<N> packed = simd::pack_pixels<N>(bits);
+        const F lx = F::load(packed.column), ly = F::load(packed.row);
+        const F z = lane_depth(face, bx, by, lx, ly, block_depth(face, bx, by));
+        const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << packed.count) - 1));
+        Mask<N> pass = covered;
+        if constexpr (Depth != DepthMode::none) {
+            const F stored = simd::load_packed<N>(depth_at(bx, by), depth_stride(), packed, covered);
+            pass = pass & depth_test_.template passes<Depth>(z, stored);
+            if (none(pass)) return;
+        }
+        if (queue_.count + packed.count > N ||
+            (queue_.count > 0 && queue_.front_facing != face.front_facing))
+            shade_queue(counters);
+
+        const int at = queue_.count;
+        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
+        F w;
+        std::array<F, K> varyings;
+        interpolate(face, px, py, w, varyings);
+        px.store(queue_.x + at);
+        py.store(queue_.y + at);
+        z.store(queue_.depth + at);
+        w.store(queue_.w + at);
+        for (int j = 0; j < K; ++j) varyings[j].store(queue_.varyings[j].data() + at);
+        const Int<N> column = Int<N>(bx & tile_mask_) + truncate_to_int(lx);
+        const Int<N> row = Int<N>(by & tile_mask_) + truncate_to_int(ly);
+        (row * Int<N>(int32_t(depth_stride())) + column).store(queue_.depth_offset + at);
+        (row * Int<N>(int32_t(color_stride())) + column).store(queue_.color_offset + at);
+        Int<N>(queue_.faces).store(queue_.face + at);
+        queue_.gradients[queue_.faces++] = face.gradients;
+        queue_.active |= pass.bits() << at;
+        queue_.count += packed.count;
+        queue_.front_facing = face.front_facing;
+        queued_pixels_.add(bx, by, bits);
+        tile_x_ = bx & ~tile_mask_, tile_y_ = by & ~tile_mask_;
+        if (queue_.count == N) shade_queue(counters);
+    }
+
+    // The queued fragments: the shader on one register, writes one pixel at a time.
+    void shade_queue(ShadeCounters& counters) {
+        if (queue_.count == 0) return;
+        FragmentInput<N, K> in;
+        in.position = {F::load(queue_.x), F::load(queue_.y)};
+        in.depth = F::load(queue_.depth);
+        in.w = F::load(queue_.w);
+        for (int j = 0; j < K; ++j) in.varyings[j] = F::load(queue_.varyings[j].data());
+        in.gradients = queue_.gradients.data();
+        in.gradient_index = Int<N>::load(queue_.face);
+        in.one_face = queue_.faces == 1;
+        in.front_facing = queue_.front_facing;
+        const Mask<N> pass = Mask<N>::from_bits(queue_.active);
+        in.active = pass;
+
+        FragmentOutput<N> out;
+        shader_.template fragment<N>(in, out);
+        const Mask<N> write = and_not(out.discarded, pass);
+        counters.fragments += uint64_t(popcount(pass));
+        counters.discarded += uint64_t(popcount(pass & out.discarded));
+        ++counters.calls;
+
+        if constexpr (DepthWrite) {
+            float* const depth = depth_at(tile_x_, tile_y_);
+            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                const int l = std::countr_zero(b);
+                depth[queue_.depth_offset[l]] = queue_.depth[l];
+            }
+        }
+        if constexpr (ColorWrite) {
+            alignas(64) int32_t packed[N];
+            pack_rgba8(out.color).store(packed);
+            int32_t* const color = color_at(tile_x_, tile_y_);
+            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                const int l = std::countr_zero(b);
+                // memcpy: the colour target holds Rgba8.
+                std::memcpy(color + queue_.color_offset[l], &packed[l], sizeof(int32_t));
+            }
+        }
+        queue_.count = queue_.faces = 0;
+        queue_.active = 0;
+        queued_pixels_.clear();
     }
 
     // Depth of each lane at (lx, ly) in the block at (bx, by) straight from the double-precision
@@ -246,6 +318,10 @@ class TileShader {
     const Framebuffer& target_;
     DepthTest<N> depth_test_;
     LaneOffsets<N> lanes_;
+    const int tile_mask_;
+    int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
+    FragmentQueue<N, K> queue_;
+    QueuedPixels queued_pixels_;
 };
 
 // The fragment stage of one tile: its coverage masks, in order.

@@ -88,9 +88,9 @@ struct VertexJob {
     uint64_t cache_lookups = 0, cache_hits = 0;  // out
 };
 
-// Fragments the fragment stage shaded and discarded, per worker.
+// Fragments the fragment stage shaded and discarded, and the shader's calls, per worker.
 struct ShadeCounters {
-    uint64_t fragments = 0, discarded = 0;
+    uint64_t fragments = 0, discarded = 0, calls = 0;
 };
 
 // How a fragment loop tests depth: not at all (no depth target, or always without writes), with
