@@ -39,8 +39,7 @@ struct PipelineCounters {
 
     // Share of the shader's lanes that held a fragment to shade.
     double lane_utilisation() const {
-        return shader_calls ? double(fragments_shaded) / (double(shader_calls) * simd_width)
-                            : 0.0;
+        return shader_calls ? double(fragments_shaded) / (double(shader_calls) * simd_width) : 0.0;
     }
     double vertex_cache_hit_rate() const {
         return vertex_cache_lookups ? double(vertex_cache_hits) / double(vertex_cache_lookups)

@@ -224,7 +224,8 @@ class TileShader {
         const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << packed.count) - 1));
         Mask<N> pass = covered;
         if constexpr (Depth != DepthMode::none) {
-            const F stored = simd::load_packed<N>(depth_at(bx, by), depth_stride(), packed, covered);
+            const F stored =
+                simd::load_packed<N>(depth_at(bx, by), depth_stride(), packed, covered);
             pass = pass & depth_test_.template passes<Depth>(z, stored);
             if (none(pass)) return;
         }
