@@ -97,6 +97,8 @@ class TileShader {
         for (const CoverageSpan& span : tile_masks) {
             for (uint32_t i = 0; i < span.count; ++i) {
                 const CoverageMask& m = span.masks[i];
+                if (i + kPrefetchDistance < span.count)
+                    prefetch_depth(span.masks[i + kPrefetchDistance]);
                 const FaceBuffer& owner = *job_.faces[m.face >> kFaceIndexBits];
                 const size_t index = m.face & (kMaxFacesPerWorker - 1);
                 const auto& face = *reinterpret_cast<const FaceShading<K>*>(owner.shading.data() +
@@ -116,6 +118,21 @@ class TileShader {
     }
 
   private:
+    // The depth rows under a mask are fetched this many masks ahead: a batch's faces reach a
+    // tile in submission order, scattered over it, and the tile's depth has left the cache
+    // since the last batch. (Fetching the colour rows too measured slower: they are written
+    // only when the queue is shaded.)
+    static constexpr uint32_t kPrefetchDistance = 8;
+
+    // The first and last rows of the mask's pixels (a small face's pixels span a row or two).
+    void prefetch_depth(const CoverageMask& m) const {
+        if (Depth == DepthMode::none || m.kind == MaskKind::tile) return;
+        const int first = m.block_y + std::countr_zero(m.bits) / kBlockSize;
+        const int last = m.block_y + (63 - std::countl_zero(m.bits)) / kBlockSize;
+        __builtin_prefetch(depth_at(m.block_x, first));
+        __builtin_prefetch(depth_at(m.block_x, last));
+    }
+
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      ShadeCounters& counters) {
         if constexpr (N > 1) {
@@ -218,18 +235,23 @@ class TileShader {
                     ShadeCounters& counters) {
         // The face's depth test must see the writes of the queued faces before it.
         if (queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
-        const simd::PackedPixels<N> packed = simd::pack_pixels<N>(bits);
-        const F lx = F::load(packed.column), ly = F::load(packed.row);
+        const simd::PixelLanes<N> pixels = simd::pixel_lanes<N>(bits);
+        const Int<N> column = pixels.bit & Int<N>(kBlockSize - 1), row = pixels.bit >> 3;
+        const F lx = to_float(column), ly = to_float(row);
         const F z = lane_depth(face, bx, by, lx, ly, block_depth(face, bx, by));
-        const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << packed.count) - 1));
+        const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << pixels.count) - 1));
+        // Offsets of the pixels from the tile's first pixel, in each target.
+        const Int<N> tile_column = Int<N>(bx & tile_mask_) + column;
+        const Int<N> tile_row = Int<N>(by & tile_mask_) + row;
+        const Int<N> depth_offset = tile_row * Int<N>(int32_t(depth_stride())) + tile_column;
+        const int tile_x = bx & ~tile_mask_, tile_y = by & ~tile_mask_;
         Mask<N> pass = covered;
         if constexpr (Depth != DepthMode::none) {
-            const F stored =
-                simd::load_packed<N>(depth_at(bx, by), depth_stride(), packed, covered);
+            const F stored = gather(depth_at(tile_x, tile_y), depth_offset, covered);
             pass = pass & depth_test_.template passes<Depth>(z, stored);
             if (none(pass)) return;
         }
-        if (queue_.count + packed.count > N ||
+        if (queue_.count + pixels.count > N ||
             (queue_.count > 0 && queue_.front_facing != face.front_facing))
             shade_queue(counters);
 
@@ -243,17 +265,15 @@ class TileShader {
         z.store(queue_.depth + at);
         w.store(queue_.w + at);
         for (int j = 0; j < K; ++j) varyings[j].store(queue_.varyings[j].data() + at);
-        const Int<N> column = Int<N>(bx & tile_mask_) + truncate_to_int(lx);
-        const Int<N> row = Int<N>(by & tile_mask_) + truncate_to_int(ly);
-        (row * Int<N>(int32_t(depth_stride())) + column).store(queue_.depth_offset + at);
-        (row * Int<N>(int32_t(color_stride())) + column).store(queue_.color_offset + at);
+        depth_offset.store(queue_.depth_offset + at);
+        (tile_row * Int<N>(int32_t(color_stride())) + tile_column).store(queue_.color_offset + at);
         Int<N>(queue_.faces).store(queue_.face + at);
         queue_.gradients[queue_.faces++] = face.gradients;
         queue_.active |= pass.bits() << at;
-        queue_.count += packed.count;
+        queue_.count += pixels.count;
         queue_.front_facing = face.front_facing;
         queued_pixels_.add(bx, by, bits);
-        tile_x_ = bx & ~tile_mask_, tile_y_ = by & ~tile_mask_;
+        tile_x_ = tile_x, tile_y_ = tile_y;
         if (queue_.count == N) shade_queue(counters);
     }
 

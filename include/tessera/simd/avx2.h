@@ -252,6 +252,10 @@ inline Float<8> select(Mask<8> m, Float<8> a, Float<8> b) {
 inline Float<8> gather(const float* base, Int<8> index) {
     return Float<8>(_mm256_i32gather_ps(base, index.v, 4));
 }
+// Only the lanes of m are read; the others are 0.
+inline Float<8> gather(const float* base, Int<8> index, Mask<8> m) {
+    return Float<8>(_mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, index.v, m.v, 4));
+}
 inline void store_masked(float* p, Mask<8> m, Float<8> x) {
     _mm256_maskstore_ps(p, _mm256_castps_si256(m.v), x.v);
 }

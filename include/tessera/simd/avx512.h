@@ -263,6 +263,10 @@ inline Float<16> select(Mask<16> m, Float<16> a, Float<16> b) {
 inline Float<16> gather(const float* base, Int<16> index) {
     return Float<16>(_mm512_i32gather_ps(index.v, base, 4));
 }
+// Only the lanes of m are read; the others are 0.
+inline Float<16> gather(const float* base, Int<16> index, Mask<16> m) {
+    return Float<16>(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), m.v, index.v, base, 4));
+}
 inline void store_masked(float* p, Mask<16> m, Float<16> x) { _mm512_mask_storeu_ps(p, m.v, x.v); }
 // |a| < inf is false for both infinities and, being ordered, for NaN (fpclass would need DQ).
 inline Mask<16> is_finite(Float<16> a) {

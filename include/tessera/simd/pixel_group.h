@@ -133,55 +133,46 @@ inline void store_group(int32_t* p, ptrdiff_t stride, Mask<16> m, Int<16> x) {
 }
 #endif
 
-// Up to N pixels of one 8x8 block in any arrangement, one per lane: lane l is pixel
-// (column[l], row[l]) of the block, for the first `count` lanes. A face that covers only a few
-// pixels of a block, spread over several pixel groups, is shaded in one register this way.
-// Lanes from `count` on repeat lane 0's pixel (a position inside the face), and are neither
-// read nor written.
+// Up to N pixels of one 8x8 block in any arrangement, one per lane: lane l holds the index
+// (row * 8 + column) of the l-th set bit of a block mask, for the first `count` lanes; lanes
+// from `count` on repeat lane 0's pixel (a pixel of the same face). The few pixels of a small
+// face are shaded in one register this way.
 template <int N>
-struct PackedPixels {
-    int count = 0;
-    alignas(64) float column[N], row[N];
-    int offset[N];  // row * 8 + column: the pixel's bit in the block's coverage mask
+struct PixelLanes {
+    Int<N> bit;
+    int count;
 };
 
 // The pixels of a block mask with between 1 and N bits set, in mask order.
 template <int N>
-inline PackedPixels<N> pack_pixels(uint64_t bits) {
-    PackedPixels<N> p;
-    for (; bits != 0; bits &= bits - 1) {
-        const int bit = std::countr_zero(bits);
-        p.column[p.count] = float(bit % 8), p.row[p.count] = float(bit / 8);
-        p.offset[p.count++] = bit;
-    }
-    for (int l = p.count; l < N; ++l)
-        p.column[l] = p.column[0], p.row[l] = p.row[0], p.offset[l] = p.offset[0];
-    return p;
+inline PixelLanes<N> pixel_lanes(uint64_t bits) {
+    alignas(64) int32_t bit[N];
+    int count = 0;
+    for (; bits != 0; bits &= bits - 1) bit[count++] = std::countr_zero(bits);
+    for (int l = count; l < N; ++l) bit[l] = bit[0];
+    return {Int<N>::load(bit), count};
 }
 
-// Loads the lanes of m from the block whose top-left pixel is at `block`, rows `stride`
-// elements apart; other lanes read as 0.
-template <int N, class T>
-inline auto load_packed(const T* block, ptrdiff_t stride, const PackedPixels<N>& p, Mask<N> m) {
-    alignas(64) T v[N] = {};
-    for (uint32_t bits = m.bits(); bits != 0; bits &= bits - 1) {
-        const int l = std::countr_zero(bits);
-        std::memcpy(&v[l], block + (p.offset[l] / 8) * stride + p.offset[l] % 8, sizeof(T));
+#if TESSERA_SIMD_WIDTH >= 16
+// Each quarter of the mask's bits compressed into lanes, and appended after the lanes so far:
+// no round trip through memory, whose store-to-load forwarding fails for a vector load of
+// scalar stores.
+template <>
+inline PixelLanes<16> pixel_lanes(uint64_t bits) {
+    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m512i lanes = _mm512_setzero_si512();
+    int count = 0;
+    for (int quarter = 0; quarter < 4; ++quarter) {
+        const uint32_t m = uint32_t(bits >> (16 * quarter)) & 0xFFFFu;
+        const __m512i set = _mm512_maskz_compress_epi32(
+            __mmask16(m), _mm512_add_epi32(iota, _mm512_set1_epi32(16 * quarter)));
+        lanes = _mm512_mask_expand_epi32(lanes, __mmask16(0xFFFFu << count), set);
+        count += std::popcount(m);
     }
-    if constexpr (std::is_same_v<T, float>)
-        return Float<N>::load(v);
-    else
-        return Int<N>::load(v);
+    const __m512i first = _mm512_permutexvar_epi32(_mm512_setzero_si512(), lanes);
+    lanes = _mm512_mask_mov_epi32(lanes, __mmask16(0xFFFFu << count), first);
+    return {Int<16>(lanes), count};
 }
-// Stores the lanes of m of x to their pixels (through memcpy: colour targets hold Rgba8).
-template <int N, class T, class V>
-inline void store_packed(T* block, ptrdiff_t stride, const PackedPixels<N>& p, Mask<N> m, V x) {
-    alignas(64) T v[N];
-    x.store(v);
-    for (uint32_t bits = m.bits(); bits != 0; bits &= bits - 1) {
-        const int l = std::countr_zero(bits);
-        std::memcpy(block + (p.offset[l] / 8) * stride + p.offset[l] % 8, &v[l], sizeof(T));
-    }
-}
+#endif
 
 }  // namespace tessera::simd

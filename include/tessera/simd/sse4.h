@@ -246,6 +246,15 @@ inline Float<4> gather(const float* base, Int<4> index) {
     index.store(i);
     return Float<4>(_mm_setr_ps(base[i[0]], base[i[1]], base[i[2]], base[i[3]]));
 }
+// Only the lanes of m are read; the others are 0.
+inline Float<4> gather(const float* base, Int<4> index, Mask<4> m) {
+    alignas(16) int32_t i[4];
+    alignas(16) float v[4] = {};
+    index.store(i);
+    for (uint32_t b = m.bits(); b != 0; b &= b - 1)
+        v[std::countr_zero(b)] = base[i[std::countr_zero(b)]];
+    return Float<4>::load(v);
+}
 inline void store_masked(float* p, Mask<4> m, Float<4> x) {
 #ifdef __AVX__
     _mm_maskstore_ps(p, _mm_castps_si128(m.v), x.v);
