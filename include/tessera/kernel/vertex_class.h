@@ -22,7 +22,7 @@ inline namespace TESSERA_KERNEL_NAMESPACE {
 // NaN component on the planes of its axis. The signed distance to a plane, sign * p[axis] +
 // weight * w, is in double: the product of two floats is exact there, so the distance is
 // correctly rounded and its sign is the exact one.
-inline unsigned outcode(const vec4& p, const ClipSpace& space) {
+[[gnu::always_inline]] inline unsigned outcode(const vec4& p, const ClipSpace& space) {
     const double x = p.x, y = p.y, z = p.z, w = p.w;
     const double gx = double(space.guard_x) * w, gy = double(space.guard_y) * w;
     return unsigned(!(x + gx >= 0.0)) | unsigned(!(gx - x >= 0.0)) << 1 |
@@ -47,15 +47,19 @@ inline int32_t snap_to_fixed(double fixed) {
 // x / w in double, not x * (1 / w) in float: for w below 2^-128 (denormal, or from a vertex
 // scaled down as a whole) 1 / w overflows float, and 0 * inf would be NaN; for w near the float
 // maximum 1 / w is denormal and loses bits. The quotients of a post-clip vertex are bounded by
-// the guard band whatever w is.
-inline WindowVertex to_window(const vec4& clip, int width, int height) {
-    const double w = clip.w;
+// the guard band whatever w is. The three quotients are one division of a vector (the same
+// IEEE quotient in each lane as one at a time), not three in a row: with the snapping after
+// each, they were the longest chain of the vertex stage.
+[[gnu::always_inline]] inline WindowVertex to_window(const vec4& clip, int width, int height) {
+    using Double4 = double __attribute__((vector_size(32)));
+    const Double4 ndc =
+        Double4{double(clip.x), double(clip.y), double(clip.z), 1.0} / double(clip.w);
     const double half_w = double(width) * double(kSubPixelScale / 2);
     const double half_h = double(height) * double(kSubPixelScale / 2);
     WindowVertex v;
-    v.x = snap_to_fixed(double(clip.x) / w * half_w + half_w);
-    v.y = snap_to_fixed(half_h - double(clip.y) / w * half_h);
-    v.z = float(double(clip.z) / w * 0.5 + 0.5);
+    v.x = snap_to_fixed(ndc[0] * half_w + half_w);
+    v.y = snap_to_fixed(half_h - ndc[1] * half_h);
+    v.z = float(ndc[2] * 0.5 + 0.5);
     v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
     return v;
 }
