@@ -1,6 +1,6 @@
-// Indices that fall in the same slot of the direct-mapped vertex cache (256 apart): within one
-// triangle, each corner's shaded vertex and classification must survive the next corner's miss
-// in that slot; across triangles, a triangle waiting for setup in lanes must be set up before a
+// Indices that fall in the same slot of the direct-mapped vertex cache (kVertexCacheSize apart):
+// within one triangle, each corner's shaded vertex and classification must survive the next
+// corner's miss in that slot; across triangles, a triangle waiting for setup in lanes must be set up before a
 // later triangle's miss takes one of its slots. Either way the fast pipeline still draws the
 // reference's picture.
 #include <gtest/gtest.h>
@@ -8,10 +8,13 @@
 #include <cmath>
 #include <vector>
 
+#include "tessera/kernel/stage_io.h"
 #include "tessera/tessera.h"
 
 namespace tessera {
 namespace {
+
+constexpr uint32_t kSlots = detail::kVertexCacheSize;  // indices this far apart share a slot
 
 struct ColourShader {
     struct Vertex {
@@ -61,7 +64,7 @@ FastDraw draw_fast(int threads, const std::vector<ColourShader::Vertex>& vertice
 
 TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
     constexpr int kTriangles = 200, kSize = 96;
-    std::vector<ColourShader::Vertex> vertices(3 * 256);
+    std::vector<ColourShader::Vertex> vertices(3 * kSlots);
     std::vector<uint32_t> indices;
     for (int t = 0; t < kTriangles; ++t) {
         const float a = 0.0314f * float(t), r = 0.9f;
@@ -69,10 +72,10 @@ TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
             const float angle = a + 2.1f * float(k);
             // Every other triangle pokes out of the near plane, so some are clipped.
             const float z = t % 2 == 0 ? 0.2f * float(k) : 1.4f * float(k) - 1.2f;
-            vertices[size_t(256 * k + t)] = {
+            vertices[size_t(kSlots * k + t)] = {
                 vec4(r * std::cos(angle), r * std::sin(angle) * 0.8f, z, 1.0f),
                 float(k) * 0.4f + 0.001f * float(t)};
-            indices.push_back(uint32_t(256 * k + t));
+            indices.push_back(uint32_t(kSlots * k + t));
         }
     }
     DrawState state;
@@ -91,13 +94,13 @@ TEST(VertexCacheSlots, CornersSharingASlotKeepTheirOwnVertices) {
 }
 
 TEST(VertexCacheSlots, WaitingTrianglesAreSetUpBeforeALaterMissTakesTheirSlots) {
-    // Triangle t has corners 3u + k + 256 (t % 2), u = t / 2: consecutive triangles take the
+    // Triangle t has corners 3u + k + kSlots (t % 2), u = t / 2: consecutive triangles take the
     // same three slots with other vertices, while the first still waits for its setup.
     constexpr int kTriangles = 300, kSize = 96;
-    std::vector<ColourShader::Vertex> vertices(2 * 256 + 3 * kTriangles);
+    std::vector<ColourShader::Vertex> vertices(2 * kSlots + 3 * kTriangles);
     std::vector<uint32_t> indices;
     for (int t = 0; t < kTriangles; ++t) {
-        const uint32_t base = uint32_t(3 * (t / 2) + 256 * (t % 2));
+        const uint32_t base = uint32_t(3 * (t / 2)) + kSlots * uint32_t(t % 2);
         const float cx = -0.8f + 1.6f * float((t * 37) % 29) / 28.0f;
         const float cy = -0.8f + 1.6f * float((t * 11) % 23) / 22.0f;
         const float flip = t % 5 == 0 ? -1.0f : 1.0f;  // some back faces, culled

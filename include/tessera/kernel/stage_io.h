@@ -67,7 +67,11 @@ struct CoverageSpan {
     uint32_t count;
 };
 
-inline constexpr uint32_t kVertexCacheSize = 256;  // entries, a power of two
+// Entries, a power of two. Enough to keep the previous row of a grid mesh of up to 2048
+// vertices a row (terrain, heightfields, the small-triangle benchmark), which meshes ordered for
+// a GPU's small cache do not need but do not suffer from either: 2048 entries of an 11-varying
+// shader are 150 KB, in the L2 with the batch.
+inline constexpr uint32_t kVertexCacheSize = 2048;
 inline constexpr uint32_t kNoVertex = ~0u;
 
 // The vertex stage of one worker's slice [begin, end) of a batch: the vertices shaded through
