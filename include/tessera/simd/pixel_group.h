@@ -146,7 +146,7 @@ struct PixelLanes {
 // The pixels of a block mask with between 1 and N bits set, in mask order.
 template <int N>
 inline PixelLanes<N> pixel_lanes(uint64_t bits) {
-    alignas(64) int32_t bit[N];
+    alignas(64) int32_t bit[N] = {};
     int count = 0;
     for (; bits != 0; bits &= bits - 1) bit[count++] = std::countr_zero(bits);
     for (int l = count; l < N; ++l) bit[l] = bit[0];
@@ -154,6 +154,12 @@ inline PixelLanes<N> pixel_lanes(uint64_t bits) {
 }
 
 #if TESSERA_SIMD_WIDTH >= 16
+// GCC 12's false -Wuninitialized inside AVX-512 intrinsics, as in avx512.h.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 // Each quarter of the mask's bits compressed into lanes, and appended after the lanes so far:
 // no round trip through memory, whose store-to-load forwarding fails for a vector load of
 // scalar stores.
@@ -173,6 +179,9 @@ inline PixelLanes<16> pixel_lanes(uint64_t bits) {
     lanes = _mm512_mask_mov_epi32(lanes, __mmask16(0xFFFFu << count), first);
     return {Int<16>(lanes), count};
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
 }  // namespace tessera::simd
