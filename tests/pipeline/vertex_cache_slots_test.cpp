@@ -1,8 +1,8 @@
 // Indices that fall in the same slot of the direct-mapped vertex cache (kVertexCacheSize apart):
 // within one triangle, each corner's shaded vertex and classification must survive the next
-// corner's miss in that slot; across triangles, a triangle waiting for setup in lanes must be set up before a
-// later triangle's miss takes one of its slots. Either way the fast pipeline still draws the
-// reference's picture.
+// corner's miss in that slot; across triangles, a triangle waiting for setup in lanes must be set
+// up before a later triangle's miss takes one of its slots. Either way the fast pipeline still
+// draws the reference's picture.
 #include <gtest/gtest.h>
 
 #include <cmath>

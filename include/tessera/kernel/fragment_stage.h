@@ -191,6 +191,16 @@ class TileShader {
             varyings[j] = (F(face.p0[j]) + F(g.dx[j]) * dx + F(g.dy[j]) * dy) * w;
     }
 
+    // The shader on the lanes of in.active, counted; returns the lanes to write (not discarded).
+    Mask<N> run_shader(const FragmentInput<N, K>& in, FragmentOutput<N>& out,
+                       ShadeCounters& counters) const {
+        shader_.template fragment<N>(in, out);
+        counters.fragments += uint64_t(popcount(in.active));
+        counters.discarded += uint64_t(popcount(in.active & out.discarded));
+        ++counters.calls;
+        return and_not(out.discarded, in.active);
+    }
+
     // The covered lanes of one pixel group: early depth test, interpolation, the shader,
     // masked writes.
     void shade_group(const FaceShading<K>& face, int bx, int by, int gx, int gy, float z_block,
@@ -217,12 +227,7 @@ class TileShader {
         in.active = pass;
 
         FragmentOutput<N> out;
-        shader_.template fragment<N>(in, out);
-        const Mask<N> write = and_not(out.discarded, pass);
-        counters.fragments += uint64_t(popcount(pass));
-        counters.discarded += uint64_t(popcount(pass & out.discarded));
-        ++counters.calls;
-
+        const Mask<N> write = run_shader(in, out, counters);
         if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
         if constexpr (ColorWrite)
             simd::store_group<N>(color, color_stride(), write, pack_rgba8(out.color));
@@ -289,16 +294,10 @@ class TileShader {
         in.gradient_index = Int<N>::load(queue_.face);
         in.one_face = queue_.faces == 1;
         in.front_facing = queue_.front_facing;
-        const Mask<N> pass = Mask<N>::from_bits(queue_.active);
-        in.active = pass;
+        in.active = Mask<N>::from_bits(queue_.active);
 
         FragmentOutput<N> out;
-        shader_.template fragment<N>(in, out);
-        const Mask<N> write = and_not(out.discarded, pass);
-        counters.fragments += uint64_t(popcount(pass));
-        counters.discarded += uint64_t(popcount(pass & out.discarded));
-        ++counters.calls;
-
+        const Mask<N> write = run_shader(in, out, counters);
         if constexpr (DepthWrite) {
             float* const depth = depth_at(tile_x_, tile_y_);
             for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
