@@ -16,3 +16,4 @@ target_compile_options(tessera_memory_bench PRIVATE ${TESSERA_WARNINGS})
 
 add_subdirectory(gl_peer)
 add_subdirectory(scenes)
+add_subdirectory(shading_limit)

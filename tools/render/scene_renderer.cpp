@@ -179,69 +179,39 @@ BaseColor SceneRenderer::base_color(int material) const {
     return base;
 }
 
-template <bool kTextured, bool kShadowed>
-Result<DrawStats> SceneRenderer::draw_lit(Pipeline* pipeline, const DrawBatch& batch,
-                                          const DrawState& state) {
-    LitShader<kTextured, kShadowed> shader;
-    shader.view_projection = camera_.projection * camera_.view;
-    shader.light_view_projection = light_view_projection_;
-    shader.eye = camera_.render_eye();
-    shader.light_dir = settings_.light_dir;
-    shader.base = base_color(batch.material);
-    if constexpr (kShadowed) shader.shadow_map = shadow_.as_texture();
-    return draw(pipeline, shader, batch, state, Framebuffer{&color_, &depth_});
+Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
+    DrawStats stats;
+    if (shadow_.empty()) return stats;
+    shadow_.clear(1.0f);
+    DrawState state;
+    state.cull = CullMode::none;
+    state.color_write = false;
+    const DepthOnlyShader shader{light_view_projection_};
+    for (const DrawBatch& batch : flat_.batches) {
+        Result<DrawStats> s = draw(pipeline, shader, batch, state, Framebuffer{nullptr, &shadow_});
+        if (!s.ok()) return s.status();
+        stats += *s;
+    }
+    return stats;
 }
 
-Result<DrawStats> SceneRenderer::draw_main(Pipeline* pipeline, const DrawBatch& batch) {
-    DrawState state;
-    state.cull = settings_.cull_back_faces && !batch.double_sided ? CullMode::back : CullMode::none;
-    const Framebuffer target{&color_, &depth_};
-    const mat4 view_projection = camera_.projection * camera_.view;
-    const BaseColor base = base_color(batch.material);
-    const bool textured = !base.texture.empty();
-    switch (settings_.shading) {
-        case Shading::lit:
-            if (shadow_.empty())
-                return textured ? draw_lit<true, false>(pipeline, batch, state)
-                                : draw_lit<false, false>(pipeline, batch, state);
-            return textured ? draw_lit<true, true>(pipeline, batch, state)
-                            : draw_lit<false, true>(pipeline, batch, state);
-        case Shading::unlit:
-            if (textured)
-                return draw(pipeline, UnlitShader<true>{view_projection, base}, batch, state,
-                            target);
-            return draw(pipeline, UnlitShader<false>{view_projection, base}, batch, state, target);
-        case Shading::normal:
-            return draw(pipeline, NormalShader{view_projection}, batch, state, target);
-        case Shading::depth:
-            return draw(pipeline, DepthShader{view_projection}, batch, state, target);
-    }
-    return {ErrorCode::invalid_argument, "unknown shading mode"};
+Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
+    const vec3& bg = settings_.background;
+    color_.clear(vec4(bg.x, bg.y, bg.z, 1.0f));
+    depth_.clear(1.0f);
+    return for_each_main_draw(
+        [&](const auto& shader, const DrawBatch& batch, const DrawState& state,
+            const Framebuffer& target) { return draw(pipeline, shader, batch, state, target); });
 }
 
 Result<FrameStats> SceneRenderer::render(Pipeline* pipeline) {
     FrameStats stats;
-    if (!shadow_.empty()) {
-        shadow_.clear(1.0f);
-        DrawState state;
-        state.cull = CullMode::none;
-        state.color_write = false;
-        const DepthOnlyShader shader{light_view_projection_};
-        for (const DrawBatch& batch : flat_.batches) {
-            Result<DrawStats> s =
-                draw(pipeline, shader, batch, state, Framebuffer{nullptr, &shadow_});
-            if (!s.ok()) return s.status();
-            stats.shadow_pass += *s;
-        }
-    }
-    const vec3& bg = settings_.background;
-    color_.clear(vec4(bg.x, bg.y, bg.z, 1.0f));
-    depth_.clear(1.0f);
-    for (const DrawBatch& batch : flat_.batches) {
-        Result<DrawStats> s = draw_main(pipeline, batch);
-        if (!s.ok()) return s.status();
-        stats.main_pass += *s;
-    }
+    Result<DrawStats> shadow = render_shadow_pass(pipeline);
+    if (!shadow.ok()) return shadow.status();
+    stats.shadow_pass = *shadow;
+    Result<DrawStats> main = render_main_pass(pipeline);
+    if (!main.ok()) return main.status();
+    stats.main_pass = *main;
     return stats;
 }
 

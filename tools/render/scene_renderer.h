@@ -46,8 +46,19 @@ class SceneRenderer {
     // rejects (sizes, zero light direction, camera errors), out_of_memory.
     static Result<SceneRenderer> create(const scene::Scene& scene, const RenderSettings& settings);
 
-    // pipeline == nullptr draws with the reference pipeline.
+    // pipeline == nullptr draws with the reference pipeline. A frame is the shadow pass (lit
+    // shading with a shadow map only) and then the main pass.
     Result<FrameStats> render(Pipeline* pipeline);
+    // The two passes of render(), for timing one of them alone.
+    Result<DrawStats> render_shadow_pass(Pipeline* pipeline);
+    Result<DrawStats> render_main_pass(Pipeline* pipeline);  // clears colour and depth first
+
+    // Calls draw(shader, batch, state, target) for each draw of the main pass, in order, with
+    // the shader, state and target render_main_pass uses for it (it does not clear), and stops
+    // at the first error. For drawing the frame's own draws another way: the shading-limit
+    // benchmark captures their fragments.
+    template <class DrawFn>
+    Result<DrawStats> for_each_main_draw(DrawFn&& draw);
 
     // Changes for later frames, for an interactive viewer. Each leaves the renderer as create()
     // would have made it with the changed settings, except that the camera stays the one set.
@@ -74,8 +85,10 @@ class SceneRenderer {
     Result<DrawStats> draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
                            const DrawState& state, const Framebuffer& target);
     template <bool kTextured, bool kShadowed>
-    Result<DrawStats> draw_lit(Pipeline* pipeline, const DrawBatch& batch, const DrawState& state);
-    Result<DrawStats> draw_main(Pipeline* pipeline, const DrawBatch& batch);
+    LitShader<kTextured, kShadowed> lit_shader(const DrawBatch& batch) const;
+    // Calls draw(shader, state, target) with the main pass's shader for `batch`.
+    template <class DrawFn>
+    Result<DrawStats> with_main_shader(const DrawBatch& batch, DrawFn&& draw);
     BaseColor base_color(int material) const;
     Status allocate_shadow_map();
 
@@ -88,5 +101,57 @@ class SceneRenderer {
     ColorImage color_;
     DepthImage depth_, shadow_;
 };
+
+template <bool kTextured, bool kShadowed>
+LitShader<kTextured, kShadowed> SceneRenderer::lit_shader(const DrawBatch& batch) const {
+    LitShader<kTextured, kShadowed> shader;
+    shader.view_projection = camera_.projection * camera_.view;
+    shader.light_view_projection = light_view_projection_;
+    shader.eye = camera_.render_eye();
+    shader.light_dir = settings_.light_dir;
+    shader.base = base_color(batch.material);
+    if constexpr (kShadowed) shader.shadow_map = shadow_.as_texture();
+    return shader;
+}
+
+template <class DrawFn>
+Result<DrawStats> SceneRenderer::with_main_shader(const DrawBatch& batch, DrawFn&& draw) {
+    DrawState state;
+    state.cull = settings_.cull_back_faces && !batch.double_sided ? CullMode::back : CullMode::none;
+    const Framebuffer target{&color_, &depth_};
+    const mat4 view_projection = camera_.projection * camera_.view;
+    const BaseColor base = base_color(batch.material);
+    const bool textured = !base.texture.empty();
+    switch (settings_.shading) {
+        case Shading::lit:
+            if (shadow_.empty())
+                return textured ? draw(lit_shader<true, false>(batch), state, target)
+                                : draw(lit_shader<false, false>(batch), state, target);
+            return textured ? draw(lit_shader<true, true>(batch), state, target)
+                            : draw(lit_shader<false, true>(batch), state, target);
+        case Shading::unlit:
+            if (textured) return draw(UnlitShader<true>{view_projection, base}, state, target);
+            return draw(UnlitShader<false>{view_projection, base}, state, target);
+        case Shading::normal:
+            return draw(NormalShader{view_projection}, state, target);
+        case Shading::depth:
+            return draw(DepthShader{view_projection}, state, target);
+    }
+    return Status{ErrorCode::invalid_argument, "unknown shading mode"};
+}
+
+template <class DrawFn>
+Result<DrawStats> SceneRenderer::for_each_main_draw(DrawFn&& draw) {
+    DrawStats stats;
+    for (const DrawBatch& batch : flat_.batches) {
+        Result<DrawStats> s = with_main_shader(
+            batch, [&](const auto& shader, const DrawState& state, const Framebuffer& target) {
+                return draw(shader, batch, state, target);
+            });
+        if (!s.ok()) return s.status();
+        stats += *s;
+    }
+    return stats;
+}
 
 }  // namespace tessera::render
