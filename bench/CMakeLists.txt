@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 
-add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp stage_micro_bench.cpp)
+add_executable(tessera_bench pipeline_bench.cpp stage_bench.cpp stage_micro_bench.cpp
+                             texture_bench.cpp)
 target_link_libraries(tessera_bench PRIVATE tessera_scene_render tessera_native
                       benchmark::benchmark_main)
 # stage_micro_bench drives the library's internal stages one at a time.

@@ -69,6 +69,7 @@ class LaneReplay final : public PreparedDraw {
     using I = Int<N>;
     using G = simd::PixelGroup<N>;
     static constexpr size_t kGradientFloats = 2 * K + 2;
+    static constexpr size_t kPrefetchCalls = 4;
 
   public:
     LaneReplay(const S& shader, const CapturedFrame& frame, int draw, int tile_size)
@@ -94,6 +95,13 @@ class LaneReplay final : public PreparedDraw {
 
     void run() override {
         for (size_t c = 0; c < calls_.size(); ++c) {
+            // The inputs stream from memory (a kilobyte a call at 16 lanes), where the fragment
+            // stage makes them in registers: fetched ahead, so the loop waits on the shader only.
+            if (c + kPrefetchCalls < calls_.size()) {
+                const char* next = reinterpret_cast<const char*>(&calls_[c + kPrefetchCalls]);
+                for (size_t b = 0; b < sizeof(FragmentInput<N, K>); b += 64)
+                    __builtin_prefetch(next + b);
+            }
             FragmentOutput<N> out;
             shader_.template fragment<N>(calls_[c], out);
             colours_[c] = detail::pack_rgba8(out.color);

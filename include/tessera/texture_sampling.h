@@ -86,6 +86,8 @@ inline Float<N> clamp_coord(Float<N> s) {
 template <int N>
 inline Int<N> mod_positive(Int<N> i, int period) {
     using I = Int<N>;
+    // A power of two: the low bits, which are the same residue for negative i too.
+    if ((period & (period - 1)) == 0) return i & I(period - 1);
     const Float<N> q = floor(to_float(i) * Float<N>(1.0f / float(period)));
     I r = i - truncate_to_int(q) * I(period);
     r = select(r < I(0), r + I(period), r);
@@ -164,19 +166,24 @@ inline Float<N> lerp_lanes(Float<N> a, Float<N> b, Float<N> t) {
     return a + (b - a) * t;
 }
 
-// Texel values before normalisation: RGBA8 channels as 0..255, R32F as (r, 0, 0, 1).
+// Texel values before normalisation, from a texel's 32 bits: RGBA8 channels as 0..255, R32F
+// as (r, 0, 0, 1).
 template <int N, TextureFormat kFormat>
-inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
+inline Vec4<Float<N>> unpack_raw(Int<N> t) {
     using F = Float<N>;
     using I = Int<N>;
     if constexpr (kFormat == TextureFormat::rgba8) {
-        const I t = gather(static_cast<const int32_t*>(level.texels), index);
         return {to_float(t & I(0xff)), to_float(shift_right_logical(t, 8) & I(0xff)),
                 to_float(shift_right_logical(t, 16) & I(0xff)),
                 to_float(shift_right_logical(t, 24))};
     } else {
-        return {gather(static_cast<const float*>(level.texels), index), F(0.0f), F(0.0f), F(1.0f)};
+        return {bit_cast_to_float(t), F(0.0f), F(0.0f), F(1.0f)};
     }
+}
+
+template <int N, TextureFormat kFormat>
+inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
+    return unpack_raw<N, kFormat>(gather(static_cast<const int32_t*>(level.texels), index));
 }
 
 template <int N, TextureFormat kFormat>
@@ -210,10 +217,23 @@ inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level, const Sampler& s,
     const AxisTaps<N> ty = bilinear_axis(uv.y, s.wrap_v, level.height);
     const I row0 = ty.i0 * I(level.width);
     const I row1 = ty.i1 * I(level.width);
-    const Vec4<Float<N>> c00 = load_raw<N, kFormat>(level, row0 + tx.i0);
-    const Vec4<Float<N>> c10 = load_raw<N, kFormat>(level, row0 + tx.i1);
-    const Vec4<Float<N>> c01 = load_raw<N, kFormat>(level, row1 + tx.i0);
-    const Vec4<Float<N>> c11 = load_raw<N, kFormat>(level, row1 + tx.i1);
+    Vec4<Float<N>> c00, c10, c01, c11;
+    if (all(tx.i1 == tx.i0 + I(1))) {
+        // No lane wraps between its two columns: each row's pair of texels is one 64-bit read.
+        const auto* texels = static_cast<const int32_t*>(level.texels);
+        I t00, t10, t01, t11;
+        gather_pair(texels, row0 + tx.i0, t00, t10);
+        gather_pair(texels, row1 + tx.i0, t01, t11);
+        c00 = unpack_raw<N, kFormat>(t00);
+        c10 = unpack_raw<N, kFormat>(t10);
+        c01 = unpack_raw<N, kFormat>(t01);
+        c11 = unpack_raw<N, kFormat>(t11);
+    } else {
+        c00 = load_raw<N, kFormat>(level, row0 + tx.i0);
+        c10 = load_raw<N, kFormat>(level, row0 + tx.i1);
+        c01 = load_raw<N, kFormat>(level, row1 + tx.i0);
+        c11 = load_raw<N, kFormat>(level, row1 + tx.i1);
+    }
     // Lerps rather than four products: a constant neighbourhood gives its value exactly.
     Vec4<Float<N>> r;
     constexpr int channels = kFormat == TextureFormat::rgba8 ? 4 : 1;

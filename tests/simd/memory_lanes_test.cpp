@@ -106,6 +106,47 @@ TYPED_TEST(MemoryLanes, GatherInt) {
     EXPECT_TRUE(lanes_match<N>([middle](auto i) { return gather(middle, i); },
                                make_cases(__LINE__, kRandomRows, indices(-size / 2, size / 2))));
 }
+// gather_pair reads each lane's slot and the one after it, with negative indices too; the last
+// slot of the table is only ever read as a second word, so a read past the pair would be seen
+// by the sanitizers.
+TYPED_TEST(MemoryLanes, GatherPairReadsTwoNeighbours) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    std::vector<int32_t> table = special_ints();
+    while (table.size() < 1021) table.push_back(random_int(rng));
+    const int32_t size = int32_t(table.size());
+    const int32_t* base = table.data();
+    const auto first = [base](auto i) {
+        decltype(i) a, b;
+        gather_pair(base, i, a, b);
+        return a;
+    };
+    const auto second = [base](auto i) {
+        decltype(i) a, b;
+        gather_pair(base, i, a, b);
+        return b;
+    };
+    const auto rows = make_cases(__LINE__, kRandomRows, indices(0, size - 1));
+    EXPECT_TRUE(lanes_match<N>(first, rows));
+    EXPECT_TRUE(lanes_match<N>(second, rows));
+    const int32_t* middle = table.data() + size / 2;
+    const auto around = make_cases(__LINE__, kRandomRows, indices(-size / 2, size / 2 - 1));
+    EXPECT_TRUE(lanes_match<N>(
+        [middle](auto i) {
+            decltype(i) a, b;
+            gather_pair(middle, i, a, b);
+            return b - a;
+        },
+        around));
+    // Lane by lane against the table itself, not only against width 1.
+    const Int<N> reversed = Int<N>(N - 1) - Int<N>::iota();
+    Int<N> a, b;
+    gather_pair(base, reversed, a, b);
+    for (int i = 0; i < N; ++i) {
+        EXPECT_EQ(a.lane(i), table[size_t(N - 1 - i)]);
+        EXPECT_EQ(b.lane(i), table[size_t(N - i)]);
+    }
+}
 TYPED_TEST(MemoryLanes, GatherLanesIndependently) {
     constexpr int N = TypeParam::value;
     float table[N];

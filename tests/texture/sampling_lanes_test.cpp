@@ -145,6 +145,39 @@ void compare_with_width1(const TextureView& view, const std::vector<Inputs>& inp
     }
 }
 
+// Groups of lanes laid out as the fragment stage's pixel groups (rows of 8) over a patch of the
+// texture, at one scale and angle a group: most groups read each row's two texels as a pair,
+// and those that straddle a wrap edge do not.
+std::vector<Inputs> coherent_inputs(std::mt19937& rng, int groups, int width, int height) {
+    std::uniform_real_distribution<float> coord(-2.0f, 2.0f), lambda(-2.0f, 4.0f),
+        angle(0.0f, 6.2832f);
+    std::vector<Inputs> inputs;
+    for (int g = 0; g < groups; ++g) {
+        const float u0 = coord(rng), v0 = coord(rng), a = angle(rng);
+        const float step = std::exp2(lambda(rng));
+        const float du_dx = step * std::cos(a) / float(width),
+                    dv_dx = step * std::sin(a) / float(height);
+        const float du_dy = -step * std::sin(a) / float(width),
+                    dv_dy = step * std::cos(a) / float(height);
+        for (int l = 0; l < 16; ++l) {
+            const float x = float(l % 8), y = float(l / 8);
+            Inputs in{};
+            in.u = u0 + x * du_dx + y * du_dy;
+            in.v = v0 + x * dv_dx + y * dv_dy;
+            in.dxu = du_dx;
+            in.dxv = dv_dx;
+            in.dyu = du_dy;
+            in.dyv = dv_dy;
+            in.lod = std::log2(step);
+            in.x = int(in.u * float(width));
+            in.y = int(in.v * float(height));
+            in.level = g % 3;
+            inputs.push_back(in);
+        }
+    }
+    return inputs;
+}
+
 template <int N>
 void check_width() {
     if constexpr (!simd::kWidthAvailable<N>) {
@@ -152,7 +185,8 @@ void check_width() {
                      << simd::kWidth << ")";
     } else {
         std::mt19937 rng(N);
-        const std::pair<int, int> sizes[] = {{1, 1}, {5, 3}, {16, 16}, {37, 1}, {1, 64}, {61, 29}};
+        const std::pair<int, int> sizes[] = {{1, 1},  {5, 3},   {16, 16}, {37, 1},
+                                             {1, 64}, {61, 29}, {64, 32}, {100, 48}};
         for (auto [w, h] : sizes) {
             for (TextureFormat format : {TextureFormat::rgba8, TextureFormat::r32f}) {
                 const std::vector<Rgba8> rgba = test::random_rgba8(rng, w * h);
@@ -162,10 +196,11 @@ void check_width() {
                                          : depth.data();
                 Result<Texture> t = Texture::create(format, w, h, texels, true);
                 ASSERT_TRUE(t.ok());
-                const std::vector<Inputs> inputs = random_inputs(rng, 16 * 24, w, h);
-                compare_with_width1<N>(t->view(), inputs,
-                                       std::to_string(w) + "x" + std::to_string(h) +
-                                           (format == TextureFormat::rgba8 ? " rgba8" : " r32f"));
+                const std::string name = std::to_string(w) + "x" + std::to_string(h) +
+                                         (format == TextureFormat::rgba8 ? " rgba8" : " r32f");
+                compare_with_width1<N>(t->view(), random_inputs(rng, 16 * 24, w, h), name);
+                compare_with_width1<N>(t->view(), coherent_inputs(rng, 24, w, h),
+                                       name + " coherent");
                 if (::testing::Test::HasFatalFailure()) return;
             }
         }

@@ -147,6 +147,18 @@ inline Int<8> select(Mask<8> m, Int<8> a, Int<8> b) {
 inline Int<8> gather(const int32_t* base, Int<8> index) {
     return Int<8>(_mm256_i32gather_epi32(base, index.v, 4));
 }
+// base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
+// elements of two 32-bit gathers; then the words are sorted into the two results.
+inline void gather_pair(const int32_t* base, Int<8> index, Int<8>& first, Int<8>& second) {
+    const auto* b = reinterpret_cast<const long long*>(base);
+    const __m256i lo = _mm256_i32gather_epi64(b, _mm256_castsi256_si128(index.v), 4);
+    const __m256i hi = _mm256_i32gather_epi64(b, _mm256_extracti128_si256(index.v, 1), 4);
+    const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const __m256i a = _mm256_permutevar8x32_epi32(lo, order);  // firsts 0-3, seconds 0-3
+    const __m256i c = _mm256_permutevar8x32_epi32(hi, order);  // firsts 4-7, seconds 4-7
+    first = Int<8>(_mm256_permute2x128_si256(a, c, 0x20));
+    second = Int<8>(_mm256_permute2x128_si256(a, c, 0x31));
+}
 inline void store_masked(int32_t* p, Mask<8> m, Int<8> x) {
     _mm256_maskstore_epi32(p, _mm256_castps_si256(m.v), x.v);
 }

@@ -161,6 +161,17 @@ inline Int<16> select(Mask<16> m, Int<16> a, Int<16> b) {
 inline Int<16> gather(const int32_t* base, Int<16> index) {
     return Int<16>(_mm512_i32gather_epi32(index.v, base, 4));
 }
+// base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
+// elements of two 32-bit gathers; then the words are sorted into the two results.
+inline void gather_pair(const int32_t* base, Int<16> index, Int<16>& first, Int<16>& second) {
+    const __m512i lo = _mm512_i32gather_epi64(_mm512_castsi512_si256(index.v), base, 4);
+    const __m512i hi = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.v, 1), base, 4);
+    const __m512i even =
+        _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+    const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
+    first = Int<16>(_mm512_permutex2var_epi32(lo, even, hi));
+    second = Int<16>(_mm512_permutex2var_epi32(lo, odd, hi));
+}
 inline void store_masked(int32_t* p, Mask<16> m, Int<16> x) {
     _mm512_mask_storeu_epi32(p, m.v, x.v);
 }

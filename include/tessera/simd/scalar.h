@@ -92,6 +92,11 @@ inline int32_t load_unaliased(const int32_t* base, int32_t index) {
     return r;
 }
 inline Int<1> gather(const int32_t* base, Int<1> index) { return load_unaliased(base, index.v); }
+// base[index] and base[index + 1] of every lane (on wider lanes, one 64-bit read a lane).
+inline void gather_pair(const int32_t* base, Int<1> index, Int<1>& first, Int<1>& second) {
+    first = load_unaliased(base, index.v);
+    second = load_unaliased(base, index.v + 1);
+}
 inline void store_masked(int32_t* p, Mask<1> m, Int<1> x) {
     if (m.v) p[0] = x.v;
 }

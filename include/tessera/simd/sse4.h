@@ -137,6 +137,21 @@ inline Int<4> gather(const int32_t* base, Int<4> index) {
     return Int<4>(_mm_setr_epi32(load_unaliased(base, i[0]), load_unaliased(base, i[1]),
                                  load_unaliased(base, i[2]), load_unaliased(base, i[3])));
 }
+// base[index] and base[index + 1] of every lane: one 64-bit load a lane.
+inline void gather_pair(const int32_t* base, Int<4> index, Int<4>& first, Int<4>& second) {
+    alignas(16) int32_t i[4];
+    index.store(i);
+    const __m128i lo =
+        _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + i[0])),
+                           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + i[1])));
+    const __m128i hi =
+        _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + i[2])),
+                           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + i[3])));
+    first = Int<4>(_mm_castps_si128(
+        _mm_shuffle_ps(_mm_castsi128_ps(lo), _mm_castsi128_ps(hi), _MM_SHUFFLE(2, 0, 2, 0))));
+    second = Int<4>(_mm_castps_si128(
+        _mm_shuffle_ps(_mm_castsi128_ps(lo), _mm_castsi128_ps(hi), _MM_SHUFFLE(3, 1, 3, 1))));
+}
 inline void store_masked(int32_t* p, Mask<4> m, Int<4> x) {
 #ifdef __AVX2__
     _mm_maskstore_epi32(p, _mm_castps_si128(m.v), x.v);
