@@ -122,6 +122,39 @@ uint64_t short_edged_face_mask(const RasterFace& face, int bx, int by) {
     return bits;
 }
 
+// The block columns of one row of blocks (pixel rows by .. by1) worth testing: [first, last]
+// narrowed from [x0, x1] (block origins) to leave out blocks that the exact test would reject
+// anyway, so that a long sliver crossing a tile diagonally is not tested on every block of its
+// box. Over a row, an edge's largest value on a block changes monotonically with the block's
+// column (by a * 2048 a block), so each edge rejects a run of blocks at one end. Each run is
+// found with a division in double and shortened by one block, so that rounding can only keep a
+// rejected block, never drop one; the unclamped right corner (x + 7) is never below the clamped
+// one the exact test uses, so a block rejected here is rejected there too. False: an edge
+// rejects the whole row.
+bool block_columns(const RasterFace& face, int by, int by1, int x0, int& first, int& last) {
+    constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubPixelScale;
+    for (const EdgeFunction& e : face.edge) {
+        const int64_t y_part = e.b * centre(e.b >= 0 ? by1 : by) + e.c + e.bias;
+        if (e.a == 0) {
+            if (y_part < 0) return false;
+            continue;
+        }
+        // The edge's largest value on the block at x0.
+        const int64_t at_x0 = e.a * centre(e.a > 0 ? x0 + kBlockSize - 1 : x0) + y_part;
+        const int64_t step = e.a * kBlockStep;
+        if (e.a > 0) {
+            if (at_x0 >= 0) continue;
+            const int64_t rejected = int64_t(double(-at_x0) / double(step)) - 1;
+            if (rejected > 0) first = std::max(first, x0 + int(rejected) * kBlockSize);
+        } else {
+            if (at_x0 < 0) return false;  // the row's first block has the row's largest value
+            const int64_t kept = int64_t(double(at_x0) / double(-step)) + 1;
+            if (kept < int64_t(1) << 24) last = std::min(last, x0 + int(kept) * kBlockSize);
+        }
+    }
+    return first <= last;
+}
+
 // Collects one tile's masks as spans of the worker's segmented buffer.
 class MaskWriter {
   public:
@@ -165,7 +198,12 @@ void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& 
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
             const bool short_edges = has_short_edges(face);
             for (int by = y0; by <= y1; by += kBlockSize) {
-                for (int bx = x0; bx <= x1; bx += kBlockSize) {
+                int first = x0, last = x1;
+                if (!short_edges &&
+                    !block_columns(face, by, std::min(by + kBlockSize, grid.height) - 1, x0, first,
+                                   last))
+                    continue;
+                for (int bx = first; bx <= last; bx += kBlockSize) {
                     const bool interior =
                         bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
                     if (short_edges) {

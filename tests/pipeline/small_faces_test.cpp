@@ -3,7 +3,7 @@
 // reference, pixel for pixel and triangle for triangle, with the kernels of every ISA this CPU
 // has: faces at every offset from a block's corner, across a target whose border cuts its
 // blocks, and huge faces of which only a corner of a few pixels is on the target (their box is
-// small once clamped, their edges are not).
+// small once clamped, their edges are not). Long slivers take the general walk.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -93,6 +93,44 @@ TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
         ASSERT_LT(check.per_draw.at(1).fragments_shaded, 4u * 12u);
         expect_matches_reference("small faces on " + std::to_string(w) + "x" + std::to_string(h), w,
                                  h, scene, configs_for_every_isa());
+    }
+}
+
+// Long thin faces at every angle, crossing many blocks of a tile diagonally: the general walk
+// leaves out each block row's blocks that an edge rejects before testing them
+// (block_columns), which must never leave out a covered block, at the target's ragged right
+// border either.
+Mesh slivers(uint32_t seed, int w, int h, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> cx(-20.0f, float(w) + 20.0f),
+        cy(-20.0f, float(h) + 20.0f), angle(0.0f, float(2 * M_PI)), width(0.3f, 6.0f);
+    Mesh m;
+    for (int t = 0; t < count; ++t) {
+        const float length = log_uniform(rng, 20.0f, 400.0f), a = angle(rng), d = width(rng);
+        const float x0 = cx(rng), y0 = cy(rng);
+        const float ux = std::cos(a), uy = std::sin(a);
+        const vec4 p0 = at_pixel(x0, y0, w, h);
+        const vec4 p1 = at_pixel(x0 + ux * length, y0 + uy * length, w, h);
+        const vec4 p2 =
+            at_pixel(x0 + ux * length * 0.5f - uy * d, y0 + uy * length * 0.5f + ux * d, w, h);
+        m.add_triangle(p0, p1, p2, 1 + uint32_t(t), rng);
+    }
+    return m;
+}
+
+TEST(SmallFaces, SliversAcrossManyBlocksAsTheReferenceDoes) {
+    for (const auto& [w, h] : {std::pair{203, 141}, std::pair{64, 64}, std::pair{131, 37}}) {
+        const Mesh mesh = slivers(uint32_t(w * 7 + h), w, h, 400);
+        DrawState state;
+        state.cull = CullMode::none;
+        state.depth_func = DepthFunc::always;
+        auto scene = [&](auto& c) {
+            SceneShader s;
+            s.record = c.record();
+            c.draw(s, mesh.vertices, mesh.indices, state);
+        };
+        expect_matches_reference("slivers on " + std::to_string(w) + "x" + std::to_string(h), w, h,
+                                 scene, configs_for_every_isa());
     }
 }
 
