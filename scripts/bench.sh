@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the benchmarks in Release for the best SIMD level of this machine, runs them, and prints
 # the ratios the project tracks: 2 threads against 1, and the widest kernels against the scalar
-# ones on one thread (TESSERA_ISA=scalar caps the demo's kernels; medians of 5 repetitions).
+# ones on one thread (TESSERA_ISA=scalar caps the demo's kernels; medians of 5 repetitions), and
+# the demo's fragment stage against its shader alone (tessera-shading-limit).
 # Extra arguments go to the Google Benchmark binary of the SIMD build (e.g. --benchmark_filter=Fill).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +13,7 @@ ensure_packages cmake make g++ libbenchmark-dev libspng-dev libjpeg62-turbo-dev 
 build_for() {  # build_for DIR SIMD
     cmake -S . -B "$1" -DCMAKE_BUILD_TYPE=Release -DTESSERA_SIMD="$2" -DTESSERA_BUILD_TESTS=OFF \
         -DTESSERA_BUILD_BENCHMARKS=ON >/dev/null
-    cmake --build "$1" -j"$(jobs)" --target tessera_bench tessera_memory_bench >/dev/null
+    cmake --build "$1" -j"$(jobs)" --target tessera_bench tessera_memory_bench tessera-shading-limit >/dev/null
 }
 build_for build/bench auto
 
@@ -39,3 +40,6 @@ awk -v a="$one" -v b="$two" -v s="$scalar" 'BEGIN {
 echo
 echo "== One draw of 10 million triangles =="
 build/bench/bench/tessera_memory_bench
+echo
+echo "== The demo's fragment stage against its shader alone (the shading-only limit) =="
+build/bench/bench/shading_limit/tessera-shading-limit --rounds 9 demo
