@@ -169,6 +169,10 @@ int main(int argc, char** argv) {
         std::fputs(cli::help_text(), stdout);
         return 0;
     }
+    if (options.turntable > 0) {
+        std::fprintf(stderr, "tessera-gl-render: --turntable is tessera-render's only\n");
+        return 2;
+    }
     // The fast pipeline's knobs mean nothing to llvmpipe.
     for (const char* name : {"--pipeline", "--tile-size", "--batch"})
         if (names_option(argc, argv, name))

@@ -222,4 +222,37 @@ TEST(Camera, HugeLightDirectionIsItsDirection) {
         for (int r = 0; r < 4; ++r) EXPECT_NEAR(huge(r, c), unit(r, c), 1e-5f) << r << "," << c;
 }
 
+// A turntable view: the start camera turned about the vertical axis through the centre. Its
+// eye is the start's eye turned (counter-clockwise seen from above: +x towards -z), the view
+// maps that eye to the origin and the centre to where the start view maps it, and 0 degrees
+// gives the start camera's matrices bit for bit.
+TEST(Camera, OrbitTurnsTheCameraAboutTheVerticalAxisThroughTheCentre) {
+    const SceneBounds b{{1.0f, 2.0f, -3.0f}, 5.0f};
+    auto start = render::choose_view_camera({}, b, {}, 200, 100);
+    ASSERT_TRUE(start.ok()) << start.status().message();
+    const render::ViewCamera same = render::orbit_camera(*start, b, 0.0f);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) {
+            EXPECT_EQ(same.view(r, c), start->view(r, c)) << r << "," << c;
+            EXPECT_EQ(same.projection(r, c), start->projection(r, c)) << r << "," << c;
+        }
+    EXPECT_EQ(same.eye.x, start->eye.x);
+    EXPECT_EQ(same.eye.z, start->eye.z);
+    for (float degrees : {90.0f, 180.0f, 30.0f, -45.0f, 350.0f}) {
+        const render::ViewCamera cam = render::orbit_camera(*start, b, degrees);
+        const double a = degrees * kPi / 180.0;
+        const double dx = start->eye.x - b.center.x, dz = start->eye.z - b.center.z;
+        expect_near(cam.eye,
+                    vec3(float(b.center.x + dx * std::cos(a) + dz * std::sin(a)), start->eye.y,
+                         float(b.center.z - dx * std::sin(a) + dz * std::cos(a))),
+                    1e-4f);
+        expect_near(apply(cam.view, cam.eye), vec3(0.0f), 1e-4f);
+        expect_near(apply(cam.view, b.center), apply(start->view, b.center), 1e-4f);
+        // The up axis stays up: a point above the centre is as far above it in both views.
+        expect_near(apply(cam.view, b.center + vec3(0.0f, 3.0f, 0.0f)),
+                    apply(start->view, b.center + vec3(0.0f, 3.0f, 0.0f)), 1e-4f);
+        EXPECT_TRUE(cam.warnings.empty());
+    }
+}
+
 }  // namespace

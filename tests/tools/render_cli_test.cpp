@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "cli_support.h"
 #include "tessera/io/image_io.h"
@@ -243,6 +247,151 @@ TEST(RenderCli, BrokenScenesAreErrorsThatNameTheFile) {
         EXPECT_EQ(r.status, 1) << p << ": " << r.output;
         EXPECT_NE(r.output.find(p.string()), std::string::npos) << r.output;
     }
+}
+
+// Two boxes of different colours, the small one off to +x: no view of the pair looks like
+// another. Bounds (-1,-1,-1)..(3,1,1): centre (1,0,0), radius sqrt(24)/2.
+fs::path write_two_boxes(const std::string& name) {
+    const fs::path obj = scratch(name + ".obj"), mtl = scratch(name + ".mtl");
+    write_text(mtl, "newmtl red\nKd 0.9 0.1 0.1\nnewmtl blue\nKd 0.1 0.2 0.9\n");
+    std::string text = "mtllib " + name + ".mtl\n";
+    const auto box = [&](float x0, float y0, float z0, float x1, float y1, float z1, int first) {
+        for (int i = 0; i < 8; ++i)
+            text += "v " + std::to_string(i & 1 ? x1 : x0) + " " + std::to_string(i & 2 ? y1 : y0) +
+                    " " + std::to_string(i & 4 ? z1 : z0) + "\n";
+        const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                 {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+        for (const auto& f : faces)
+            text += "f " + std::to_string(first + f[0]) + " " + std::to_string(first + f[1]) + " " +
+                    std::to_string(first + f[2]) + " " + std::to_string(first + f[3]) + "\n";
+    };
+    text += "usemtl red\n";
+    box(-1, -1, -1, 1, 1, 1, 1);
+    text += "usemtl blue\n";
+    box(2, -1, -0.5f, 3, 0, 0.5f, 9);
+    write_text(obj, text);
+    return obj;
+}
+
+// Pixels where some channel differs by more than `levels`.
+int count_far_differences(const tessera::ColorImage& a, const tessera::ColorImage& b, int levels) {
+    int n = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i) {
+        const tessera::Rgba8 p = a.pixels()[i], q = b.pixels()[i];
+        n += std::abs(p.r - q.r) > levels || std::abs(p.g - q.g) > levels ||
+             std::abs(p.b - q.b) > levels;
+    }
+    return n;
+}
+
+// The three numbers of "eyes":[[x,y,z],...] in the --stats JSON, view by view.
+std::vector<std::array<double, 3>> stats_eyes(const std::string& json) {
+    std::vector<std::array<double, 3>> eyes;
+    size_t at = json.find("\"eyes\":[");
+    if (at == std::string::npos) return eyes;
+    at += 8;
+    while (json[at] == '[' || json[at] == ',') {
+        if (json[at] == ',') ++at;
+        if (json[at] != '[') break;
+        std::array<double, 3> e{};
+        const char* p = json.c_str() + at + 1;
+        char* end = nullptr;
+        for (double& c : e) {
+            c = std::strtod(p, &end);
+            p = end + 1;  // past the comma, or the closing bracket
+        }
+        eyes.push_back(e);
+        at = size_t(p - json.c_str());
+    }
+    return eyes;
+}
+
+// --turntable 4: the views are the contract's camera orbited by 0, 90, 180 and 270 degrees about
+// the vertical axis through the bounds' centre. The expected eyes are computed here from the
+// contract's automatic camera; each view must match a plain run with that eye (up to the
+// rounding of the two ways of making the view matrix), and view 0 the plain run exactly.
+TEST(RenderCli, TurntableViewsOrbitTheScene) {
+    const fs::path scene = write_two_boxes("turntable");
+    const fs::path stats = scratch("turntable.json");
+    const std::string pattern =
+        (scratch("turntable_x").parent_path() / "turntable_%02d.png").string();
+    const std::string common = scene.string() + " --size 96x64 --shading unlit";
+    const CommandResult r =
+        run_stdout(common + " --turntable 4 --out " + pattern + " --stats " + stats.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("\"turntable\":{\"views\":4"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("\"views_per_second\":"), std::string::npos) << r.output;
+
+    const double pi = 3.14159265358979323846;
+    const double cx = 1.0, cy = 0.0, cz = 0.0, radius = std::sqrt(24.0) / 2.0;
+    const double dist = 1.1 * radius / std::sin(45.0 * pi / 180.0 * 0.5);
+    const double n = std::sqrt(0.4 * 0.4 + 0.3 * 0.3 + 1.0);
+    const double ex = 0.4 / n * dist, ey = 0.3 / n * dist, ez = 1.0 / n * dist;  // eye - centre
+    const std::vector<std::array<double, 3>> eyes = stats_eyes(read_text(stats));
+    ASSERT_EQ(eyes.size(), 4u) << read_text(stats);
+    for (int k = 0; k < 4; ++k) {
+        // Counter-clockwise seen from above: +x turns towards -z.
+        const double a = 2.0 * pi * k / 4.0;
+        const std::array<double, 3> expected = {cx + ex * std::cos(a) + ez * std::sin(a), cy + ey,
+                                                cz - ex * std::sin(a) + ez * std::cos(a)};
+        for (int i = 0; i < 3; ++i)
+            EXPECT_NEAR(eyes[size_t(k)][size_t(i)], expected[size_t(i)], 1e-4 * dist)
+                << "view " << k << " axis " << i;
+
+        const fs::path view =
+            scratch("turntable_x").parent_path() / ("turntable_0" + std::to_string(k) + ".png");
+        ASSERT_TRUE(fs::exists(view)) << view;
+        const tessera::ColorImage turned = load(view);
+        char eye[128];
+        std::snprintf(eye, sizeof eye, "%.7f,%.7f,%.7f", expected[0], expected[1], expected[2]);
+        const fs::path plain = scratch("turntable_plain.png");
+        ASSERT_EQ(run(common + " --eye " + eye + " --target 1,0,0 --out " + plain.string()).status,
+                  0);
+        const tessera::ColorImage direct = load(plain);
+        ASSERT_EQ(count_differences(turned, direct) >= 0, true);
+        EXPECT_LE(count_far_differences(turned, direct, 2), 96 * 64 / 100) << "view " << k;
+    }
+    // View 0 is the contract's own picture, bit for bit; the half turn is another picture.
+    const fs::path plain = scratch("turntable_start.png");
+    ASSERT_EQ(run(common + " --out " + plain.string()).status, 0);
+    const fs::path dir = scratch("turntable_x").parent_path();
+    EXPECT_EQ(count_differences(load(dir / "turntable_00.png"), load(plain)), 0);
+    EXPECT_GT(
+        count_far_differences(load(dir / "turntable_00.png"), load(dir / "turntable_02.png"), 8),
+        96 * 64 / 10);
+}
+
+TEST(RenderCli, TurntableNeedsANumberedOutAndOneFrame) {
+    for (const char* args : {"--turntable 0", "--turntable 3 --out views.png",
+                             "--turntable 3 --out v%d_%d.png", "--turntable 3 --out v%s.png",
+                             "--turntable 3 --out v%010d.png", "--turntable 3 --frames 2"}) {
+        const CommandResult r = run(std::string("--size 8x8 ") + args);
+        EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    }
+    // %% is a percent sign, %d the number.
+    const fs::path dir = scratch("pct_x").parent_path();
+    const CommandResult r =
+        run("--size 8x8 --shadow-map 0 --turntable 2 --out " + (dir / "pct%%_%d.png").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "pct%_0.png"));
+    EXPECT_TRUE(fs::exists(dir / "pct%_1.png"));
+}
+
+// A view that cannot be written fails the run, and then no view is written: each file is
+// written whole or not at all, and the views are put in place together.
+TEST(RenderCli, AFailedTurntableWritesNoView) {
+    const fs::path dir = scratch("failed_views_x").parent_path() / "failed_views";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "view_2.png");  // a folder where view 2's file should go
+    const CommandResult r =
+        run("--size 16x16 --shadow-map 0 --turntable 4 --out " + (dir / "view_%d.png").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    EXPECT_NE(r.output.find("view_2.png"), std::string::npos) << r.output;
+    for (int k : {0, 1, 3}) EXPECT_FALSE(fs::exists(dir / ("view_" + std::to_string(k) + ".png")));
+    EXPECT_TRUE(fs::is_directory(dir / "view_2.png"));
+    for (const auto& entry : fs::directory_iterator(dir))
+        EXPECT_EQ(entry.path().filename().string().rfind(".tessera-", 0), std::string::npos)
+            << "a temporary file was left: " << entry.path();
 }
 
 TEST(RenderCli, AFailedRunLeavesTheOldImageAlone) {

@@ -205,6 +205,22 @@ Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBoun
     return cam;
 }
 
+ViewCamera orbit_camera(const ViewCamera& start, const SceneBounds& bounds, float degrees) {
+    ViewCamera cam = start;
+    const vec3 c = bounds.center * start.render_scale;  // the view works in render space
+    const float angle = radians(degrees);
+    const vec3 up(0.0f, 1.0f, 0.0f);
+    cam.view = start.view * mat4::translate(c) * mat4::rotate(up, -angle) * mat4::translate(-c);
+    // The eye (world space) turned the other way, in double: exactly start's at 0 degrees.
+    const double a = double(angle), ca = std::cos(a), sa = std::sin(a);
+    const double dx = double(start.eye.x) - double(bounds.center.x);
+    const double dz = double(start.eye.z) - double(bounds.center.z);
+    cam.eye.x = float(double(bounds.center.x) + dx * ca + dz * sa);
+    cam.eye.z = float(double(bounds.center.z) - dx * sa + dz * ca);
+    cam.warnings.clear();
+    return cam;
+}
+
 vec3 usable_direction(const vec3& v) {
     if (std::isfinite(length(v))) return v;
     const Direction d = unit(difference(v, vec3(0.0f)));

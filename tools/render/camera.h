@@ -53,6 +53,12 @@ mat4 camera_projection(const ViewCamera& camera, float aspect);
 Result<ViewCamera> choose_view_camera(const scene::Scene& scene, const SceneBounds& bounds,
                                       const CameraOptions& options, int width, int height);
 
+// `start` orbited by `degrees` about the vertical (+y) axis through the bounds' centre, as a
+// turntable turns: the eye moves counter-clockwise seen from above, the projection and the
+// camera's orientation relative to the scene's centre stay. The view is start.view times the
+// opposite rotation of the scene about that axis, so 0 degrees gives start's matrices exactly.
+ViewCamera orbit_camera(const ViewCamera& start, const SceneBounds& bounds, float degrees);
+
 // ortho(-R, R, -R, R, R, 3R) * look_at(C - 2R d, C, up) with d = normalize(light_dir).
 // light_dir must not be zero.
 mat4 light_view_projection(const SceneBounds& bounds, const vec3& light_dir);

@@ -108,6 +108,24 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .real("load_ms", run.load_ms)
         .integer("peak_rss_kib", peak_rss_kib())
         .field("frame_ms", all_frames);
+    if (t.turntable) {
+        std::string eyes = "[";
+        for (size_t i = 0; i < t.turntable->eyes.size(); ++i) {
+            const vec3& e = t.turntable->eyes[i];
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "%s[%.9g,%.9g,%.9g]", i ? "," : "", double(e.x),
+                          double(e.y), double(e.z));
+            eyes += buf;
+        }
+        eyes += "]";
+        const double s = t.turntable->seconds;
+        j.field("turntable", JsonObject()
+                                 .integer("views", uint64_t(t.turntable->views))
+                                 .real("seconds", s)
+                                 .real("views_per_second", s > 0 ? t.turntable->views / s : 0.0)
+                                 .field("eyes", eyes)
+                                 .str());
+    }
     if (!t.stats.empty()) {
         j.field("main_pass", draw_stats_json(t.stats.back().main_pass));
         j.field("shadow_pass", draw_stats_json(t.stats.back().shadow_pass));
@@ -156,6 +174,14 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
     std::snprintf(buf, sizeof buf, "frame time: median %.2f ms, min %.2f ms over %zu frame%s\n",
                   t.median_ms(), t.min_ms(), t.frame_ms.size(), t.frame_ms.size() == 1 ? "" : "s");
     s += buf;
+    if (t.turntable && t.turntable->seconds > 0) {
+        std::snprintf(buf, sizeof buf,
+                      "turntable: %d views in %.2f s, %.1f views per second (each view's PNG "
+                      "encoded while the next renders)\n",
+                      t.turntable->views, t.turntable->seconds,
+                      t.turntable->views / t.turntable->seconds);
+        s += buf;
+    }
     if (!t.counters.empty()) {
         const PipelineCounters& c = t.counters.back();
         std::snprintf(

@@ -2,21 +2,31 @@
 // JSON (the contract's fields plus the pipeline's counters).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "options.h"
+#include "tessera/math/vec.h"
 #include "tessera/pipeline_config.h"
 #include "tessera/simd/isa.h"
 #include "tessera/status.h"
 
 namespace tessera::cli {
 
+// A --turntable run: its views are the frames.
+struct TurntableTimes {
+    int views = 0;
+    double seconds = 0;      // from the first view's start to the last view's file encoded
+    std::vector<vec3> eyes;  // each view's camera position, world space
+};
+
 struct FrameTimes {
     std::vector<double> frame_ms;            // shadow + main pass, each frame
     std::vector<PipelineCounters> counters;  // per frame (fast pipeline only)
     std::vector<render::FrameStats> stats;   // per frame
-    double median_ms() const;                // mean of the middle two for even counts
+    std::optional<TurntableTimes> turntable;
+    double median_ms() const;  // mean of the middle two for even counts
     double min_ms() const;
 };
 

@@ -2,8 +2,11 @@
 // ../shared/render-contract.md specifies, and reports frame times and the pipeline's counters.
 #include <chrono>
 #include <cstdio>
+#include <future>
+#include <new>
 #include <optional>
 #include <string>
+#include <system_error>
 
 #include "frame_report.h"
 #include "options.h"
@@ -56,6 +59,66 @@ Status render_frames(const cli::Options& o, render::SceneRenderer& renderer, Pip
     return Status::success();
 }
 
+// --turntable: view k is the start camera orbited by 360 k / N degrees. A view's PNG is encoded
+// on a thread of its own while the next view renders (from a copy of the picture, two of them
+// in turn), so a batch of views takes about the longer of the two per view, not their sum.
+Status render_turntable(const cli::Options& o, render::SceneRenderer& renderer, Pipeline* pipeline,
+                        cli::RunOutputs& outputs, cli::FrameTimes& times) {
+    const render::ViewCamera start = renderer.camera();
+    cli::TurntableTimes turntable;
+    turntable.views = o.turntable;
+    ColorImage copies[2];
+    std::future<Status> encoding;
+    Status failed = Status::success();
+    const auto finish_encoding = [&] {
+        if (!encoding.valid()) return;
+        Status s = encoding.get();
+        if (failed.ok() && !s.ok()) failed = s;
+    };
+    cli::Progress progress;
+    const Clock::time_point run_start = Clock::now();
+    for (int k = 0; k < o.turntable && failed.ok(); ++k) {
+        const render::ViewCamera view =
+            render::orbit_camera(start, renderer.bounds(), 360.0f * float(k) / float(o.turntable));
+        renderer.set_camera(view);
+        turntable.eyes.push_back(view.eye);
+        if (pipeline) pipeline->reset_counters();
+        const Clock::time_point frame_start = Clock::now();
+        Result<render::FrameStats> stats = renderer.render(pipeline);
+        if (!stats.ok()) {
+            failed = stats.status();
+            break;
+        }
+        times.frame_ms.push_back(ms_since(frame_start));
+        times.stats.push_back(*stats);
+        if (pipeline) times.counters.push_back(pipeline->counters());
+        progress.update("view " + std::to_string(k + 1) + "/" + std::to_string(o.turntable));
+        if (o.out.empty()) continue;
+        ColorImage& copy = copies[k % 2];  // its last reader, view k - 2's encoding, is done
+        try {
+            copy = renderer.color();
+        } catch (const std::bad_alloc&) {
+            failed =
+                Status{ErrorCode::out_of_memory, "not enough memory to keep a view for encoding"};
+            break;
+        }
+        finish_encoding();  // view k - 1's: one encoding at a time
+        std::string error;
+        const std::string path = cli::view_path(o.out, k, error).value_or(o.out);
+        try {
+            encoding = std::async(std::launch::async, [&outputs, &o, path, &copy] {
+                return outputs.stage_view(o, path, copy);
+            });
+        } catch (const std::system_error&) {  // no thread to be had: encode here
+            if (Status s = outputs.stage_view(o, path, copy); !s.ok()) failed = s;
+        }
+    }
+    finish_encoding();
+    turntable.seconds = ms_since(run_start) / 1000.0;
+    times.turntable = turntable;
+    return failed;
+}
+
 int run(const cli::Options& o) {
     const Clock::time_point load_start = Clock::now();
     Result<scene::Scene> scene = load(o);
@@ -84,10 +147,15 @@ int run(const cli::Options& o) {
         pipeline.emplace(std::move(p.value()));
     }
     cli::FrameTimes times;
-    if (Status s = render_frames(o, *renderer, pipeline ? &*pipeline : nullptr, times); !s.ok())
-        return fail(s.message());
-
-    if (Status s = outputs.stage_image(o, renderer->color()); !s.ok()) return fail(s.message());
+    Pipeline* drawing = pipeline ? &*pipeline : nullptr;
+    if (o.turntable > 0) {
+        if (Status s = render_turntable(o, *renderer, drawing, outputs, times); !s.ok())
+            return fail(s.message());
+    } else {
+        if (Status s = render_frames(o, *renderer, drawing, times); !s.ok())
+            return fail(s.message());
+        if (Status s = outputs.stage_image(o, renderer->color()); !s.ok()) return fail(s.message());
+    }
     cli::RunInfo info;
     info.options = &o;
     info.scene_name = o.scene.empty() ? "demo" : o.scene;

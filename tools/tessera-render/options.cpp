@@ -134,6 +134,8 @@ void apply(const std::string& name, const std::string& v, Options& o) {
         o.batch_triangles = to_int(v, name, 0, 1 << 21);
     } else if (name == "--frames") {
         o.frames = to_int(v, name, 1, 1000000);
+    } else if (name == "--turntable") {
+        o.turntable = to_int(v, name, 1, 100000);
     } else if (name == "--save-scene") {
         o.save_scene = v;
     } else if (name == "--stats") {
@@ -239,6 +241,12 @@ std::optional<UsageError> parse_options(int argc, const char* const* argv, Optio
         const render::CameraOptions& cam = o.render.camera;
         if (cam.near_z && cam.far_z && !(*cam.far_z > *cam.near_z))
             throw Bad{"--far must be greater than --near"};
+        if (o.turntable > 0) {
+            if (o.frames != 1) throw Bad{"--frames and --turntable cannot be combined"};
+            std::string error;
+            if (!o.out.empty() && !view_path(o.out, 0, error))
+                throw Bad{"with --turntable, --out names every view's file: " + error};
+        }
     } catch (const Bad& bad) {
         return UsageError{bad.message};
     }
@@ -271,6 +279,10 @@ constexpr const char* kHelp =
     "  --threads N              worker threads (default: all hardware threads)\n"
     "  --frames N               render N frames, report median and minimum time\n"
     "                           (default 1)\n"
+    "  --turntable N            render N views orbiting the scene about the vertical\n"
+    "                           axis through its centre, starting from the camera\n"
+    "                           above, 360/N degrees apart; --out then names each view\n"
+    "                           with a %d or %04d for its number (views/frame_%04d.png)\n"
     "  --save-scene FILE.glb    also write the scene as binary glTF 2.0\n"
     "  --stats FILE.json        write timing and counters as JSON (also printed on\n"
     "                           stdout as one line)\n"
@@ -322,6 +334,43 @@ std::string option_help(const OptionSet& program) {
     }
     for (const ExtraOption& e : program.extra) out += e.help;
     return out + help_entry;
+}
+
+std::optional<std::string> view_path(const std::string& pattern, int view, std::string& error) {
+    std::string out;
+    int numbers = 0;
+    for (size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') {
+            out += pattern[i];
+            continue;
+        }
+        size_t j = i + 1;
+        if (j < pattern.size() && pattern[j] == '%') {
+            out += '%';
+            i = j;
+            continue;
+        }
+        int width = 0;
+        if (j + 1 < pattern.size() && pattern[j] == '0' && pattern[j + 1] >= '1' &&
+            pattern[j + 1] <= '9') {
+            width = pattern[j + 1] - '0';
+            j += 2;
+        }
+        if (j >= pattern.size() || pattern[j] != 'd') {
+            error = "'" + pattern + "' has a % that is not %d, %0Nd (N from 1 to 9) or %%";
+            return std::nullopt;
+        }
+        std::string number = std::to_string(view);
+        if (int(number.size()) < width) number.insert(0, size_t(width) - number.size(), '0');
+        out += number;
+        ++numbers;
+        i = j;
+    }
+    if (numbers != 1) {
+        error = "'" + pattern + "' needs exactly one %d or %0Nd for the view's number";
+        return std::nullopt;
+    }
+    return out;
 }
 
 std::string scene_label(const Options& options) {

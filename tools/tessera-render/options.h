@@ -22,9 +22,15 @@ struct Options {
     int threads = 0;                          // 0: all hardware threads
     int tile_size = 64, batch_triangles = 0;  // the fast pipeline's knobs (0: sized for the L2)
     int frames = 1;
+    int turntable = 0;          // --turntable N: N views orbiting the scene (0: the one view)
     bool reference = false;     // --pipeline reference
     uint64_t memory_limit = 0;  // --memory-limit (also set in `load` and `render`); 0: default
 };
+
+// The file of view `view` of a turntable: `pattern` with its one %d, or %0Nd (N from 1 to 9),
+// replaced by the view's number, and %% by %. Nothing for a pattern with no number, two, or
+// another conversion; `error` then says why.
+std::optional<std::string> view_path(const std::string& pattern, int view, std::string& error);
 
 // The scene as messages name it: its path, or "demo scene".
 std::string scene_label(const Options& options);

@@ -18,16 +18,24 @@ Status RunOutputs::stage_scene(const Options& o, const scene::Scene& scene) {
     return Status::success();
 }
 
-Status RunOutputs::stage_image(const Options& o, const ColorImage& image) {
-    if (o.out.empty()) return Status::success();
+Status RunOutputs::stage_png(const Options& o, const std::string& path, const ColorImage& image) {
     io::PngOptions png_options;
     png_options.level = o.png_level;
     png_options.threads = o.threads;  // 0: the machine's, as for drawing
     Result<std::vector<uint8_t>> png = io::encode_png(image, png_options);
-    if (!png.ok()) return {png.status().code(), "--out '" + o.out + "': " + png.status().message()};
-    if (Status s = files_.stage(o.out, *png, "--out"); !s.ok()) return s;
-    written_.push_back(o.out);
+    if (!png.ok()) return {png.status().code(), "--out '" + path + "': " + png.status().message()};
+    if (Status s = files_.stage(path, *png, "--out"); !s.ok()) return s;
+    written_.push_back(path);
     return Status::success();
+}
+
+Status RunOutputs::stage_image(const Options& o, const ColorImage& image) {
+    if (o.out.empty()) return Status::success();
+    return stage_png(o, o.out, image);
+}
+
+Status RunOutputs::stage_view(const Options& o, const std::string& path, const ColorImage& image) {
+    return stage_png(o, path, image);
 }
 
 Status RunOutputs::stage_stats(const Options& o, const RunInfo& run, const FrameTimes& times) {

@@ -5,8 +5,9 @@ namespace {
 
 cli::OptionSet viewer_options(ViewOptions* o) {
     cli::OptionSet set;
-    // Files other than the screenshot, and the reference pipeline, are tessera-render's.
-    set.omitted = {"--out", "--save-scene", "--stats", "--pipeline"};
+    // Files other than the screenshot, the reference pipeline and batch views are
+    // tessera-render's.
+    set.omitted = {"--out", "--save-scene", "--stats", "--pipeline", "--turntable"};
     set.help_overrides = {
         {"--size", "  --size WxH               initial window size (default 1280x720)\n"},
         {"--frames",
