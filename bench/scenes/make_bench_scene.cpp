@@ -9,6 +9,10 @@
 //                                   dominates)
 //   triangles --triangles N         a UV sphere of about N triangles whose screen coverage does
 //                                   not depend on N (the triangle-count scaling curve)
+//   textured --triangles N --texture-size T
+//                                   that sphere, wrapped in a T x T RGBA texture of smooth
+//                                   noise (a large textured model: decoding and mipmapping the
+//                                   texture weigh in a whole run's time; defaults 500000, 4096)
 //
 // After writing, it projects every triangle with the camera tessera-render will use
 // (render::flatten_scene + render::choose_view_camera, the render contract's rules) and prints
@@ -38,6 +42,7 @@ struct Args {
     long long triangles = 1'000'000;
     int layers = 64;
     int width = 1920, height = 1080;
+    int texture_size = 4096;
     bool triangles_given = false;
 };
 
@@ -47,6 +52,7 @@ struct Args {
                  "usage: tessera-bench-scene small-triangles [--triangles N] OUT.glb\n"
                  "       tessera-bench-scene fill [--layers K] OUT.glb\n"
                  "       tessera-bench-scene triangles [--triangles N] OUT.glb\n"
+                 "       tessera-bench-scene textured [--triangles N] [--texture-size T] OUT.glb\n"
                  "options: --size WxH (the target the statistics are computed for, and whose\n"
                  "         aspect ratio the scene is laid out for; default 1920x1080)\n"
                  "defaults: --triangles 1000000, --layers 64\n",
@@ -67,6 +73,8 @@ Args parse(int argc, char** argv) {
         } else if (arg == "--triangles") {
             a.triangles = std::atoll(next());
             a.triangles_given = true;
+        } else if (arg == "--texture-size") {
+            a.texture_size = std::atoi(next());
         } else if (arg == "--layers") {
             a.layers = std::atoi(next());
         } else if (arg == "--size") {
@@ -82,10 +90,12 @@ Args parse(int argc, char** argv) {
         }
     }
     if (a.kind.empty() || a.out.empty()) usage("a scene kind and an output file are required");
-    if (a.kind != "small-triangles" && a.kind != "fill" && a.kind != "triangles")
+    if (a.kind != "small-triangles" && a.kind != "fill" && a.kind != "triangles" &&
+        a.kind != "textured")
         usage(("unknown scene kind " + a.kind).c_str());
     if (a.triangles < 2 || a.triangles > 50'000'000) usage("--triangles must be 2 to 50000000");
     if (a.layers < 1 || a.layers > 4096) usage("--layers must be 1 to 4096");
+    if (a.texture_size < 1 || a.texture_size > 8192) usage("--texture-size must be 1 to 8192");
     if (a.width < 1 || a.height < 1) usage("bad --size");
     return a;
 }
@@ -223,6 +233,64 @@ scene::Scene sphere(long long triangles) {
     return s;
 }
 
+// Smooth value noise in [0, 1): a lattice of hashed values every `cell` texels, blended with
+// smoothstep weights, over `octaves` halving cells. Wraps at `size` (a multiple of `cell`).
+float value_noise(int x, int y, int size, int cell, int octaves, uint32_t seed) {
+    auto hash = [seed](uint32_t i, uint32_t j) {
+        uint32_t h = i * 0x8da6b343u ^ j * 0xd8163841u ^ seed * 0xcb1ab31fu;
+        h ^= h >> 13;
+        h *= 0x5bd1e995u;
+        h ^= h >> 15;
+        return float(h & 0xffffff) / float(0x1000000);
+    };
+    float sum = 0.0f, weight = 0.5f, total = 0.0f;
+    for (int o = 0; o < octaves && cell >= 1; ++o, cell /= 2, weight *= 0.5f) {
+        const uint32_t cells = uint32_t(std::max(1, size / cell));
+        const float fx = float(x) / float(cell), fy = float(y) / float(cell);
+        const uint32_t i = uint32_t(fx), j = uint32_t(fy);
+        float tx = fx - float(i), ty = fy - float(j);
+        tx = tx * tx * (3.0f - 2.0f * tx);
+        ty = ty * ty * (3.0f - 2.0f * ty);
+        const uint32_t i1 = (i + 1) % cells, j1 = (j + 1) % cells;
+        const float top = hash(i % cells, j % cells) * (1 - tx) + hash(i1, j % cells) * tx;
+        const float bottom = hash(i % cells, j1) * (1 - tx) + hash(i1, j1) * tx;
+        sum += weight * (top * (1 - ty) + bottom * ty);
+        total += weight;
+    }
+    return sum / total;
+}
+
+// The sphere with uvs (u around, v from the north pole) and a texture of colourful noise, about
+// as compressible as a photograph.
+scene::Scene textured_sphere(long long triangles, int texture_size) {
+    scene::Scene s = sphere(triangles);
+    scene::Primitive& p = s.meshes[0].primitives[0];
+    const int rings = std::max(3, int(std::lround(0.5 + std::sqrt(double(triangles) / 4.0))));
+    const int segments = 2 * rings;
+    p.uvs.reserve(p.positions.size());
+    for (int r = 0; r <= rings; ++r)
+        for (int k = 0; k <= segments; ++k)
+            p.uvs.push_back({float(k) / float(segments), float(r) / float(rings)});
+    scene::SceneImage image;
+    image.name = "noise";
+    image.pixels = ColorImage::create(texture_size, texture_size).value();
+    const int cell = std::max(1, texture_size / 16);
+    for (int y = 0; y < texture_size; ++y) {
+        Rgba8* row = image.pixels.row(y);
+        for (int x = 0; x < texture_size; ++x) {
+            const float a = value_noise(x, y, texture_size, cell, 8, 1);
+            const float b = value_noise(x, y, texture_size, cell, 6, 2);
+            const float g =
+                value_noise(x, y, texture_size, cell * 2 > texture_size ? cell : cell * 2, 7, 3);
+            row[x] = {uint8_t(40 + 200 * a), uint8_t(30 + 210 * g), uint8_t(50 + 190 * b), 255};
+        }
+    }
+    s.images.push_back(std::move(image));
+    s.materials[0].base_color_factor = {1.0f, 1.0f, 1.0f, 1.0f};
+    s.materials[0].base_color_image = 0;
+    return s;
+}
+
 double percentile(std::vector<float>& v, double q) {
     if (v.empty()) return 0.0;
     const size_t k = std::min(v.size() - 1, size_t(q * double(v.size())));
@@ -342,6 +410,8 @@ int main(int argc, char** argv) {
         s = wavy_surface(a.triangles, aspect);
     else if (a.kind == "fill")
         s = fill_layers(a.layers, aspect);
+    else if (a.kind == "textured")
+        s = textured_sphere(a.triangles_given ? a.triangles : 500'000, a.texture_size);
     else
         s = sphere(a.triangles_given ? a.triangles : 1'000'000);
     if (Status st = scene::validate(s); !st.ok()) {

@@ -62,11 +62,11 @@ TEST(RenderCli, HelpListsEveryOptionOfTheContract) {
     const CommandResult r = run("--help");
     ASSERT_EQ(r.status, 0);
     for (const char* option :
-         {"--size",       "--out",        "--eye",     "--target",    "--up",
-          "--fov",        "--near",       "--far",     "--shading",   "--light-dir",
-          "--shadow-map", "--background", "--cull",    "--filter",    "--threads",
-          "--frames",     "--save-scene", "--stats",   "--png-level", "1920x1080",
-          "-0.4,-1,-0.3", "0.1,0.1,0.12", "trilinear", "1024"})
+         {"--size",       "--out",        "--eye",        "--target",    "--up",
+          "--fov",        "--near",       "--far",        "--shading",   "--light-dir",
+          "--shadow-map", "--background", "--cull",       "--filter",    "--threads",
+          "--frames",     "--save-scene", "--stats",      "--png-level", "1920x1080",
+          "--turntable",  "-0.4,-1,-0.3", "0.1,0.1,0.12", "trilinear",   "1024"})
         EXPECT_NE(r.output.find(option), std::string::npos) << option;
 }
 
