@@ -108,7 +108,7 @@ LitShader<kTextured, kShadowed> SceneRenderer::lit_shader(const DrawBatch& batch
     shader.view_projection = camera_.projection * camera_.view;
     shader.light_view_projection = light_view_projection_;
     shader.eye = camera_.render_eye();
-    shader.light_dir = settings_.light_dir;
+    shader.to_light = -normalize(settings_.light_dir);
     shader.base = base_color(batch.material);
     if constexpr (kShadowed) shader.shadow_map = shadow_.as_texture();
     return shader;

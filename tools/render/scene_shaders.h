@@ -95,7 +95,9 @@ struct LitShader {
     mat4 view_projection;
     mat4 light_view_projection;
     vec3 eye;
-    vec3 light_dir;  // the direction light travels
+    // Towards the light: -normalize(the direction light travels). Uniforms hold what is the same
+    // for every fragment of a draw, worked out once when the draw is set up, not once per call.
+    vec3 to_light;
     BaseColor base;
     TextureView shadow_map;
 
@@ -110,7 +112,7 @@ struct LitShader {
         using F = Float<N>;
         const Vec3<F> p = in.vec3_at(0);
         const Vec3<F> n = normalize(in.vec3_at(3));
-        const Vec3<F> l = splat<F>(-normalize(light_dir));
+        const Vec3<F> l = splat<F>(to_light);
         const Vec3<F> v = normalize(splat<F>(eye) - p);
         const Vec3<F> h = normalize(l + v);
         const F n_dot_l = dot(n, l);
