@@ -73,14 +73,19 @@ std::vector<PipelineConfig> configs_for_every_isa() {
     return out;
 }
 
+// No culling and no depth test: the last face wins each pixel in both pipelines.
+DrawState last_face_wins() {
+    DrawState state;
+    state.cull = CullMode::none;
+    state.depth_func = DepthFunc::always;
+    return state;
+}
+
 TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
     for (const auto& [w, h] : {std::pair{61, 43}, std::pair{8, 8}, std::pair{130, 9}}) {
         const Mesh soup = small_faces(w * 131 + h, w, h, 600);
         const Mesh cuts = corner_cuts(w, h, 1000);
-        // No depth test: the last face wins each pixel in both pipelines.
-        DrawState state;
-        state.cull = CullMode::none;
-        state.depth_func = DepthFunc::always;
+        const DrawState state = last_face_wins();
         auto scene = [&](auto& c) {
             SceneShader s;
             s.record = c.record();
@@ -121,9 +126,7 @@ Mesh slivers(uint32_t seed, int w, int h, int count) {
 TEST(SmallFaces, SliversAcrossManyBlocksAsTheReferenceDoes) {
     for (const auto& [w, h] : {std::pair{203, 141}, std::pair{64, 64}, std::pair{131, 37}}) {
         const Mesh mesh = slivers(uint32_t(w * 7 + h), w, h, 400);
-        DrawState state;
-        state.cull = CullMode::none;
-        state.depth_func = DepthFunc::always;
+        const DrawState state = last_face_wins();
         auto scene = [&](auto& c) {
             SceneShader s;
             s.record = c.record();
