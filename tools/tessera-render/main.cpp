@@ -42,18 +42,25 @@ Result<scene::Scene> load(const cli::Options& o) {
     return scene::load_scene(o.scene, o.load);
 }
 
+// Renders one frame, timed, with its own counters.
+Status render_timed_frame(render::SceneRenderer& renderer, Pipeline* pipeline,
+                          cli::FrameTimes& times) {
+    if (pipeline) pipeline->reset_counters();
+    const Clock::time_point start = Clock::now();
+    Result<render::FrameStats> stats = renderer.render(pipeline);
+    if (!stats.ok()) return stats.status();
+    times.frame_ms.push_back(ms_since(start));
+    times.stats.push_back(*stats);
+    if (pipeline) times.counters.push_back(pipeline->counters());
+    return Status::success();
+}
+
 // Renders the frames, timing each; the counters are per frame.
 Status render_frames(const cli::Options& o, render::SceneRenderer& renderer, Pipeline* pipeline,
                      cli::FrameTimes& times) {
     cli::Progress progress;
     for (int f = 0; f < o.frames; ++f) {
-        if (pipeline) pipeline->reset_counters();
-        const Clock::time_point start = Clock::now();
-        Result<render::FrameStats> stats = renderer.render(pipeline);
-        if (!stats.ok()) return stats.status();
-        times.frame_ms.push_back(ms_since(start));
-        times.stats.push_back(*stats);
-        if (pipeline) times.counters.push_back(pipeline->counters());
+        if (Status s = render_timed_frame(renderer, pipeline, times); !s.ok()) return s;
         progress.update("frame " + std::to_string(f + 1) + "/" + std::to_string(o.frames));
     }
     return Status::success();
@@ -61,7 +68,7 @@ Status render_frames(const cli::Options& o, render::SceneRenderer& renderer, Pip
 
 // --turntable: view k is the start camera orbited by 360 k / N degrees. A view's PNG is encoded
 // on a thread of its own while the next view renders (from a copy of the picture, two of them
-// in turn), so a batch of views takes about the longer of the two per view, not their sum.
+// in turn), so that what either leaves idle of the cores the other can use.
 Status render_turntable(const cli::Options& o, render::SceneRenderer& renderer, Pipeline* pipeline,
                         cli::RunOutputs& outputs, cli::FrameTimes& times) {
     const render::ViewCamera start = renderer.camera();
@@ -82,16 +89,10 @@ Status render_turntable(const cli::Options& o, render::SceneRenderer& renderer, 
             render::orbit_camera(start, renderer.bounds(), 360.0f * float(k) / float(o.turntable));
         renderer.set_camera(view);
         turntable.eyes.push_back(view.eye);
-        if (pipeline) pipeline->reset_counters();
-        const Clock::time_point frame_start = Clock::now();
-        Result<render::FrameStats> stats = renderer.render(pipeline);
-        if (!stats.ok()) {
-            failed = stats.status();
+        if (Status s = render_timed_frame(renderer, pipeline, times); !s.ok()) {
+            failed = s;
             break;
         }
-        times.frame_ms.push_back(ms_since(frame_start));
-        times.stats.push_back(*stats);
-        if (pipeline) times.counters.push_back(pipeline->counters());
         progress.update("view " + std::to_string(k + 1) + "/" + std::to_string(o.turntable));
         if (o.out.empty()) continue;
         ColorImage& copy = copies[k % 2];  // its last reader, view k - 2's encoding, is done
@@ -103,6 +104,7 @@ Status render_turntable(const cli::Options& o, render::SceneRenderer& renderer, 
             break;
         }
         finish_encoding();  // view k - 1's: one encoding at a time
+        if (!failed.ok()) break;
         std::string error;
         const std::string path = cli::view_path(o.out, k, error).value_or(o.out);
         try {
