@@ -44,6 +44,7 @@ add_library(tessera STATIC
   src/pipeline/pipeline_context.cpp
   src/pipeline/memory_plan.cpp
   src/pipeline/draw_loop.cpp
+  src/pipeline/overlapped_batches.cpp
   src/pipeline/pipeline.cpp
 )
 add_library(tessera::tessera ALIAS tessera)

@@ -112,55 +112,63 @@ class StageRig {
           color_(ColorImage::create(kWidth, kHeight).value()),
           depth_(DepthImage::create(kWidth, kHeight).value()),
           shape_{kWidth, kHeight, ClipSpace::for_target(kWidth, kHeight)} {
-        prepare_draw(*context_, kWidth, kHeight, StageShader::varying_count, kStride);
+        DrawMemoryPlan plan = plan_draw_memory(*context_, kWidth, kHeight, triangles_, triangles_,
+                                               StageShader::varying_count, kStride);
+        prepare_draw(*context_, kWidth, kHeight, plan);
         depth_.clear(1.0f);
     }
 
     static constexpr size_t kStride = shading_stride<StageShader::varying_count>();
 
     WorkerState& worker() { return context_->workers[0]; }
-    TileGrid& grid() { return context_->grid; }
+    BatchSlot& batch() { return *context_->slots[0]; }
+    BinnedChunk& chunk() { return batch().chunks[0]; }
+    TileQueue& queue() { return batch().queue; }
 
     // Vertex stage and binning, from an empty batch.
     void vertex_and_bin_all() {
-        begin_batch(*context_);
+        reset_batches(*context_);
         worker().cache_tags.assign(kVertexCacheSize, kNoVertex);
         worker().stats = {};
+        worker().vertex_ms = worker().binning_ms = 0;
         vertex_and_bin(kernels_, &shader_, work_.vertices.data(), indices_, 0, triangles_,
-                       DrawState{}, shape_, worker(), grid());
+                       DrawState{}, shape_, context_->grid, chunk(), queue(), worker());
     }
 
     // Binning again over the same faces: bins and the tile queue emptied, faces kept.
     void rebin_all() {
-        WorkerState& w = worker();
-        for (uint32_t tile : w.binned_tiles) w.bins[tile].clear();
-        w.binned_tiles.clear();
-        TileGrid& g = grid();
-        const uint32_t active = g.queue_size.load();
-        for (uint32_t i = 0; i < active; ++i) g.queued[g.queue[i]].store(0);
-        g.queue_size.store(0);
-        for (size_t i = 0; i < w.faces.size(); ++i) bin_face(w.faces.raster[i], uint32_t(i), w, g);
+        BinnedChunk& c = chunk();
+        for (uint32_t tile : c.binned_tiles) c.bins[tile].clear();
+        c.binned_tiles.clear();
+        TileQueue& q = queue();
+        const uint32_t active = q.size.load();
+        for (uint32_t i = 0; i < active; ++i) q.queued[q.tiles[i]].store(0);
+        q.size.store(0);
+        for (size_t i = 0; i < c.faces.size(); ++i)
+            bin_face(c.faces.raster[i], uint32_t(i), context_->grid, c, q, worker());
     }
 
     // Rasterization again of every active tile: coverage masks emptied, bins kept.
     void rasterize_all() {
-        TileGrid& g = grid();
+        TileQueue& q = queue();
         worker().coverage.clear();
-        const uint32_t active = g.queue_size.load();
-        for (uint32_t i = 0; i < active; ++i) g.masks[g.queue[i]].clear();
-        for (uint32_t i = 0; i < active; ++i) rasterize_tile(g.queue[i], *context_, worker());
+        const uint32_t active = q.size.load();
+        for (uint32_t i = 0; i < active; ++i) q.masks[q.tiles[i]].clear();
+        for (uint32_t i = 0; i < active; ++i)
+            rasterize_tile(*context_, q.tiles[i], batch(), worker());
     }
 
     // The fragment stage over every active tile (depth LESS with writes, colour writes).
     void shade_all() {
-        TileGrid& g = grid();
+        TileQueue& q = queue();
         const Framebuffer target{&color_, &depth_};
         const ShaderKernels::TileKernel shade_tile =
             choose_tile_kernel(kernels_, DrawState{}, target);
-        const TileJob job{context_->worker_faces.data(), g.tile_size, &target, DepthFunc::less};
-        const uint32_t active = g.queue_size.load();
+        const TileJob job{batch().chunk_faces.data(), context_->grid.tile_size, &target,
+                          DepthFunc::less};
+        const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i)
-            shade_tile(&shader_, job, g.masks[g.queue[i]], worker().shaded);
+            shade_tile(&shader_, job, q.masks[q.tiles[i]], worker().shaded);
     }
 
     void clear_depth() { depth_.clear(1.0f); }
@@ -192,7 +200,7 @@ void BM_Stage_VertexAndBin(benchmark::State& state) {
     const double n = double(state.iterations());
     state.counters["vertex_ms"] = vertex_ms / n;
     state.counters["binning_ms"] = binning_ms / n;
-    state.counters["faces"] = double(rig.worker().faces.size());
+    state.counters["faces"] = double(rig.chunk().faces.size());
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.triangles()));
 }
 BENCHMARK(BM_Stage_VertexAndBin)
@@ -209,8 +217,8 @@ void BM_Stage_Binning(benchmark::State& state) {
     for (auto _ : state) rig.rebin_all();
     state.counters["bin_entries_per_face"] = double(rig.worker().bin_entries) /
                                              double(state.iterations() + 1) /
-                                             double(std::max<size_t>(1, rig.worker().faces.size()));
-    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.worker().faces.size()));
+                                             double(std::max<size_t>(1, rig.chunk().faces.size()));
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.chunk().faces.size()));
 }
 BENCHMARK(BM_Stage_Binning)
     ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
@@ -229,7 +237,7 @@ void BM_Stage_Rasterize(benchmark::State& state) {
     const uint64_t masks =
         rig.worker().masks_tile + rig.worker().masks_block + rig.worker().masks_partial - masks0;
     state.counters["masks"] = double(masks) / double(state.iterations());
-    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.worker().faces.size()));
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rig.chunk().faces.size()));
 }
 BENCHMARK(BM_Stage_Rasterize)
     ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})

@@ -1,4 +1,4 @@
-// Binning (seed section 3.2): a face goes into this worker's bin of every tile in its bounding
+// Binning (seed section 3.2): a face goes into its chunk's bin of every tile in its bounding
 // box that the three half-spaces do not reject.
 #include "bin/binner.h"
 
@@ -8,7 +8,8 @@
 
 namespace tessera::detail {
 
-void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileGrid& grid) {
+void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, BinnedChunk& chunk,
+              TileQueue& queue, WorkerState& worker) {
     const int shift = grid.tile_shift, size = grid.tile_size;
     const int tx0 = face.min_x >> shift, tx1 = face.max_x >> shift;
     const int ty0 = face.min_y >> shift, ty1 = face.max_y >> shift;
@@ -30,17 +31,17 @@ void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileG
             if (rejected) continue;
 
             const uint32_t tile = uint32_t(ty * grid.columns + tx);
-            std::vector<uint32_t>& bin = worker.bins[tile];
-            if (bin.empty()) worker.binned_tiles.push_back(tile);
+            std::vector<uint32_t>& bin = chunk.bins[tile];
+            if (bin.empty()) chunk.binned_tiles.push_back(tile);
             bin.push_back(index | (accepted ? kBinAccepted : 0u));
             ++worker.bin_entries;
             any = true;
             // Read before the exchange: after its first face a tile is already queued, and a
             // plain load keeps the workers from fighting over the flag's cache line.
-            std::atomic<uint8_t>& queued = grid.queued[tile];
+            std::atomic<uint8_t>& queued = queue.queued[tile];
             if (queued.load(std::memory_order_relaxed) == 0 &&
                 queued.exchange(1, std::memory_order_relaxed) == 0)
-                grid.queue[grid.queue_size.fetch_add(1, std::memory_order_relaxed)] = tile;
+                queue.tiles[queue.size.fetch_add(1, std::memory_order_relaxed)] = tile;
         }
     }
     if (any) ++worker.binned;

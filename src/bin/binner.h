@@ -1,4 +1,4 @@
-// Binning (seed section 3.2): the faces of a worker's slice into that worker's bins.
+// Binning (seed section 3.2): the faces of a chunk of a batch into that chunk's bins.
 #pragma once
 
 #include <cstdint>
@@ -7,9 +7,11 @@
 
 namespace tessera::detail {
 
-// Puts the face (already in worker `w`'s face buffer at `index`) into the bins of every tile its
-// bounding box touches that the three edges do not reject, marking tiles it covers entirely.
-// The first face binned to a tile in a batch puts the tile on the queue.
-void bin_face(const RasterFace& face, uint32_t index, WorkerState& worker, TileGrid& grid);
+// Puts the face (already in the chunk's face buffer at `index`) into the chunk's bins of every
+// tile its bounding box touches that the three edges do not reject, marking tiles it covers
+// entirely, and counts it in `worker`. The first face binned to a tile in a batch puts the tile
+// on the batch's queue.
+void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, BinnedChunk& chunk,
+              TileQueue& queue, WorkerState& worker);
 
 }  // namespace tessera::detail

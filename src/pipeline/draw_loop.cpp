@@ -1,6 +1,6 @@
-// The batch loop of the fast pipeline (seed Figure 3.2): per batch, every worker shades and bins
-// its slice, then the active tiles are rasterized and shaded, taken from the queue by an atomic
-// counter. The shader's own code runs only inside its kernels.
+// The batch loop of the fast pipeline (seed Figure 3.2) under a memory budget, and what both batch
+// loops share: a chunk's front end, a tile's back end, the counters. The shader's own code runs
+// only inside its kernels.
 #include "pipeline/draw_loop.h"
 
 #include <algorithm>
@@ -23,24 +23,35 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
         .count();
 }
 
-void clear_batch_counters(PipelineContext& context) {
+void clear_worker_counters(PipelineContext& context) {
     for (WorkerState& w : context.workers) {
         w.cache_lookups = w.cache_hits = w.binned = w.bin_entries = 0;
         w.masks_tile = w.masks_block = w.masks_partial = 0;
         w.shaded = {};
-        w.vertex_ms = w.binning_ms = 0;
+        w.vertex_ms = w.binning_ms = w.raster_ms = w.fragment_ms = 0;
     }
 }
 
-// Adds a batch's per-worker counters to the pipeline's and the draw's.
-void collect_batch_counters(PipelineContext& context, DrawStats& stats, double raster_ms,
-                            double fragment_ms) {
+// After a draw stopped by an exception or the budget: clears its bins, queues, masks and
+// counters so the pipeline is ready for the next draw; with `release`, frees the buffers too.
+void abandon_draw(PipelineContext& context, bool release) {
+    reset_batches(context);
+    clear_worker_counters(context);
+    if (release) release_draw_buffers(context);
+}
+
+}  // namespace
+
+void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches,
+                      uint64_t tiles_active, const double* raster_ms, const double* fragment_ms) {
     PipelineCounters& c = context.counters;
-    double vertex_ms = 0, binning_ms = 0;
+    double vertex = 0, binning = 0, raster = 0, fragment = 0;
     for (WorkerState& w : context.workers) {
-        // The slowest worker sets the pace of a phase.
-        vertex_ms = std::max(vertex_ms, w.vertex_ms);
-        binning_ms = std::max(binning_ms, w.binning_ms);
+        // The busiest worker sets the pace of a stage.
+        vertex = std::max(vertex, w.vertex_ms);
+        binning = std::max(binning, w.binning_ms);
+        raster = std::max(raster, w.raster_ms);
+        fragment = std::max(fragment, w.fragment_ms);
         c.vertex_cache_lookups += w.cache_lookups;
         c.vertex_cache_hits += w.cache_hits;
         c.triangles_binned += w.binned;
@@ -55,28 +66,19 @@ void collect_batch_counters(PipelineContext& context, DrawStats& stats, double r
         stats.fragments_discarded += w.shaded.discarded;
     }
     c.simd_width = simd::isa_lanes(context.isa);
-    clear_batch_counters(context);
-    c.vertex_ms += vertex_ms;
-    c.binning_ms += binning_ms;
-    c.raster_ms += raster_ms;
-    c.fragment_ms += fragment_ms;
-    c.tiles_active += context.grid.queue_size.load();
-    ++c.batches;
+    clear_worker_counters(context);
+    c.vertex_ms += vertex;
+    c.binning_ms += binning;
+    c.raster_ms += raster_ms ? *raster_ms : raster;
+    c.fragment_ms += fragment_ms ? *fragment_ms : fragment;
+    c.tiles_active += tiles_active;
+    c.batches += batches;
 }
-
-// After a batch stopped by an exception or the budget: clears its bins, queue, masks and
-// counters so the pipeline is ready for the next draw; with `release`, frees the buffers too.
-void abandon_batch(PipelineContext& context, bool release) {
-    begin_batch(context);
-    clear_batch_counters(context);
-    if (release) release_draw_buffers(context);
-}
-
-}  // namespace
 
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
                     const Indices& indices, size_t begin, size_t end, const DrawState& state,
-                    const TargetShape& shape, WorkerState& worker, TileGrid& grid) {
+                    const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
+                    TileQueue& queue, WorkerState& worker) {
     const auto start = std::chrono::steady_clock::now();
     VertexJob job{vertices,
                   &indices,
@@ -87,17 +89,47 @@ void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void
                   worker.cache_tags.data(),
                   worker.cache_data.data(),
                   worker.cache_class.data(),
-                  &worker.faces,
+                  &chunk.faces,
                   &worker.stats};
     kernels.shade_vertices(shader, job);
     worker.cache_lookups += job.cache_lookups;
     worker.cache_hits += job.cache_hits;
     const auto binning_start = std::chrono::steady_clock::now();
-    worker.vertex_ms = std::chrono::duration<double, std::milli>(binning_start - start).count();
+    worker.vertex_ms += std::chrono::duration<double, std::milli>(binning_start - start).count();
 
-    const std::vector<RasterFace>& faces = worker.faces.raster;
-    for (size_t i = 0; i < faces.size(); ++i) bin_face(faces[i], uint32_t(i), worker, grid);
-    worker.binning_ms = elapsed_ms(binning_start);
+    const std::vector<RasterFace>& faces = chunk.faces.raster;
+    for (size_t i = 0; i < faces.size(); ++i)
+        bin_face(faces[i], uint32_t(i), grid, chunk, queue, worker);
+    worker.binning_ms += elapsed_ms(binning_start);
+}
+
+void DrawWork::front_end(size_t k, int c, const TileGrid& grid, BatchSlot& slot,
+                         WorkerState& worker) const {
+    size_t begin = 0, end = 0;
+    chunk_range(k, c, int(slot.chunks.size()), begin, end);
+    vertex_and_bin(kernels, shader, vertices, indices, begin, end, state, shape, grid,
+                   slot.chunks[size_t(c)], slot.queue, worker);
+}
+
+void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
+                        WorkerState& worker) const {
+    const auto start = std::chrono::steady_clock::now();
+    worker.coverage.clear();
+    rasterize_tile(context, tile, slot, worker);
+    const auto shade_start = std::chrono::steady_clock::now();
+    const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
+    const uint64_t fragments = worker.shaded.fragments;
+    const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target, state.depth_func};
+    shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
+    slot.queue.masks[tile].clear();
+    const double fragment_ms = elapsed_ms(shade_start);
+    worker.raster_ms += raster_ms;
+    worker.fragment_ms += fragment_ms;
+    if (tile_stats) {
+        tile_stats[tile].raster_ms += raster_ms;
+        tile_stats[tile].shade_ms += fragment_ms;
+        tile_stats[tile].fragments += worker.shaded.fragments - fragments;
+    }
 }
 
 ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const DrawState& state,
@@ -111,6 +143,85 @@ ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const
                                                                   : DepthMode::any;
     return kernels.tile_kernel(depth, depth_write, color);
 }
+
+namespace {
+
+// Under a memory budget: each batch in the seed's three phases, the buffers' growth checked
+// after the front end and after rasterization, before anything of the batch is shaded. Returns
+// the status of a batch that cannot finish.
+std::optional<Status> run_batches_in_phases(PipelineContext& context, const DrawWork& work,
+                                            DrawStats& stats) {
+    const size_t budget = context.config.memory_budget_bytes;
+    BatchSlot& slot = *context.slots[0];
+    TileQueue& queue = slot.queue;
+    const int chunks = int(slot.chunks.size());
+    // What the target holds when a batch cannot finish.
+    auto drawn_so_far = [&](size_t first) {
+        return first == 0 ? std::string("nothing was drawn")
+                          : "the target holds the first " + std::to_string(first) +
+                                " triangles' fragments";
+    };
+    auto over_budget = [&](size_t first) -> std::optional<Status> {
+        if (budget == 0) return std::nullopt;
+        const size_t held = held_memory_bytes(context);
+        if (held <= budget) return std::nullopt;
+        abandon_draw(context, true);
+        return Status(ErrorCode::out_of_memory,
+                      "draw: the pipeline's buffers grew to " + std::to_string(held) +
+                          " bytes with this geometry (bin entries and coverage masks), over the "
+                          "memory budget of " +
+                          std::to_string(budget) + " bytes; " + drawn_so_far(first));
+    };
+    TileStats* const tile_stats = work.tile_stats;
+    for (size_t k = 0; k < work.batches; ++k) {
+        const size_t first = k * work.batch_triangles;
+        reset_slot(slot, k);
+        for (WorkerState& w : context.workers) w.coverage.clear();
+        std::atomic<int> next_chunk{0};
+        context.pool.run([&](int w) {
+            WorkerState& worker = context.workers[size_t(w)];
+            for (int c; (c = next_chunk.fetch_add(1)) < chunks;)
+                work.front_end(k, c, context.grid, slot, worker);
+        });
+        if (std::optional<Status> s = over_budget(first)) return s;
+
+        const uint32_t active = queue.size.load();
+        auto start = std::chrono::steady_clock::now();
+        context.pool.run([&](int w) {
+            WorkerState& worker = context.workers[size_t(w)];
+            for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
+                const auto tile_start = std::chrono::steady_clock::now();
+                rasterize_tile(context, queue.tiles[i], slot, worker);
+                if (tile_stats) tile_stats[queue.tiles[i]].raster_ms += elapsed_ms(tile_start);
+            }
+        });
+        if (std::optional<Status> s = over_budget(first)) return s;
+        const double raster_ms = elapsed_ms(start);
+
+        start = std::chrono::steady_clock::now();
+        queue.next.store(0);
+        const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, work.target,
+                          work.state.depth_func};
+        context.pool.run([&](int w) {
+            ShadeCounters& counters = context.workers[size_t(w)].shaded;
+            for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
+                const uint32_t tile = queue.tiles[i];
+                const auto tile_start = std::chrono::steady_clock::now();
+                const uint64_t fragments = counters.fragments;
+                work.shade_tile(work.shader, job, queue.masks[tile], counters);
+                if (tile_stats) {
+                    tile_stats[tile].shade_ms += elapsed_ms(tile_start);
+                    tile_stats[tile].fragments += counters.fragments - fragments;
+                }
+            }
+        });
+        const double fragment_ms = elapsed_ms(start);
+        collect_counters(context, stats, 1, active, &raster_ms, &fragment_ms);
+    }
+    return std::nullopt;
+}
+
+}  // namespace
 
 Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernels,
                            const void* shader, const void* vertices, size_t vertex_count,
@@ -136,102 +247,38 @@ Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernel
         // cannot hold it and this draw's plan together, it is released first.
         if (budget != 0 && held_memory_bytes(context) + plan.total_bytes() > budget)
             release_draw_buffers(context);
-        prepare_draw(context, width, height, K, stride, plan.reserved_triangles);
+        prepare_draw(context, width, height, plan);
         if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
     } catch (const std::bad_alloc&) {
-        abandon_batch(context, true);
+        abandon_draw(context, true);
         return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
                                                     std::to_string(plan.total_bytes()) +
                                                     " bytes); nothing was drawn");
     }
-    const TargetShape shape{width, height, ClipSpace::for_target(width, height)};
-    const int workers = context.pool.size();
     const size_t batch = plan.batch_triangles;
     context.last_batch_triangles = batch;
     for (WorkerState& w : context.workers) w.stats = {};
-    const ShaderKernels::TileKernel shade_tile = choose_tile_kernel(kernels, state, target);
-    const TileJob tile_job{context.worker_faces.data(), context.grid.tile_size, &target,
-                           state.depth_func};
-
-    // What the target holds when a batch cannot finish.
-    auto drawn_so_far = [&](size_t first) {
-        return first == 0 ? std::string("nothing was drawn")
-                          : "the target holds the first " + std::to_string(first) +
-                                " triangles' fragments";
-    };
-    // Under a budget, after the phases that grow buffers with the geometry.
-    auto over_budget = [&](size_t first) -> std::optional<Status> {
-        if (budget == 0) return std::nullopt;
-        const size_t held = held_memory_bytes(context);
-        if (held <= budget) return std::nullopt;
-        abandon_batch(context, true);
-        return Status(ErrorCode::out_of_memory,
-                      "draw: the pipeline's buffers grew to " + std::to_string(held) +
-                          " bytes with this geometry (bin entries and coverage masks), over the "
-                          "memory budget of " +
-                          std::to_string(budget) + " bytes; " + drawn_so_far(first));
-    };
-
-    size_t first = 0;
+    const DrawWork work{
+        kernels,    shader,
+        vertices,   indices,
+        state,      TargetShape{width, height, ClipSpace::for_target(width, height)},
+        &target,    choose_tile_kernel(kernels, state, target),
+        tile_stats, triangles,
+        batch,      (triangles + batch - 1) / batch};
     try {
-        for (; first < triangles; first += batch) {
-            begin_batch(context);
-            const size_t count = std::min(batch, triangles - first);
-            context.pool.run([&](int w) {
-                const size_t begin = first + count * size_t(w) / size_t(workers);
-                const size_t end = first + count * size_t(w + 1) / size_t(workers);
-                vertex_and_bin(kernels, shader, vertices, indices, begin, end, state, shape,
-                               context.workers[size_t(w)], context.grid);
-            });
-            if (std::optional<Status> s = over_budget(first)) return *s;
-
-            TileGrid& grid = context.grid;
-            const uint32_t active = grid.queue_size.load();
-            auto start = std::chrono::steady_clock::now();
-            context.pool.run([&](int w) {
-                WorkerState& worker = context.workers[size_t(w)];
-                if (!tile_stats) {
-                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                        rasterize_tile(grid.queue[i], context, worker);
-                } else {
-                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
-                        const auto tile_start = std::chrono::steady_clock::now();
-                        rasterize_tile(grid.queue[i], context, worker);
-                        tile_stats[grid.queue[i]].raster_ms += elapsed_ms(tile_start);
-                    }
-                }
-            });
-            if (std::optional<Status> s = over_budget(first)) return *s;
-            const double raster_ms = elapsed_ms(start);
-
-            start = std::chrono::steady_clock::now();
-            grid.next_tile.store(0);
-            context.pool.run([&](int w) {
-                ShadeCounters& counters = context.workers[size_t(w)].shaded;
-                if (!tile_stats) {
-                    for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;)
-                        shade_tile(shader, tile_job, grid.masks[grid.queue[i]], counters);
-                    return;
-                }
-                // The same, timing and counting each tile (one branch per worker and batch).
-                for (uint32_t i; (i = grid.next_tile.fetch_add(1)) < active;) {
-                    const uint32_t tile = grid.queue[i];
-                    const auto tile_start = std::chrono::steady_clock::now();
-                    const uint64_t fragments = counters.fragments;
-                    shade_tile(shader, tile_job, grid.masks[tile], counters);
-                    tile_stats[tile].shade_ms += elapsed_ms(tile_start);
-                    tile_stats[tile].fragments += counters.fragments - fragments;
-                }
-            });
-            collect_batch_counters(context, stats, raster_ms, elapsed_ms(start));
+        if (budget != 0) {
+            if (std::optional<Status> s = run_batches_in_phases(context, work, stats)) return *s;
+        } else {
+            run_batches_overlapped(context, work, stats);
         }
     } catch (const std::bad_alloc&) {
-        // Every worker has left the phase (the pool waits for all before rethrowing).
-        abandon_batch(context, true);
+        // Every worker has left the draw (the pool waits for all before rethrowing).
+        abandon_draw(context, true);
         return Status(ErrorCode::out_of_memory,
-                      "draw: out of memory in the pipeline's buffers; " + drawn_so_far(first));
+                      "draw: out of memory in the pipeline's buffers; the target holds some of "
+                      "the draw's fragments");
     } catch (...) {
-        abandon_batch(context, false);  // the shader's own exception goes on to the caller
+        abandon_draw(context, false);  // the shader's own exception goes on to the caller
         throw;
     }
     // The workers' stats hold only the vertex stage's counts (fragments are already in stats).

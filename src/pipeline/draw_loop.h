@@ -1,7 +1,11 @@
-// One draw through the fast pipeline, whatever the shader: batches, and per batch the three
-// phases with a barrier between them (vertex stage + binning, rasterization, fragment stage).
+// One draw through the fast pipeline, whatever the shader: the draw cut into batches, each
+// batch's front end (vertex stage and binning) cut into chunks that the workers take from a
+// shared counter, and each batch's active tiles rasterized and shaded. With several batches and
+// no memory budget the batches overlap (pipeline/overlapped_batches.cpp); otherwise each batch
+// runs as the seed's phases with a barrier between them (front end, rasterization, fragments).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 
 #include "pipeline/pipeline_context.h"
@@ -16,16 +20,58 @@ Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernel
                            const Indices& indices, const DrawState& state,
                            const Framebuffer& target);
 
-// The vertex stage and binning of one worker's slice [begin, end) of the batch's triangles,
-// timed into the worker's vertex_ms and binning_ms.
+// The vertex stage and binning of triangles [begin, end) into `chunk` (its faces and bins) and
+// the batch's tile queue, timed into the worker's vertex_ms and binning_ms.
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
                     const Indices& indices, size_t begin, size_t end, const DrawState& state,
-                    const TargetShape& shape, WorkerState& worker, TileGrid& grid);
+                    const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
+                    TileQueue& queue, WorkerState& worker);
 
 // The fragment kernel for the draw's state: depth mode (none without a depth target or for
 // `always` without writes, less on its own, any other function through DepthTest's masks) and
 // the depth and colour writes.
 ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const DrawState& state,
                                              const Framebuffer& target);
+
+// What the batch loops need of a draw.
+struct DrawWork {
+    const ShaderKernels& kernels;
+    const void* shader;
+    const void* vertices;
+    const Indices& indices;
+    const DrawState& state;
+    TargetShape shape;
+    const Framebuffer* target;
+    ShaderKernels::TileKernel shade_tile;
+    TileStats* tile_stats;  // null unless enabled
+    size_t triangles, batch_triangles, batches;
+
+    // Triangles [begin, end) of chunk c of batch k (of `chunks`).
+    void chunk_range(size_t k, int c, int chunks, size_t& begin, size_t& end) const {
+        const size_t first = k * batch_triangles;
+        const size_t count = std::min(batch_triangles, triangles - first);
+        begin = first + count * size_t(c) / size_t(chunks);
+        end = first + count * size_t(c + 1) / size_t(chunks);
+    }
+    // The front end of chunk c of batch k into `slot`.
+    void front_end(size_t k, int c, const TileGrid& grid, BatchSlot& slot,
+                   WorkerState& worker) const;
+    // Rasterizes and shades one tile of the batch in `slot` (its masks in the worker's buffer
+    // only meanwhile), timed into the worker's raster_ms and fragment_ms.
+    void back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
+                  WorkerState& worker) const;
+};
+
+// Every batch of the draw with the batches overlapping: the front end of batch k + 1 runs while
+// batch k's tiles are shaded, and a tile of batch k + 1 is rasterized and shaded as soon as that
+// tile of batch k is done, so no worker waits at a barrier while another holds work. Per pixel
+// the draw's order is kept. Rethrows the first exception of any worker after all have stopped.
+void run_batches_overlapped(PipelineContext& context, const DrawWork& work, DrawStats& stats);
+
+// Adds the workers' counters to the pipeline's and the draw's (and clears them): the stages'
+// times are the largest of any worker's unless the phase times are given.
+void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches,
+                      uint64_t tiles_active, const double* raster_ms = nullptr,
+                      const double* fragment_ms = nullptr);
 
 }  // namespace tessera::detail

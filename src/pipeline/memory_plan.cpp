@@ -19,25 +19,40 @@ size_t DrawMemoryPlan::cache_floats() const {
     return size_t(kVertexCacheSize) * size_t(4 + varying_count);
 }
 
-size_t DrawMemoryPlan::grid_bytes() const {
+size_t DrawMemoryPlan::shared_bytes() const {
     const size_t n = size_t(tiles);
-    size_t bytes =
-        n * (sizeof(std::atomic<uint8_t>) + sizeof(std::vector<CoverageSpan>) + sizeof(uint32_t));
+    size_t bytes = n * (sizeof(uint32_t) + sizeof(std::atomic<uint32_t>));
     if (tile_stats) bytes += n * sizeof(TileStats);
-    return bytes;
+    return bytes + size_t(slots) * (sizeof(std::unique_ptr<BatchSlot>) + sizeof(BatchSlot));
+}
+
+size_t DrawMemoryPlan::slot_fixed_bytes() const {
+    const size_t n = size_t(tiles), k = size_t(chunks);
+    const size_t chunk_bytes = n * (sizeof(std::vector<uint32_t>) + sizeof(uint32_t));
+    const size_t queue_bytes = n * (sizeof(std::atomic<uint8_t>) +
+                                    sizeof(std::vector<CoverageSpan>) + 2 * sizeof(uint32_t));
+    return k * (sizeof(BinnedChunk) + sizeof(const FaceBuffer*) + chunk_bytes) + queue_bytes;
 }
 
 size_t DrawMemoryPlan::worker_fixed_bytes() const {
-    const size_t n = size_t(tiles);
-    return n * (sizeof(std::vector<uint32_t>) + sizeof(uint32_t)) +
-           kVertexCacheSize * (sizeof(uint32_t) + sizeof(VertexClass)) +
+    return kVertexCacheSize * (sizeof(uint32_t) + sizeof(VertexClass)) +
            cache_floats() * sizeof(float);
 }
 
 size_t DrawMemoryPlan::bytes_per_triangle() const { return sizeof(RasterFace) + shading_stride; }
 
 size_t DrawMemoryPlan::fixed_bytes() const {
-    return grid_bytes() + size_t(workers) * worker_fixed_bytes();
+    return shared_bytes() + size_t(slots) * slot_fixed_bytes() +
+           size_t(workers) * worker_fixed_bytes();
+}
+
+int chunks_per_batch(int workers, size_t batch_triangles) {
+    if (workers == 1) return 1;
+    constexpr size_t kLeastChunk = 1024;  // triangles
+    const size_t by_size = std::max<size_t>(1, batch_triangles / kLeastChunk);
+    // A mask names its face's chunk in the 8 bits above kFaceIndexBits.
+    return int(
+        std::clamp<size_t>(by_size, size_t(workers), std::min<size_t>(4 * size_t(workers), 255)));
 }
 
 DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
@@ -47,6 +62,8 @@ DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int h
     plan.tiles = context.grid.columns_for(width) * context.grid.rows_for(height);
     plan.batch_triangles = batch;
     plan.reserved_triangles = std::min(batch, triangles);
+    plan.slots = context.config.memory_budget_bytes == 0 && triangles > batch ? 2 : 1;
+    plan.chunks = chunks_per_batch(plan.workers, plan.reserved_triangles);
     plan.varying_count = varying_count;
     plan.shading_stride = shading_stride;
     plan.tile_stats = context.tile_stats.enabled;
@@ -95,33 +112,61 @@ Result<size_t> required_memory_bytes(const PipelineContext& context, int width, 
     return plan.total_bytes();
 }
 
-void prepare_draw(PipelineContext& context, int width, int height, int varying_count,
-                  size_t shading_stride, size_t reserved_triangles) {
-    const DrawMemoryPlan plan = plan_draw_memory(context, width, height, reserved_triangles,
-                                                 reserved_triangles, varying_count, shading_stride);
+void prepare_draw(PipelineContext& context, int width, int height, const DrawMemoryPlan& plan) {
     TileGrid& grid = context.grid;
-    if (grid.width != width || grid.height != height) {
-        begin_batch(context);  // clears bins indexed by the old grid
-        grid.resize(width, height);
-        // New vectors rather than assign(): the old grid's capacity is released.
-        for (WorkerState& w : context.workers) {
-            w.bins = std::vector<std::vector<uint32_t>>(size_t(plan.tiles));
-            w.binned_tiles = std::vector<uint32_t>();
-            w.binned_tiles.reserve(size_t(plan.tiles));  // a tile is listed once per batch
+    const size_t tiles = size_t(plan.tiles);
+    const bool new_grid = grid.width != width || grid.height != height;
+    if (new_grid) {
+        grid.width = width;
+        grid.height = height;
+        grid.columns = grid.columns_for(width);
+        grid.rows = grid.rows_for(height);
+        // New arrays rather than assign(): the old grid's capacity is released.
+        context.slots = std::vector<std::unique_ptr<BatchSlot>>();
+        // Kept from draw to draw: after a draw every tile has as many batches done as active.
+        context.tile_activations = std::vector<uint32_t>(tiles, 0);
+        context.tile_completed = std::make_unique<std::atomic<uint32_t>[]>(tiles);
+    }
+    if (context.slots.size() != size_t(plan.slots)) {
+        std::vector<std::unique_ptr<BatchSlot>> slots(size_t(plan.slots));
+        for (size_t s = 0; s < slots.size(); ++s)
+            slots[s] = s < context.slots.size() ? std::move(context.slots[s])
+                                                : std::make_unique<BatchSlot>();
+        context.slots = std::move(slots);
+    }
+    for (std::unique_ptr<BatchSlot>& slot : context.slots) {
+        TileQueue& q = slot->queue;
+        if (!q.queued) {
+            q.queued = std::make_unique<std::atomic<uint8_t>[]>(tiles);
+            q.masks = std::vector<std::vector<CoverageSpan>>(tiles);
+            q.tiles = std::vector<uint32_t>(tiles, 0);
+            slot->ticket = std::vector<uint32_t>(tiles, 0);
+        }
+        if (slot->chunks.size() != size_t(plan.chunks)) {
+            slot->chunks = std::vector<BinnedChunk>(size_t(plan.chunks));
+            slot->chunk_faces = std::vector<const FaceBuffer*>(size_t(plan.chunks));
+        }
+        for (int c = 0; c < plan.chunks; ++c) {
+            BinnedChunk& chunk = slot->chunks[size_t(c)];
+            slot->chunk_faces[size_t(c)] = &chunk.faces;
+            if (chunk.bins.size() != tiles) {
+                chunk.bins = std::vector<std::vector<uint32_t>>(tiles);
+                chunk.binned_tiles = std::vector<uint32_t>();
+                chunk.binned_tiles.reserve(tiles);  // a tile is listed once per batch
+            }
+            chunk.faces.stride = plan.shading_stride;
+            chunk.faces.raster.reserve(plan.chunk(c));
+            chunk.faces.shading.reserve(plan.chunk(c) * plan.shading_stride);
         }
     }
-    for (size_t i = 0; i < context.workers.size(); ++i) {
-        WorkerState& w = context.workers[i];
-        w.faces.stride = shading_stride;
+    for (WorkerState& w : context.workers) {
         w.cache_tags.assign(kVertexCacheSize, kNoVertex);
         if (w.cache_data.size() != plan.cache_floats())
             w.cache_data = std::vector<float>(plan.cache_floats());
         if (w.cache_class.size() != kVertexCacheSize)
             w.cache_class = std::vector<VertexClass>(kVertexCacheSize);
-        const size_t slice = plan.slice(int(i));
-        w.faces.raster.reserve(slice);
-        w.faces.shading.reserve(slice * shading_stride);
     }
+    for (size_t s = 0; s < context.slots.size(); ++s) reset_slot(*context.slots[s], s);
 }
 
 }  // namespace tessera::detail

@@ -11,35 +11,48 @@ namespace tessera::detail {
 
 // The buffers a draw sizes before its first batch, from the target size, the batch and the
 // shader's varyings: the one description that both prepare_draw allocates from and the memory
-// budget is checked against. Per worker: bins (one vector per tile), the list of binned tiles,
-// the vertex cache, and face and shading buffers for one face per triangle of its slice of the
-// batch; shared: the tile grid (queue flags, mask spans, queue) and tile statistics. What grows
-// past this during a batch depends on the geometry: triangles clipped into several faces, bin
-// entries (faces x tiles touched), coverage masks and their spans.
+// budget is checked against. Per worker: the vertex cache. Per batch slot (one batch in flight
+// each): per chunk, bins (one vector per tile), the list of binned tiles, and face and shading
+// buffers for one face per triangle of the chunk; the tile queue. Shared: the tiles' sequence
+// counters and tile statistics. What grows past this during a batch depends on the geometry:
+// triangles clipped into several faces, bin entries (faces x tiles touched), coverage masks and
+// their spans.
 struct DrawMemoryPlan {
     int workers = 0, tiles = 0;
+    int slots = 1;                  // batches in flight: 2 when batches overlap, else 1
+    int chunks = 1;                 // front-end chunks of a batch
     size_t batch_triangles = 0;     // the batch size of the draw
     size_t reserved_triangles = 0;  // faces reserved per batch: min(batch, the draw's triangles)
     int varying_count = 0;
     size_t shading_stride = 0;
     bool tile_stats = false;
 
-    // Triangles of worker w's slice of a full batch (the draw's split of a batch).
-    size_t slice(int w) const {
-        const size_t n = reserved_triangles, k = size_t(workers);
-        return n * size_t(w + 1) / k - n * size_t(w) / k;
+    // Triangles of chunk c of a full batch.
+    size_t chunk(int c) const {
+        const size_t n = reserved_triangles, k = size_t(chunks);
+        return n * size_t(c + 1) / k - n * size_t(c) / k;
     }
     size_t cache_floats() const;
-    size_t grid_bytes() const;          // shared by the workers
+    size_t shared_bytes() const;        // the tiles' sequences, tile statistics, the slot list
+    size_t slot_fixed_bytes() const;    // per slot, whatever the batch
     size_t worker_fixed_bytes() const;  // per worker, whatever the batch
-    size_t bytes_per_triangle() const;  // faces and shading of one reserved triangle
-    size_t fixed_bytes() const;         // all but the faces: grid_bytes + workers x fixed
-    size_t total_bytes() const { return fixed_bytes() + reserved_triangles * bytes_per_triangle(); }
+    size_t bytes_per_triangle() const;  // faces and shading of one reserved triangle in a slot
+    size_t fixed_bytes() const;         // all but the faces
+    size_t total_bytes() const {
+        return fixed_bytes() + size_t(slots) * reserved_triangles * bytes_per_triangle();
+    }
 };
 
 // The plan of a draw of `triangles` triangles in batches of `batch` to a width x height target.
+// Batches overlap (two slots) when there are several and no memory budget: under a budget each
+// batch is rasterized whole before any of it is shaded, so that the growth is checked first.
 DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
                                 size_t triangles, int varying_count, size_t shading_stride);
+
+// Front-end chunks of a batch: one per worker alone; with several, enough that a worker slowed
+// by another process leaves little for the others to wait for, but not so small that the
+// vertex cache loses its reuse at each chunk's start.
+int chunks_per_batch(int workers, size_t batch_triangles);
 
 // Triangles per batch when the configuration leaves it open: enough that each worker's share
 // of faces, bins and vertex cache fills about its L2 cache (seed Figure 4.1).
@@ -54,10 +67,9 @@ Status choose_draw_plan(const PipelineContext& context, int width, int height, s
 Result<size_t> required_memory_bytes(const PipelineContext& context, int width, int height,
                                      size_t triangles, int varying_count, size_t shading_stride);
 
-// Sizes the buffers as plan_draw_memory describes them: the grid and the workers' per-tile bins
-// for the target, the vertex caches (reset), and face and shading buffers for
-// `reserved_triangles` per batch. Throws std::bad_alloc.
-void prepare_draw(PipelineContext& context, int width, int height, int varying_count,
-                  size_t shading_stride, size_t reserved_triangles = 0);
+// Sizes the buffers as `plan` describes them: the grid, the slots with their chunks' per-tile
+// bins and their queues for the target, the vertex caches (reset), and face and shading buffers
+// for the plan's reserved triangles per batch. Throws std::bad_alloc.
+void prepare_draw(PipelineContext& context, int width, int height, const DrawMemoryPlan& plan);
 
 }  // namespace tessera::detail

@@ -1,5 +1,6 @@
-// The fast pipeline's state between and during draws: worker threads, the tile grid with its
-// per-worker bins and active-tile queue, per-worker face buffers and coverage-mask buffers.
+// The fast pipeline's state between and during draws: worker threads with their vertex caches
+// and coverage-mask buffers, the tile grid, and the batches in flight with their chunks' faces
+// and bins and their active-tile queues.
 // Private to the library: the kernels compiled for a shader see only kernel/stage_io.h.
 #pragma once
 
@@ -56,13 +57,8 @@ inline constexpr size_t kCoverageSegmentBytes =
 struct alignas(128) WorkerState {
     DrawStats stats;  // of the current draw
 
-    FaceBuffer faces;  // this batch's faces of the worker's slice
-
-    // bins[tile]: this worker's faces touching the tile, in submission order; the top bit marks
-    // a tile the face covers entirely.
-    std::vector<std::vector<uint32_t>> bins;
-    std::vector<uint32_t> binned_tiles;  // tiles with a non-empty bin, to clear them cheaply
-
+    // The masks of the tile being rasterized (all of a batch's tiles this worker rasterizes when
+    // the rasterization and fragment phases are apart).
     CoverageBuffer coverage;
 
     // Direct-mapped post-transform vertex cache: tag = vertex index, data laid out by the shader.
@@ -70,34 +66,68 @@ struct alignas(128) WorkerState {
     std::vector<float> cache_data;
     std::vector<VertexClass> cache_class;
 
-    // Counters of the current batch.
+    // Counters, and the time spent in each stage, since they were last collected.
     uint64_t cache_lookups = 0, cache_hits = 0;
     uint64_t binned = 0, bin_entries = 0;
     uint64_t masks_tile = 0, masks_block = 0, masks_partial = 0;
     ShadeCounters shaded;
-    double vertex_ms = 0, binning_ms = 0;
+    double vertex_ms = 0, binning_ms = 0, raster_ms = 0, fragment_ms = 0;
 };
 
 inline constexpr uint32_t kBinAccepted = 1u << 31;
 
+// The faces of one chunk of a batch (a contiguous range of its triangles, shaded by whichever
+// worker took it) and their bins. A batch's chunks are rasterized in chunk order, which is
+// submission order.
+struct BinnedChunk {
+    FaceBuffer faces;
+    // bins[tile]: the chunk's faces touching the tile, in submission order; the top bit marks a
+    // tile the face covers entirely.
+    std::vector<std::vector<uint32_t>> bins;
+    std::vector<uint32_t> binned_tiles;  // tiles with a non-empty bin, to clear them cheaply
+};
+
+// The size of the target in tiles.
 struct TileGrid {
     int tile_size = 64, tile_shift = 6;
     int width = 0, height = 0;  // target size in pixels
     int columns = 0, rows = 0;
 
-    // Per tile: whether it is already on the queue this batch, and the masks the rasterizer
-    // left for the fragment stage (in rasterization order, possibly over several segments).
-    std::unique_ptr<std::atomic<uint8_t>[]> queued;
-    std::vector<std::vector<CoverageSpan>> masks;
-
-    std::vector<uint32_t> queue;  // active tiles, in the order they were first binned
-    std::atomic<uint32_t> queue_size{0};
-    std::atomic<uint32_t> next_tile{0};  // the work queue's head
-
-    void resize(int target_width, int target_height);
     int tile_count() const { return columns * rows; }
     int columns_for(int target_width) const { return (target_width + tile_size - 1) >> tile_shift; }
     int rows_for(int target_height) const { return (target_height + tile_size - 1) >> tile_shift; }
+};
+
+// A batch's active tiles (seed section 3.2): each tile once, in the order it was first binned,
+// with the masks the rasterizer left for the fragment stage.
+struct TileQueue {
+    // Per tile: whether it is already on the queue, and its masks (in rasterization order,
+    // possibly over several segments).
+    std::unique_ptr<std::atomic<uint8_t>[]> queued;
+    std::vector<std::vector<CoverageSpan>> masks;
+
+    std::vector<uint32_t> tiles;
+    std::atomic<uint32_t> size{0};
+    std::atomic<uint32_t> next{0};  // the phases' work queue head
+};
+
+// One batch in flight: its chunks' faces and bins, its tile queue, and what the overlapped
+// schedule (pipeline/overlapped_batches.cpp) keeps of it. Batch k uses slot k % slot count.
+struct BatchSlot {
+    std::vector<BinnedChunk> chunks;
+    std::vector<const FaceBuffer*> chunk_faces;  // &chunks[c].faces, for the fragment stage
+    TileQueue queue;
+
+    // The overlapped schedule's: the batch the slot holds (it is free for that batch's front
+    // end once the batch before it in the slot is done), its chunks done, its tile count and
+    // each tile's place in that tile's sequence of batches (set when the front end is done),
+    // tiles claimed (batch << 32 | next index) and tiles done.
+    std::atomic<size_t> holds{0};
+    std::atomic<int> chunks_done{0};
+    std::atomic<uint32_t> active{0};
+    std::vector<uint32_t> ticket;
+    std::atomic<uint64_t> claim{0};
+    std::atomic<uint32_t> tiles_done{0};
 };
 
 // Opt-in per-tile statistics (Pipeline::set_tile_stats_enabled): one entry per tile of the grid
@@ -117,14 +147,18 @@ struct PipelineContext {
     PipelineConfig config;
     simd::Isa isa;  // of the library's rasterizer and the registered shaders' kernels
     // rasterize_tile compiled for `isa` (raster/rasterizer.h).
-    void (*rasterizer)(uint32_t tile, PipelineContext& context, WorkerState& out);
+    void (*rasterizer)(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
     ThreadPool pool;
     std::vector<WorkerState> workers;
     TileGrid grid;
+    std::vector<std::unique_ptr<BatchSlot>> slots;  // sized by prepare_draw
+    // Per tile, for the overlapped schedule: how many batches have had the tile active (so far
+    // published) and how many of those are done, counted over the draws to this grid.
+    std::vector<uint32_t> tile_activations;
+    std::unique_ptr<std::atomic<uint32_t>[]> tile_completed;
     PipelineCounters counters;
     TileStatsState tile_stats;
-    size_t last_batch_triangles = 0;              // the batch size the last draw used
-    std::vector<const FaceBuffer*> worker_faces;  // &workers[w].faces, for the fragment stage
+    size_t last_batch_triangles = 0;  // the batch size the last draw used
 
     PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa);
 };
@@ -138,8 +172,11 @@ size_t held_memory_bytes(const PipelineContext& context);
 // starts as on a new pipeline.
 void release_draw_buffers(PipelineContext& context);
 
-// Resets bins, queue and coverage for the next batch.
-void begin_batch(PipelineContext& context);
+// Empties a slot's bins, faces and queue for the batch `batch`.
+void reset_slot(BatchSlot& slot, size_t batch);
+
+// Resets every slot (for batches 0, 1, ...), the workers' coverage and the tiles' sequences.
+void reset_batches(PipelineContext& context);
 
 // With tile statistics enabled, after prepare_draw: the per-tile entries for the draw's target
 // (zeroed when the target differs from the previous draw's). Throws std::bad_alloc.

@@ -1,4 +1,4 @@
-// Rasterization (seed section 3.3): per tile, the faces of every worker's bin in worker order;
+// Rasterization (seed section 3.3): per tile, the faces of every chunk's bin in chunk order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
 // pixels at a time. Faces of a few pixels skip the block bounds: their three edges are tested
 // together on the lanes that meet the face's box. Output: coverage masks for the fragment stage.
@@ -174,25 +174,24 @@ class MaskWriter {
 };
 
 template <int N>
-void rasterize_tile_lanes(uint32_t tile, PipelineContext& context, WorkerState& out) {
-    TileGrid& grid = context.grid;
+void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out) {
     const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
     const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
     const int px1 = std::min(px0 + grid.tile_size, grid.width) - 1;
     const int py1 = std::min(py0 + grid.tile_size, grid.height) - 1;
-    MaskWriter writer(out.coverage, grid.masks[tile]);
+    MaskWriter writer(out.coverage, batch.queue.masks[tile]);
 
-    for (size_t w = 0; w < context.workers.size(); ++w) {
-        const WorkerState& worker = context.workers[w];
-        for (const uint32_t entry : worker.bins[tile]) {
+    for (size_t c = 0; c < batch.chunks.size(); ++c) {
+        const BinnedChunk& chunk = batch.chunks[c];
+        for (const uint32_t entry : chunk.bins[tile]) {
             const uint32_t index = entry & ~kBinAccepted;
-            const uint32_t face_id = uint32_t(w) << kFaceIndexBits | index;
+            const uint32_t face_id = uint32_t(c) << kFaceIndexBits | index;
             if (entry & kBinAccepted) {
                 writer.emit(~0ull, face_id, px0, py0, MaskKind::tile);
                 ++out.masks_tile;
                 continue;
             }
-            const RasterFace& face = worker.faces.raster[index];
+            const RasterFace& face = chunk.faces.raster[index];
             const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);

@@ -9,14 +9,16 @@
 
 namespace tessera::detail {
 
-// Every worker's bin of the tile in worker order (submission order), emitting coverage masks
-// into `out` and recording their spans for the tile. All of them emit the same masks.
-using RasterizeTile = void (*)(uint32_t tile, PipelineContext& context, WorkerState& out);
+// Every chunk's bin of the tile in the batch, in chunk order (submission order), emitting
+// coverage masks into `out` and recording their spans in the batch's queue. All of them emit the
+// same masks.
+using RasterizeTile = void (*)(uint32_t tile, const TileGrid& grid, BatchSlot& batch,
+                               WorkerState& out);
 
-void rasterize_tile_scalar(uint32_t tile, PipelineContext& context, WorkerState& out);
-void rasterize_tile_sse4(uint32_t tile, PipelineContext& context, WorkerState& out);
-void rasterize_tile_avx2(uint32_t tile, PipelineContext& context, WorkerState& out);
-void rasterize_tile_avx512(uint32_t tile, PipelineContext& context, WorkerState& out);
+void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
+void rasterize_tile_sse4(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
+void rasterize_tile_avx2(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
+void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
 
 inline RasterizeTile rasterizer_for(simd::Isa isa) {
     switch (isa) {
@@ -33,8 +35,9 @@ inline RasterizeTile rasterizer_for(simd::Isa isa) {
 }
 
 // With the pipeline's rasterizer.
-inline void rasterize_tile(uint32_t tile, PipelineContext& context, WorkerState& out) {
-    context.rasterizer(tile, context, out);
+inline void rasterize_tile(const PipelineContext& context, uint32_t tile, BatchSlot& batch,
+                           WorkerState& out) {
+    context.rasterizer(tile, context.grid, batch, out);
 }
 
 }  // namespace tessera::detail

@@ -15,8 +15,8 @@ TESSERA_TARGET_PUSH("sse4.1")
 
 namespace tessera::detail {
 
-void rasterize_tile_sse4(uint32_t tile, PipelineContext& context, WorkerState& out) {
-    rasterize_tile_lanes<4>(tile, context, out);
+void rasterize_tile_sse4(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out) {
+    rasterize_tile_lanes<4>(tile, grid, batch, out);
 }
 
 }  // namespace tessera::detail

@@ -66,18 +66,24 @@ void expect_superset_with(const BinCase& c, int tile_size, const std::vector<cha
     grid.tile_size = tile_size;
     grid.tile_shift = 0;
     while ((1 << grid.tile_shift) < tile_size) ++grid.tile_shift;
-    grid.resize(c.width, c.height);
+    grid.width = c.width, grid.height = c.height;
+    grid.columns = grid.columns_for(c.width), grid.rows = grid.rows_for(c.height);
+    const size_t tiles = size_t(grid.tile_count());
+    detail::BinnedChunk chunk;
+    chunk.bins.resize(tiles);
+    detail::TileQueue queue;
+    queue.queued = std::make_unique<std::atomic<uint8_t>[]>(tiles);
+    queue.tiles.resize(tiles);
     detail::WorkerState worker;
-    worker.bins.resize(size_t(grid.tile_count()));
-    detail::bin_face(face, 0, worker, grid);
+    detail::bin_face(face, 0, grid, chunk, queue, worker);
 
-    std::vector<int> binned(size_t(grid.tile_count()), 0);  // 0 no, 1 partial, 2 accepted
-    for (uint32_t t : worker.binned_tiles) {
-        ASSERT_EQ(worker.bins[t].size(), 1u);
-        binned[t] = worker.bins[t][0] & detail::kBinAccepted ? 2 : 1;
+    std::vector<int> binned(tiles, 0);  // 0 no, 1 partial, 2 accepted
+    for (uint32_t t : chunk.binned_tiles) {
+        ASSERT_EQ(chunk.bins[t].size(), 1u);
+        binned[t] = chunk.bins[t][0] & detail::kBinAccepted ? 2 : 1;
     }
     // Every binned tile is on the queue exactly once.
-    ASSERT_EQ(grid.queue_size.load(), uint32_t(worker.binned_tiles.size()));
+    ASSERT_EQ(queue.size.load(), uint32_t(chunk.binned_tiles.size()));
 
     for (int ty = 0; ty < grid.rows; ++ty) {
         for (int tx = 0; tx < grid.columns; ++tx) {

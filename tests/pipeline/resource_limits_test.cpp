@@ -97,7 +97,9 @@ TEST(MemoryBudget, RequiredBytesAreExactlyWhatADrawSizesUpFront) {
     ASSERT_TRUE(p);
     EXPECT_LT(required(*p, 64, 64, 10), required(*p, 512, 512, 10));
     EXPECT_LT(required(*p, 64, 64, 10), required(*p, 64, 64, 500));
-    EXPECT_EQ(required(*p, 64, 64, 1000), required(*p, 64, 64, 100000));  // one batch's worth
+    // One batch's worth, and two batches' worth once there are several (they overlap).
+    EXPECT_LT(required(*p, 64, 64, 1000), required(*p, 64, 64, 1001));
+    EXPECT_EQ(required(*p, 64, 64, 1001), required(*p, 64, 64, 100000));
     EXPECT_FALSE(p->required_memory_bytes<SceneShader>(0, 64, 1).ok());
     EXPECT_FALSE(p->required_memory_bytes<SceneShader>(64, kMaxImageSize + 1, 1).ok());
 }

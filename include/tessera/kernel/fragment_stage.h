@@ -100,7 +100,7 @@ class TileShader {
                 if (i + kPrefetchDistance < span.count)
                     prefetch_depth(span.masks[i + kPrefetchDistance]);
                 const FaceBuffer& owner = *job_.faces[m.face >> kFaceIndexBits];
-                const size_t index = m.face & (kMaxFacesPerWorker - 1);
+                const size_t index = m.face & (kMaxFacesPerChunk - 1);
                 const auto& face = *reinterpret_cast<const FaceShading<K>*>(owner.shading.data() +
                                                                             index * owner.stride);
                 if (m.kind == MaskKind::tile) {

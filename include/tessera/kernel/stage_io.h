@@ -30,7 +30,7 @@ struct ShadingByte {
     ShadingByte() {}  // NOLINT: deliberately leaves `value` unset
 };
 
-// One worker's faces of the current batch: for face i, raster[i] for binning and rasterization,
+// One chunk's faces of a batch: for face i, raster[i] for binning and rasterization,
 // and the shader's plane equations (FaceShading<K>) at shading[i * stride].
 struct FaceBuffer {
     std::vector<RasterFace> raster;
@@ -50,16 +50,16 @@ enum class MaskKind : uint8_t {
     partial,  // some pixels of one block: `bits`, bit y * 8 + x
 };
 
-// One coverage mask; faces are named by worker and index in that worker's face buffer.
+// One coverage mask; faces are named by chunk and index in that chunk's face buffer.
 struct CoverageMask {
     uint64_t bits;
-    uint32_t face;              // worker << 24 | index
+    uint32_t face;              // chunk << 24 | index
     uint16_t block_x, block_y;  // block origin in pixels (tile origin for MaskKind::tile)
     MaskKind kind;
 };
 
 inline constexpr uint32_t kFaceIndexBits = 24;
-inline constexpr uint32_t kMaxFacesPerWorker = 1u << kFaceIndexBits;
+inline constexpr uint32_t kMaxFacesPerChunk = 1u << kFaceIndexBits;
 
 // Consecutive masks of one tile, in rasterization order.
 struct CoverageSpan {
@@ -74,7 +74,7 @@ struct CoverageSpan {
 inline constexpr uint32_t kVertexCacheSize = 2048;
 inline constexpr uint32_t kNoVertex = ~0u;
 
-// The vertex stage of one worker's slice [begin, end) of a batch: the vertices shaded through
+// The vertex stage of one chunk [begin, end) of a batch: the vertices shaded through
 // the worker's direct-mapped cache (kVertexCacheSize entries of 4 + K floats, tagged by index),
 // with each cached vertex's classification (VertexClass) beside it, every triangle set up, and
 // the faces to rasterize appended to `faces`.
@@ -103,7 +103,7 @@ enum class DepthMode { none, less, any };
 
 // What the fragment stage needs to shade the tiles of one batch.
 struct TileJob {
-    const FaceBuffer* const* faces;  // per worker, indexed by a mask's face >> kFaceIndexBits
+    const FaceBuffer* const* faces;  // per chunk, indexed by a mask's face >> kFaceIndexBits
     int tile_size;
     const Framebuffer* target;
     DepthFunc depth_func;

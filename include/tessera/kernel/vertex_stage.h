@@ -1,4 +1,4 @@
-// The vertex stage (seed section 3.1) of one worker's slice of a batch: indices through a
+// The vertex stage (seed section 3.1) of one chunk of a batch: indices through a
 // direct-mapped post-transform vertex cache to the user's vertex shader (the cache also keeps
 // each vertex's outcode and window position, so a shared vertex is classified once); triangles
 // whose corners are all inside the clip volume wait in a list and are culled and bounded a lane
