@@ -178,7 +178,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
         reset_slot(slot, k);
         for (WorkerState& w : context.workers) w.coverage.clear();
         std::atomic<int> next_chunk{0};
-        context.pool.run([&](int w) {
+        context.pool.run_shared([&](int w) {
             WorkerState& worker = context.workers[size_t(w)];
             for (int c; (c = next_chunk.fetch_add(1)) < chunks;)
                 work.front_end(k, c, context.grid, slot, worker);
@@ -187,7 +187,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
 
         const uint32_t active = queue.size.load();
         auto start = std::chrono::steady_clock::now();
-        context.pool.run([&](int w) {
+        context.pool.run_shared([&](int w) {
             WorkerState& worker = context.workers[size_t(w)];
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
                 const auto tile_start = std::chrono::steady_clock::now();
@@ -202,7 +202,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
         queue.next.store(0);
         const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, work.target,
                           work.state.depth_func};
-        context.pool.run([&](int w) {
+        context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
                 const uint32_t tile = queue.tiles[i];

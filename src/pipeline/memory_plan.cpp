@@ -62,7 +62,9 @@ DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int h
     plan.tiles = context.grid.columns_for(width) * context.grid.rows_for(height);
     plan.batch_triangles = batch;
     plan.reserved_triangles = std::min(batch, triangles);
-    plan.slots = context.config.memory_budget_bytes == 0 && triangles > batch ? 2 : 1;
+    // Overlap needs a second worker and a second batch; a budget keeps the batches apart.
+    plan.slots =
+        context.config.memory_budget_bytes == 0 && plan.workers > 1 && triangles > batch ? 2 : 1;
     plan.chunks = chunks_per_batch(plan.workers, plan.reserved_triangles);
     plan.varying_count = varying_count;
     plan.shading_stride = shading_stride;

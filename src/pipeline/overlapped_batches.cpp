@@ -164,7 +164,7 @@ class OverlappedBatches {
 
 void run_batches_overlapped(PipelineContext& context, const DrawWork& work, DrawStats& stats) {
     OverlappedBatches schedule(context, work);
-    context.pool.run([&](int w) { schedule.run_worker(context.workers[size_t(w)]); });
+    context.pool.run_shared([&](int w) { schedule.run_worker(context.workers[size_t(w)]); });
     collect_counters(context, stats, work.batches, schedule.tiles_active());
 }
 

@@ -27,9 +27,16 @@ class ThreadPool {
     int size() const { return workers_; }
     void run(const std::function<void(int worker)>& fn);
 
+    // For work that any subset of the workers can finish (a shared queue the caller drains
+    // too): the caller runs fn(0); the others run it if they start before the caller's part
+    // returns, and those that do are waited for. A worker that another process keeps off its core
+    // when the job is posted thus never delays the caller.
+    void run_shared(const std::function<void(int worker)>& fn);
+
   private:
     void worker_loop(int worker);
     void call(const std::function<void(int)>& fn, int worker);
+    bool enter_shared(uint64_t generation);
 
     int workers_;
     // Spinning only pays while every worker has a core of its own; with more workers than
@@ -37,8 +44,12 @@ class ThreadPool {
     int spin_limit_;
     std::vector<std::thread> threads_;
     const std::function<void(int)>* job_ = nullptr;
+    bool shared_ = false;  // the job is run_shared's
     std::atomic<uint64_t> generation_{0};
     std::atomic<int> remaining_{0};
+    // run_shared's: the job's generation (high 32 bits), closed (bit 31), workers that entered.
+    std::atomic<uint64_t> entry_{0};
+    std::atomic<uint32_t> left_{0};  // entered workers that have returned
     std::atomic<bool> stopping_{false};
     std::exception_ptr error_;  // the first exception of the current run, under mutex_
     std::mutex mutex_;
