@@ -45,6 +45,7 @@ add_library(tessera STATIC
   src/pipeline/memory_plan.cpp
   src/pipeline/draw_loop.cpp
   src/pipeline/overlapped_batches.cpp
+  src/pipeline/clear_target.cpp
   src/pipeline/pipeline.cpp
 )
 add_library(tessera::tessera ALIAS tessera)

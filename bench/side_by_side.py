@@ -21,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 
 def log(message):
@@ -56,6 +57,32 @@ def run_renderer(binary, scene, size, frames, threads, extra=(), out_png=None, e
             os.unlink(stats_path)
         except OSError:
             pass
+
+
+class BusyCore:
+    """A process that keeps one core busy (the last one) while a renderer runs: what another
+    tenant of the machine does. Pure computation, nothing written anywhere."""
+
+    def __enter__(self):
+        cpu = max(os.sched_getaffinity(0))
+        self.proc = subprocess.Popen(
+            [sys.executable, "-c", "while True: pass"],
+            preexec_fn=lambda: os.sched_setaffinity(0, {cpu}))
+        time.sleep(0.2)  # running before the renderer starts
+        return self
+
+    def __exit__(self, *exc):
+        self.proc.kill()
+        self.proc.wait()
+        return False
+
+
+def contended(fn):
+    """fn run with one core kept busy by another process."""
+    def run(r):
+        with BusyCore():
+            return fn(r)
+    return run
 
 
 def interleaved(configs, rounds, label=""):
@@ -157,6 +184,9 @@ def main():
     p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     p.add_argument("--out-dir", required=True)
     p.add_argument("--machine", default="", help="a line describing the machine, for the table")
+    p.add_argument("--contended", action="store_true",
+                   help="also run each renderer with one core kept busy by another process, "
+                        "interleaved with its quiet runs, and print how much each slows down")
     args = p.parse_args()
 
     os.makedirs(args.out_dir, exist_ok=True)
@@ -185,6 +215,8 @@ def main():
                                 out_png=g_png if r == 0 else None)
 
         configs = [("tessera", tessera)] + ([("llvmpipe", gl)] if have_gl else [])
+        if args.contended:
+            configs += [(key + "_busy", contended(fn)) for key, fn in list(configs)]
         runs = interleaved(configs, args.rounds, sc["label"])
         t_ms = median_frame_ms(runs["tessera"])
         row = {"scene": sc["label"], "path": sc["path"] or "(built-in demo)", "size": sc["size"],
@@ -199,8 +231,12 @@ def main():
                         "llvmpipe_peak_rss_kib":
                             median_of(s.get("peak_rss_kib") for s in runs["llvmpipe"])})
             gl_string = gl_string or gl_renderer_string(runs["llvmpipe"])
+            if args.contended:
+                row["llvmpipe_busy_ms"] = median_frame_ms(runs["llvmpipe_busy"])
             if have_cmp:
                 row["image"] = compare_images(args.compare, t_png, g_png)
+        if args.contended:
+            row["tessera_busy_ms"] = median_frame_ms(runs["tessera_busy"])
         rows.append(row)
         raw.append({"scene": sc, "row": row,
                     "runs": {k: [{kk: vv for kk, vv in s.items() if kk != "stderr"} for s in v]
@@ -231,6 +267,24 @@ def main():
         else:
             lines.append("| %s | %s | %s | %s | not built | n/a | n/a | n/a |" % (
                 r["scene"], "{:,}".format(r["triangles"]), r["size"], fmt_ms(r["tessera_ms"])))
+    if args.contended:
+        lines += ["", "**With one core busy** (another process spinning on the last CPU during "
+                  "the run; slowdown = busy / quiet median, each renderer against itself):", "",
+                  "| Scene | Tessera quiet ms | Tessera busy ms | Tessera slowdown | "
+                  "llvmpipe quiet ms | llvmpipe busy ms | llvmpipe slowdown | "
+                  "slowdown ratio (Tessera / llvmpipe) | llvmpipe / Tessera, busy |",
+                  "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+        for r in rows:
+            t_slow = r["tessera_busy_ms"] / r["tessera_ms"]
+            if have_gl:
+                g_slow = r["llvmpipe_busy_ms"] / r["llvmpipe_ms"]
+                lines.append("| %s | %s | %s | %.2fx | %s | %s | %.2fx | %.2f | %.2fx |" % (
+                    r["scene"], fmt_ms(r["tessera_ms"]), fmt_ms(r["tessera_busy_ms"]), t_slow,
+                    fmt_ms(r["llvmpipe_ms"]), fmt_ms(r["llvmpipe_busy_ms"]), g_slow,
+                    t_slow / g_slow, r["llvmpipe_busy_ms"] / r["tessera_busy_ms"]))
+            else:
+                lines.append("| %s | %s | %s | %.2fx | n/a | n/a | n/a | n/a | n/a |" % (
+                    r["scene"], fmt_ms(r["tessera_ms"]), fmt_ms(r["tessera_busy_ms"]), t_slow))
     footer = ["", "Medians over all timed frames of %d interleaved rounds per renderer, "
               "%d threads each (tessera-render --threads, llvmpipe LP_NUM_THREADS); ratio > 1: "
               "Tessera is faster. Measured %s%s." %

@@ -5,25 +5,29 @@
 # interleaved repeats and prints a markdown table (frame-time medians, ratio, identical pixels,
 # PSNR). The table and the raw JSON go to build/bench-llvmpipe/.
 #
-# Usage: scripts/bench-vs-llvmpipe.sh [--quick] [--threads N] [--rounds R]
+# Usage: scripts/bench-vs-llvmpipe.sh [--quick] [--threads N] [--rounds R] [--contended]
 #   --quick      2 rounds and fewer frames (a few minutes instead of about ten)
 #   --threads N  worker threads for both renderers (default: all hardware threads)
+#   --contended  also run both with one core kept busy by another process, and print each
+#                renderer's slowdown (twice as long)
 # Environment: BENCH_BUILD_DIR overrides the build directory (default build/bench-llvmpipe).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
 
 quick=0
+contended=()
 threads=$(jobs)
 rounds=5
 while [ $# -gt 0 ]; do
     case "$1" in
         --quick) quick=1 ;;
+        --contended) contended=(--contended) ;;
         --threads) threads="$2"; shift ;;
         --threads=*) threads="${1#*=}" ;;
         --rounds) rounds="$2"; shift ;;
         --rounds=*) rounds="${1#*=}" ;;
-        -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+        -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
         *) echo "bench-vs-llvmpipe.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
     esac
     shift
@@ -86,5 +90,6 @@ machine="$cpu, $(nproc) hardware threads, Mesa $mesa"
 
 echo "== Measuring: $rounds interleaved rounds, $threads threads ==" >&2
 python3 bench/side_by_side.py --tessera "$render" --gl "$gl" --compare "$compare" \
-    --rounds "$rounds" --threads "$threads" --out-dir "$build" --machine "$machine" "${args[@]}"
+    --rounds "$rounds" --threads "$threads" --out-dir "$build" --machine "$machine" \
+    "${contended[@]}" "${args[@]}"
 echo "Wrote $build/side_by_side.md and $build/side_by_side.json" >&2

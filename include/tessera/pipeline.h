@@ -1,17 +1,21 @@
 // The fast pipeline: the seed paper's multithreaded, sort-middle, tile-based rasterizer.
 //
 //   draw -> batches of triangles (sized for the L2 cache)
-//        -> vertex stage, per worker thread: vertex cache, shader, clip, setup, face buffer
-//        -> binning, per worker: tiles trivially rejected / accepted / partial, own bins
-//        == barrier ==
-//        -> rasterization, per tile (atomic queue): bins in worker order, 8x8 blocks, lanes,
-//           coverage masks
-//        == barrier ==
-//        -> fragment stage, per tile: masks in order, early depth test, interpolation,
-//           the shader on full lanes, masked writes
+//        -> front end, per chunk of a batch (taken by any worker from a shared counter):
+//           vertex cache, shader, clip, setup, face buffer, binning (tiles trivially
+//           rejected / accepted / partial) into the chunk's own bins
+//        -> back end, per active tile of the batch (taken from the batch's tile queue) once
+//           every chunk is binned: rasterization of the bins in chunk order (8x8 blocks, lanes,
+//           coverage masks), then the fragment stage on the tile's masks (early depth test,
+//           interpolation, the shader on full lanes, masked writes)
+//
+// Batches overlap: while batch k's tiles are shaded, a worker with nothing left of it runs the
+// front end of batch k + 1, and a tile of batch k + 1 is shaded as soon as the same tile of
+// batch k is done. Only the draw's end waits for every worker. (Under a memory budget each
+// batch runs as the seed's three phases with a barrier between them; see draw.)
 //
 // It covers exactly the pixels the reference pipeline covers (the same clipping and
-// fixed-point setup) and gives the same picture for every thread count and tile size.
+// fixed-point setup) and gives the same picture for every thread count, tile and batch size.
 // The calling thread works as worker 0 during a draw, so `threads = 2` uses the caller plus
 // one pool thread.
 #pragma once
@@ -62,16 +66,22 @@ class Pipeline {
     //
     // Out of memory (std::bad_alloc in any worker, a shader's included) stops the draw with
     // out_of_memory; the buffers are released. Any other exception thrown by the shader, in
-    // whichever worker thread, stops the draw: every worker finishes its part of the current
-    // phase, and the first exception is rethrown here, on the calling thread, as a loop over
-    // the triangles would throw it. The target may be partly drawn. After either the pipeline
-    // is usable and destroys cleanly.
+    // whichever worker thread, stops the draw: every worker finishes its current task, and the
+    // first exception is rethrown here, on the calling thread, as a loop over the triangles would
+    // throw it. The target may be partly drawn. After either the pipeline is usable and destroys
+    // cleanly.
     template <Shader S>
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
         return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(), indices,
                          state, target);
     }
+
+    // Fills the target's colour image with `colour` (converted as the fragment stage's writes
+    // are) and its depth image with `depth`, whichever of the two it has, split over the
+    // workers. Errors (invalid_argument, nothing written): no image, an empty one, or two of
+    // different sizes.
+    Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
 
     // The instruction set of the library's kernels and of every shader declared with
     // TESSERA_DECLARE_SHADER_KERNELS (isa_kernels.h): the best the CPU has, at most

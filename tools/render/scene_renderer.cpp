@@ -182,13 +182,18 @@ BaseColor SceneRenderer::base_color(int material) const {
 Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
     DrawStats stats;
     if (shadow_.empty()) return stats;
-    shadow_.clear(1.0f);
+    const Framebuffer shadow_target{nullptr, &shadow_};
+    if (pipeline) {
+        if (Status s = pipeline->clear(shadow_target, vec4(), 1.0f); !s.ok()) return s;
+    } else {
+        shadow_.clear(1.0f);
+    }
     DrawState state;
     state.cull = CullMode::none;
     state.color_write = false;
     const DepthOnlyShader shader{light_view_projection_};
     for (const DrawBatch& batch : flat_.batches) {
-        Result<DrawStats> s = draw(pipeline, shader, batch, state, Framebuffer{nullptr, &shadow_});
+        Result<DrawStats> s = draw(pipeline, shader, batch, state, shadow_target);
         if (!s.ok()) return s.status();
         stats += *s;
     }
@@ -197,8 +202,14 @@ Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
 
 Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
     const vec3& bg = settings_.background;
-    color_.clear(vec4(bg.x, bg.y, bg.z, 1.0f));
-    depth_.clear(1.0f);
+    const vec4 background(bg.x, bg.y, bg.z, 1.0f);
+    if (pipeline) {
+        if (Status s = pipeline->clear(Framebuffer{&color_, &depth_}, background, 1.0f); !s.ok())
+            return s;
+    } else {
+        color_.clear(background);
+        depth_.clear(1.0f);
+    }
     return for_each_main_draw(
         [&](const auto& shader, const DrawBatch& batch, const DrawState& state,
             const Framebuffer& target) { return draw(pipeline, shader, batch, state, target); });
