@@ -129,10 +129,10 @@ class StageRig {
     void vertex_and_bin_all() {
         reset_batches(*context_);
         worker().cache_tags.assign(kVertexCacheSize, kNoVertex);
-        worker().stats = {};
+        stats_ = {};
         worker().vertex_ms = worker().binning_ms = 0;
         vertex_and_bin(kernels_, &shader_, work_.vertices.data(), indices_, 0, triangles_,
-                       DrawState{}, shape_, context_->grid, chunk(), queue(), worker());
+                       DrawState{}, shape_, context_->grid, chunk(), queue(), worker(), stats_);
     }
 
     // Binning again over the same faces: bins and the tile queue emptied, faces kept.
@@ -176,6 +176,7 @@ class StageRig {
 
   private:
     const ShaderKernels& kernels_;  // the rig's ISA's
+    DrawStats stats_;
     const Workload& work_;
     Indices indices_{std::span<const uint32_t>(work_.indices)};
     size_t triangles_;  // the batch: the workload's first triangles

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "tessera/draw.h"
 #include "tessera/image.h"
@@ -77,10 +78,33 @@ class Pipeline {
                          state, target);
     }
 
+    // Records the draw to run at the next finish() (or the next draw), and returns at once:
+    // draws recorded one after another to the same target then run as one schedule, the next
+    // one's batches starting while the last tiles of the one before are shaded, so no worker
+    // waits at the end of each. Until finish() returns, the shader, the vertices, the indices'
+    // memory and the target's images must stay alive and unchanged, and the target must not be
+    // read: nothing of the draw may have been done yet. A draw to another target waits for
+    // every draw recorded before it (it may sample their target). Errors the draw would report
+    // for its arguments (validate_draw's) are returned here, and nothing is recorded.
+    template <Shader S>
+    Status submit(const S& shader, std::span<const typename S::Vertex> vertices, Indices indices,
+                  const DrawState& state, const Framebuffer& target) {
+        return submit_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(), indices,
+                           state, target);
+    }
+    // Runs the recorded draws in order and returns their stats, in order (with those of draws
+    // that a draw() ran early, see below), or the first error (out_of_memory, or a budget's
+    // refusal: the draws after it are not done). A shader's exception is rethrown here. draw()
+    // with draws recorded runs them first, in one schedule with itself, and returns its own
+    // stats; theirs wait for finish().
+    Result<std::vector<DrawStats>> finish();
+    size_t pending_draws() const;
+
     // Fills the target's colour image with `colour` (converted as the fragment stage's writes
     // are) and its depth image with `depth`, whichever of the two it has, split over the
-    // workers. Errors (invalid_argument, nothing written): no image, an empty one, or two of
-    // different sizes.
+    // workers, after any recorded draws (run first; their stats wait for finish()). Errors
+    // (invalid_argument, nothing written): no image, an empty one, or two of different sizes;
+    // or a recorded draw's.
     Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
 
     // The instruction set of the library's kernels and of every shader declared with
@@ -135,6 +159,9 @@ class Pipeline {
     Result<DrawStats> draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                 const void* vertices, size_t vertex_count, const Indices& indices,
                                 const DrawState& state, const Framebuffer& target);
+    Status submit_with(const detail::ShaderKernels& kernels, const void* shader,
+                       const void* vertices, size_t vertex_count, const Indices& indices,
+                       const DrawState& state, const Framebuffer& target);
     Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
                                              int varying_count, size_t shading_stride) const;
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "pipeline/draw_loop.h"
 #include "pipeline/pipeline_context.h"
 #include "tessera/pipeline.h"
 
@@ -19,6 +20,13 @@ Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float dept
         (target.color->width() != target.depth->width() ||
          target.color->height() != target.depth->height()))
         return {ErrorCode::invalid_argument, "clear: the colour and depth targets differ in size"};
+    if (!context_->pending.empty()) {  // recorded before the clear: they come first
+        std::vector<detail::PendingDraw> draws = std::move(context_->pending);
+        context_->pending.clear();
+        Result<std::vector<DrawStats>> r = detail::run_draws(*context_, draws);
+        if (!r.ok()) return r.status();
+        context_->done.insert(context_->done.end(), r->begin(), r->end());
+    }
     const Rgba8 value = to_rgba8(colour);
     const int width = target.color ? target.color->width() : target.depth->width();
     const int height = target.color ? target.color->height() : target.depth->height();

@@ -42,8 +42,8 @@ void abandon_draw(PipelineContext& context, bool release) {
 
 }  // namespace
 
-void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches,
-                      uint64_t tiles_active, const double* raster_ms, const double* fragment_ms) {
+void collect_counters(PipelineContext& context, size_t batches, uint64_t tiles_active,
+                      const double* raster_ms, const double* fragment_ms) {
     PipelineCounters& c = context.counters;
     double vertex = 0, binning = 0, raster = 0, fragment = 0;
     for (WorkerState& w : context.workers) {
@@ -62,8 +62,6 @@ void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches
         c.fragments_shaded += w.shaded.fragments;
         c.fragments_discarded += w.shaded.discarded;
         c.shader_calls += w.shaded.calls;
-        stats.fragments_shaded += w.shaded.fragments;
-        stats.fragments_discarded += w.shaded.discarded;
     }
     c.simd_width = simd::isa_lanes(context.isa);
     clear_worker_counters(context);
@@ -78,7 +76,7 @@ void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
                     const Indices& indices, size_t begin, size_t end, const DrawState& state,
                     const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
-                    TileQueue& queue, WorkerState& worker) {
+                    TileQueue& queue, WorkerState& worker, DrawStats& stats) {
     const auto start = std::chrono::steady_clock::now();
     VertexJob job{vertices,
                   &indices,
@@ -90,7 +88,7 @@ void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void
                   worker.cache_data.data(),
                   worker.cache_class.data(),
                   &chunk.faces,
-                  &worker.stats};
+                  &stats};
     kernels.shade_vertices(shader, job);
     worker.cache_lookups += job.cache_lookups;
     worker.cache_hits += job.cache_hits;
@@ -107,8 +105,14 @@ void DrawWork::front_end(size_t k, int c, const TileGrid& grid, BatchSlot& slot,
                          WorkerState& worker) const {
     size_t begin = 0, end = 0;
     chunk_range(k, c, int(slot.chunks.size()), begin, end);
-    vertex_and_bin(kernels, shader, vertices, indices, begin, end, state, shape, grid,
-                   slot.chunks[size_t(c)], slot.queue, worker);
+    BinnedChunk& chunk = slot.chunks[size_t(c)];
+    chunk.faces.stride = kernels.shading_stride;  // the chunk is empty: its slot was reset
+    if (worker.cache_draw != index) {             // the cache holds another draw's vertices
+        std::fill(worker.cache_tags.begin(), worker.cache_tags.end(), kNoVertex);
+        worker.cache_draw = index;
+    }
+    vertex_and_bin(kernels, shader, vertices, indices, begin, end, state, shape, grid, chunk,
+                   slot.queue, worker, worker.run_stats[index]);
 }
 
 void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
@@ -118,13 +122,16 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     rasterize_tile(context, tile, slot, worker);
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
-    const uint64_t fragments = worker.shaded.fragments;
+    const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
     const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target, state.depth_func};
     shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
     worker.raster_ms += raster_ms;
     worker.fragment_ms += fragment_ms;
+    DrawStats& stats = worker.run_stats[index];
+    stats.fragments_shaded += worker.shaded.fragments - fragments;
+    stats.fragments_discarded += worker.shaded.discarded - discarded;
     if (tile_stats) {
         tile_stats[tile].raster_ms += raster_ms;
         tile_stats[tile].shade_ms += fragment_ms;
@@ -216,61 +223,74 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
             }
         });
         const double fragment_ms = elapsed_ms(start);
-        collect_counters(context, stats, 1, active, &raster_ms, &fragment_ms);
+        for (const WorkerState& w : context.workers) {
+            stats.fragments_shaded += w.shaded.fragments;
+            stats.fragments_discarded += w.shaded.discarded;
+        }
+        collect_counters(context, 1, active, &raster_ms, &fragment_ms);
     }
     return std::nullopt;
 }
 
 }  // namespace
 
-Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernels,
-                           const void* shader, const void* vertices, size_t vertex_count,
-                           const Indices& indices, const DrawState& state,
-                           const Framebuffer& target) {
-    const int K = kernels.varying_count;
-    int width = 0, height = 0;
-    if (Status s = validate_draw(vertex_count, indices, target, width, height); !s.ok()) return s;
-    DrawStats stats;
-    stats.triangles_in = indices.size() / 3;
-    ++context.counters.draws;
-    if (indices.size() == 0) return stats;
+namespace {
 
-    const size_t triangles = indices.size() / 3;
-    const size_t stride = kernels.shading_stride;
-    DrawMemoryPlan plan;
-    if (Status s = choose_draw_plan(context, width, height, triangles, K, stride, plan); !s.ok())
-        return s;
-    const size_t budget = context.config.memory_budget_bytes;
-    TileStats* tile_stats = nullptr;  // null unless enabled
+void count_draw(PipelineContext& context, const DrawStats& stats) {
+    PipelineCounters& c = context.counters;
+    c.triangles_in += stats.triangles_in;
+    c.triangles_invalid += stats.triangles_invalid;
+    c.triangles_clipped += stats.triangles_clipped;
+    c.triangles_culled += stats.triangles_culled;
+}
+
+// Draws to one target with no memory budget, validated, none empty: one overlapped schedule.
+Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
+                                              std::span<const PendingDraw> draws, int width,
+                                              int height) {
+    // The buffers are sized for the largest draw's plan; each draw keeps its own batch size.
+    std::vector<DrawMemoryPlan> plans(draws.size());
+    size_t batches = 0, largest = 0;
+    for (size_t d = 0; d < draws.size(); ++d) {
+        const ShaderKernels& k = *draws[d].kernels;
+        if (Status s = choose_draw_plan(context, width, height, draws[d].indices.size() / 3,
+                                        k.varying_count, k.shading_stride, plans[d]);
+            !s.ok())
+            return s;
+        const size_t triangles = draws[d].indices.size() / 3;
+        batches += (triangles + plans[d].batch_triangles - 1) / plans[d].batch_triangles;
+        if (plans[d].total_bytes() > plans[largest].total_bytes()) largest = d;
+    }
+    DrawMemoryPlan plan = plans[largest];
+    plan.slots = batch_slots(context, batches);
+    TileStats* tile_stats = nullptr;
     try {
-        // What earlier draws left (grown bins and masks) counts too: under a budget that
-        // cannot hold it and this draw's plan together, it is released first.
-        if (budget != 0 && held_memory_bytes(context) + plan.total_bytes() > budget)
-            release_draw_buffers(context);
         prepare_draw(context, width, height, plan);
-        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
+        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, draws[0].target);
     } catch (const std::bad_alloc&) {
         abandon_draw(context, true);
         return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
                                                     std::to_string(plan.total_bytes()) +
                                                     " bytes); nothing was drawn");
     }
-    const size_t batch = plan.batch_triangles;
-    context.last_batch_triangles = batch;
-    for (WorkerState& w : context.workers) w.stats = {};
-    const DrawWork work{
-        kernels,    shader,
-        vertices,   indices,
-        state,      TargetShape{width, height, ClipSpace::for_target(width, height)},
-        &target,    choose_tile_kernel(kernels, state, target),
-        tile_stats, triangles,
-        batch,      (triangles + batch - 1) / batch};
+    std::vector<DrawWork> work;
+    work.reserve(draws.size());
+    for (size_t d = 0; d < draws.size(); ++d) {
+        const PendingDraw& p = draws[d];
+        const size_t triangles = p.indices.size() / 3, batch = plans[d].batch_triangles;
+        work.push_back(DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
+                                TargetShape{width, height, ClipSpace::for_target(width, height)},
+                                &p.target, choose_tile_kernel(*p.kernels, p.state, p.target),
+                                tile_stats, triangles, batch, (triangles + batch - 1) / batch, d});
+    }
+    context.last_batch_triangles = plans.back().batch_triangles;
+    for (WorkerState& w : context.workers) {
+        w.run_stats.assign(draws.size(), DrawStats{});
+        w.cache_draw = 0;  // prepare_draw emptied the caches
+    }
+    uint64_t tiles_active = 0;
     try {
-        if (budget != 0) {
-            if (std::optional<Status> s = run_batches_in_phases(context, work, stats)) return *s;
-        } else {
-            run_batches_overlapped(context, work, stats);
-        }
+        tiles_active = run_batches_overlapped(context, work);
     } catch (const std::bad_alloc&) {
         // Every worker has left the draw (the pool waits for all before rethrowing).
         abandon_draw(context, true);
@@ -281,14 +301,133 @@ Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernel
         abandon_draw(context, false);  // the shader's own exception goes on to the caller
         throw;
     }
-    // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
-    for (const WorkerState& w : context.workers) stats += w.stats;
-    PipelineCounters& c = context.counters;
-    c.triangles_in += stats.triangles_in;
-    c.triangles_invalid += stats.triangles_invalid;
-    c.triangles_clipped += stats.triangles_clipped;
-    c.triangles_culled += stats.triangles_culled;
+    collect_counters(context, batches, tiles_active);
+    std::vector<DrawStats> stats(draws.size());
+    for (size_t d = 0; d < draws.size(); ++d) {
+        stats[d].triangles_in = draws[d].indices.size() / 3;
+        for (const WorkerState& w : context.workers) stats[d] += w.run_stats[d];
+        count_draw(context, stats[d]);
+    }
     return stats;
+}
+
+// One draw under a memory budget: the seed's phases.
+Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& draw, int width,
+                                int height) {
+    const ShaderKernels& kernels = *draw.kernels;
+    const size_t triangles = draw.indices.size() / 3;
+    DrawMemoryPlan plan;
+    if (Status s = choose_draw_plan(context, width, height, triangles, kernels.varying_count,
+                                    kernels.shading_stride, plan);
+        !s.ok())
+        return s;
+    const size_t budget = context.config.memory_budget_bytes;
+    TileStats* tile_stats = nullptr;  // null unless enabled
+    try {
+        // What earlier draws left (grown bins and masks) counts too: under a budget that
+        // cannot hold it and this draw's plan together, it is released first.
+        if (held_memory_bytes(context) + plan.total_bytes() > budget) release_draw_buffers(context);
+        prepare_draw(context, width, height, plan);
+        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, draw.target);
+    } catch (const std::bad_alloc&) {
+        abandon_draw(context, true);
+        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
+                                                    std::to_string(plan.total_bytes()) +
+                                                    " bytes); nothing was drawn");
+    }
+    const size_t batch = plan.batch_triangles;
+    context.last_batch_triangles = batch;
+    for (WorkerState& w : context.workers) {
+        w.run_stats.assign(1, DrawStats{});
+        w.cache_draw = 0;
+    }
+    const DrawWork work{kernels,
+                        draw.shader,
+                        draw.vertices,
+                        draw.indices,
+                        draw.state,
+                        TargetShape{width, height, ClipSpace::for_target(width, height)},
+                        &draw.target,
+                        choose_tile_kernel(kernels, draw.state, draw.target),
+                        tile_stats,
+                        triangles,
+                        batch,
+                        (triangles + batch - 1) / batch,
+                        0};
+    DrawStats stats;
+    stats.triangles_in = triangles;
+    try {
+        if (std::optional<Status> s = run_batches_in_phases(context, work, stats)) return *s;
+    } catch (const std::bad_alloc&) {
+        abandon_draw(context, true);
+        return Status(ErrorCode::out_of_memory,
+                      "draw: out of memory in the pipeline's buffers; the target holds some of "
+                      "the draw's fragments");
+    } catch (...) {
+        abandon_draw(context, false);
+        throw;
+    }
+    // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
+    for (const WorkerState& w : context.workers) stats += w.run_stats[0];
+    count_draw(context, stats);
+    return stats;
+}
+
+bool same_target(const Framebuffer& a, const Framebuffer& b) {
+    return a.color == b.color && a.depth == b.depth;
+}
+
+}  // namespace
+
+Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
+                                         std::span<const PendingDraw> draws) {
+    std::vector<DrawStats> all;
+    all.reserve(draws.size());
+    size_t i = 0;
+    while (i < draws.size()) {
+        const PendingDraw& first = draws[i];
+        int width = 0, height = 0;
+        if (Status s =
+                validate_draw(first.vertex_count, first.indices, first.target, width, height);
+            !s.ok())
+            return s;
+        ++context.counters.draws;
+        if (first.indices.size() == 0) {
+            DrawStats empty;
+            all.push_back(empty);
+            ++i;
+            continue;
+        }
+        if (context.config.memory_budget_bytes != 0) {
+            Result<DrawStats> r = run_in_phases(context, first, width, height);
+            if (!r.ok()) return r.status();
+            all.push_back(*r);
+            ++i;
+            continue;
+        }
+        // The run: the following valid, non-empty draws to the same target.
+        size_t end = i + 1;
+        for (; end < draws.size() && same_target(draws[end].target, first.target); ++end) {
+            int w = 0, h = 0;
+            if (!validate_draw(draws[end].vertex_count, draws[end].indices, draws[end].target, w, h)
+                     .ok() ||
+                draws[end].indices.size() == 0)
+                break;
+        }
+        context.counters.draws += end - i - 1;
+        Result<std::vector<DrawStats>> r =
+            run_overlapped(context, draws.subspan(i, end - i), width, height);
+        if (!r.ok()) return r.status();
+        all.insert(all.end(), r->begin(), r->end());
+        i = end;
+    }
+    return all;
+}
+
+Result<DrawStats> run_draw(PipelineContext& context, const PendingDraw& draw) {
+    Result<std::vector<DrawStats>> r = run_draws(context, std::span<const PendingDraw>(&draw, 1));
+    if (!r.ok()) return r.status();
+    return r->front();
 }
 
 }  // namespace tessera::detail

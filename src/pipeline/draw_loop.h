@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <span>
+#include <vector>
 
 #include "pipeline/pipeline_context.h"
 #include "tessera/kernel/shader_kernels.h"
@@ -14,18 +16,22 @@
 
 namespace tessera::detail {
 
-// The shader is run through `kernels`; `vertices` is the draw's array of its Vertex type.
-Result<DrawStats> run_draw(PipelineContext& context, const ShaderKernels& kernels,
-                           const void* shader, const void* vertices, size_t vertex_count,
-                           const Indices& indices, const DrawState& state,
-                           const Framebuffer& target);
+Result<DrawStats> run_draw(PipelineContext& context, const PendingDraw& draw);
+
+// The draws in order, each draw's stats or the first error (the draws before it are done, the
+// ones after it are not). Consecutive draws to the same target run as one overlapped schedule
+// (no memory budget): the batches of the next draw start while the last tiles of the one
+// before are shaded. A draw to another target waits for every draw before it, as it may
+// sample their target.
+Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
+                                         std::span<const PendingDraw> draws);
 
 // The vertex stage and binning of triangles [begin, end) into `chunk` (its faces and bins) and
 // the batch's tile queue, timed into the worker's vertex_ms and binning_ms.
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
                     const Indices& indices, size_t begin, size_t end, const DrawState& state,
                     const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
-                    TileQueue& queue, WorkerState& worker);
+                    TileQueue& queue, WorkerState& worker, DrawStats& stats);
 
 // The fragment kernel for the draw's state: depth mode (none without a depth target or for
 // `always` without writes, less on its own, any other function through DepthTest's masks) and
@@ -45,6 +51,7 @@ struct DrawWork {
     ShaderKernels::TileKernel shade_tile;
     TileStats* tile_stats;  // null unless enabled
     size_t triangles, batch_triangles, batches;
+    size_t index;  // in the run of draws: the workers' run_stats entry
 
     // Triangles [begin, end) of chunk c of batch k (of `chunks`).
     void chunk_range(size_t k, int c, int chunks, size_t& begin, size_t& end) const {
@@ -62,16 +69,16 @@ struct DrawWork {
                   WorkerState& worker) const;
 };
 
-// Every batch of the draw with the batches overlapping: the front end of batch k + 1 runs while
-// batch k's tiles are shaded, and a tile of batch k + 1 is rasterized and shaded as soon as that
-// tile of batch k is done, so no worker waits at a barrier while another holds work. Per pixel
-// the draw's order is kept. Rethrows the first exception of any worker after all have stopped.
-void run_batches_overlapped(PipelineContext& context, const DrawWork& work, DrawStats& stats);
+// Every batch of the draws (to one target), in order, with the batches overlapping: the front
+// end of batch k + 1 runs while batch k's tiles are shaded, and a tile of batch k + 1 is
+// rasterized and shaded as soon as that tile of batch k is done, so no worker waits at a
+// barrier while another holds work. Per pixel the draws' order is kept. Returns the active
+// tiles of all batches; rethrows the first exception of any worker after all have stopped.
+uint64_t run_batches_overlapped(PipelineContext& context, std::span<const DrawWork> draws);
 
-// Adds the workers' counters to the pipeline's and the draw's (and clears them): the stages'
+// Adds the workers' counters to the pipeline's (and clears them): the stages'
 // times are the largest of any worker's unless the phase times are given.
-void collect_counters(PipelineContext& context, DrawStats& stats, size_t batches,
-                      uint64_t tiles_active, const double* raster_ms = nullptr,
-                      const double* fragment_ms = nullptr);
+void collect_counters(PipelineContext& context, size_t batches, uint64_t tiles_active,
+                      const double* raster_ms = nullptr, const double* fragment_ms = nullptr);
 
 }  // namespace tessera::detail

@@ -46,6 +46,12 @@ size_t DrawMemoryPlan::fixed_bytes() const {
            size_t(workers) * worker_fixed_bytes();
 }
 
+int batch_slots(const PipelineContext& context, size_t batches) {
+    // Overlap needs a second worker and a second batch; a budget keeps the batches apart.
+    if (context.config.memory_budget_bytes != 0 || context.workers.size() < 2) return 1;
+    return int(std::clamp<size_t>(batches, 1, kMaxBatchSlots));
+}
+
 int chunks_per_batch(int workers, size_t batch_triangles) {
     if (workers == 1) return 1;
     constexpr size_t kLeastChunk = 1024;  // triangles
@@ -62,9 +68,7 @@ DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int h
     plan.tiles = context.grid.columns_for(width) * context.grid.rows_for(height);
     plan.batch_triangles = batch;
     plan.reserved_triangles = std::min(batch, triangles);
-    // Overlap needs a second worker and a second batch; a budget keeps the batches apart.
-    plan.slots =
-        context.config.memory_budget_bytes == 0 && plan.workers > 1 && triangles > batch ? 2 : 1;
+    plan.slots = batch_slots(context, (triangles + batch - 1) / std::max<size_t>(batch, 1));
     plan.chunks = chunks_per_batch(plan.workers, plan.reserved_triangles);
     plan.varying_count = varying_count;
     plan.shading_stride = shading_stride;

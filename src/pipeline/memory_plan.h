@@ -44,10 +44,17 @@ struct DrawMemoryPlan {
 };
 
 // The plan of a draw of `triangles` triangles in batches of `batch` to a width x height target.
-// Batches overlap (two slots) when there are several and no memory budget: under a budget each
+// Batches overlap (batch_slots) when there are several and no memory budget: under a budget each
 // batch is rasterized whole before any of it is shaded, so that the growth is checked first.
 DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
                                 size_t triangles, int varying_count, size_t shading_stride);
+
+// Batches in flight at once when a run of draws has `batches` in all: one with one worker or
+// under a memory budget; else up to four, so that a worker another process holds up with a
+// batch's last tile leaves the others three batches to go on with (a scene of many small
+// draws, each a batch, needs that depth).
+inline constexpr size_t kMaxBatchSlots = 4;
+int batch_slots(const PipelineContext& context, size_t batches);
 
 // Front-end chunks of a batch: one per worker alone; with several, enough that a worker slowed
 // by another process leaves little for the others to wait for, but not so small that the

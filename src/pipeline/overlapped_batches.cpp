@@ -10,7 +10,9 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <span>
 #include <thread>
+#include <vector>
 
 #include "pipeline/draw_loop.h"
 
@@ -26,15 +28,22 @@ inline void cpu_relax() {
 
 class OverlappedBatches {
   public:
-    OverlappedBatches(PipelineContext& context, const DrawWork& work)
+    OverlappedBatches(PipelineContext& context, std::span<const DrawWork> draws)
         : context_(context),
-          work_(work),
+          draws_(draws),
           slots_(context.slots.size()),
-          chunks_(int(context.slots[0]->chunks.size())) {}
+          chunks_(int(context.slots[0]->chunks.size())) {
+        // Batches are numbered over the draws, in order.
+        for (size_t d = 0; d < draws.size(); ++d) {
+            first_batch_.push_back(batches_);
+            batches_ += draws[d].batches;
+            for (size_t k = 0; k < draws[d].batches; ++k) batch_draw_.push_back(uint32_t(d));
+        }
+    }
 
     void run_worker(WorkerState& worker) {
         try {
-            for (unsigned idle = 0; finished_.load(std::memory_order_acquire) < work_.batches;) {
+            for (unsigned idle = 0; finished_.load(std::memory_order_acquire) < batches_;) {
                 if (failed_.load(std::memory_order_relaxed)) return;
                 if (take_tile(worker) || take_chunk(worker)) {
                     idle = 0;
@@ -69,13 +78,15 @@ class OverlappedBatches {
         size_t batch = 0;
         for (;;) {
             batch = ticket / size_t(chunks_);
-            if (batch >= work_.batches) return false;
+            if (batch >= batches_) return false;
             if (slot(batch).holds.load(std::memory_order_acquire) != batch) return false;
             if (next_chunk_.compare_exchange_weak(ticket, ticket + 1, std::memory_order_acq_rel))
                 break;
         }
         BatchSlot& s = slot(batch);
-        work_.front_end(batch, int(ticket % size_t(chunks_)), context_.grid, s, worker);
+        const DrawWork& draw = draws_[batch_draw_[batch]];
+        draw.front_end(batch - first_batch_[batch_draw_[batch]], int(ticket % size_t(chunks_)),
+                       context_.grid, s, worker);
         if (s.chunks_done.fetch_add(1, std::memory_order_acq_rel) + 1 == chunks_) publish();
         return true;
     }
@@ -87,7 +98,7 @@ class OverlappedBatches {
         std::lock_guard<std::mutex> lock(publish_mutex_);
         for (;;) {
             const size_t batch = published_.load(std::memory_order_relaxed);
-            if (batch >= work_.batches) return;
+            if (batch >= batches_) return;
             BatchSlot& s = slot(batch);
             if (s.holds.load(std::memory_order_acquire) != batch ||
                 s.chunks_done.load(std::memory_order_acquire) != chunks_)
@@ -133,7 +144,7 @@ class OverlappedBatches {
                 wait_a_little(idle++);
             }
         }
-        work_.back_end(context_, tile, s, worker);
+        draws_[batch_draw_[batch]].back_end(context_, tile, s, worker);
         completed.store(ticket + 1, std::memory_order_release);
         if (s.tiles_done.fetch_add(1, std::memory_order_acq_rel) + 1 ==
             s.active.load(std::memory_order_relaxed))
@@ -148,7 +159,10 @@ class OverlappedBatches {
     }
 
     PipelineContext& context_;
-    const DrawWork& work_;
+    std::span<const DrawWork> draws_;
+    size_t batches_ = 0;
+    std::vector<size_t> first_batch_;   // per draw
+    std::vector<uint32_t> batch_draw_;  // per batch: its draw
     const size_t slots_;
     const int chunks_;
     std::atomic<size_t> next_chunk_{0};      // batch * chunks + chunk of the next chunk
@@ -162,10 +176,10 @@ class OverlappedBatches {
 
 }  // namespace
 
-void run_batches_overlapped(PipelineContext& context, const DrawWork& work, DrawStats& stats) {
-    OverlappedBatches schedule(context, work);
+uint64_t run_batches_overlapped(PipelineContext& context, std::span<const DrawWork> draws) {
+    OverlappedBatches schedule(context, draws);
     context.pool.run_shared([&](int w) { schedule.run_worker(context.workers[size_t(w)]); });
-    collect_counters(context, stats, work.batches, schedule.tiles_active());
+    return schedule.tiles_active();
 }
 
 }  // namespace tessera::detail

@@ -9,6 +9,7 @@
 #include "pipeline/draw_loop.h"
 #include "pipeline/memory_plan.h"
 #include "pipeline/pipeline_context.h"
+#include "tessera/kernel/validate_draw.h"
 
 namespace tessera {
 
@@ -95,9 +96,43 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
                                       const void* vertices, size_t vertex_count,
                                       const Indices& indices, const DrawState& state,
                                       const Framebuffer& target) {
-    return detail::run_draw(*context_, kernels, shader, vertices, vertex_count, indices, state,
-                            target);
+    detail::PipelineContext& c = *context_;
+    if (c.pending.empty())
+        return detail::run_draw(c,
+                                {&kernels, shader, vertices, vertex_count, indices, state, target});
+    // Pending draws first, in one schedule with this one; their stats wait for finish().
+    c.pending.push_back({&kernels, shader, vertices, vertex_count, indices, state, target});
+    std::vector<detail::PendingDraw> draws = std::move(c.pending);
+    c.pending.clear();
+    Result<std::vector<DrawStats>> r = detail::run_draws(c, draws);
+    if (!r.ok()) return r.status();
+    c.done.insert(c.done.end(), r->begin(), r->end() - 1);
+    return r->back();
 }
+
+Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* shader,
+                             const void* vertices, size_t vertex_count, const Indices& indices,
+                             const DrawState& state, const Framebuffer& target) {
+    int width = 0, height = 0;
+    if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
+        return s;
+    context_->pending.push_back({&kernels, shader, vertices, vertex_count, indices, state, target});
+    return Status::success();
+}
+
+Result<std::vector<DrawStats>> Pipeline::finish() {
+    detail::PipelineContext& c = *context_;
+    std::vector<detail::PendingDraw> draws = std::move(c.pending);
+    c.pending.clear();
+    std::vector<DrawStats> stats = std::move(c.done);
+    c.done.clear();
+    Result<std::vector<DrawStats>> r = detail::run_draws(c, draws);
+    if (!r.ok()) return r.status();
+    stats.insert(stats.end(), r->begin(), r->end());
+    return stats;
+}
+
+size_t Pipeline::pending_draws() const { return context_->pending.size(); }
 
 Result<size_t> Pipeline::required_memory_bytes_for(int width, int height, size_t triangles,
                                                    int varying_count, size_t shading_stride) const {

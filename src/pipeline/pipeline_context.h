@@ -55,13 +55,15 @@ inline constexpr size_t kCoverageSegmentBytes =
 // Everything one worker owns: nothing here is written by another thread. Aligned so that two
 // workers' counters never share a cache line.
 struct alignas(128) WorkerState {
-    DrawStats stats;  // of the current draw
+    std::vector<DrawStats> run_stats;  // per draw of the current run
 
     // The masks of the tile being rasterized (all of a batch's tiles this worker rasterizes when
     // the rasterization and fragment phases are apart).
     CoverageBuffer coverage;
 
-    // Direct-mapped post-transform vertex cache: tag = vertex index, data laid out by the shader.
+    // Direct-mapped post-transform vertex cache: tag = vertex index, data laid out by the shader,
+    // for the vertices of draw `cache_draw` of the current run.
+    size_t cache_draw = 0;
     std::vector<uint32_t> cache_tags;
     std::vector<float> cache_data;
     std::vector<VertexClass> cache_class;
@@ -143,6 +145,20 @@ struct TileStatsState {
     int columns = 0, rows = 0;  // the grid of `tiles`
 };
 
+struct ShaderKernels;
+
+// A draw whatever the shader: it is run through `kernels`; `vertices` is the draw's array of
+// its Vertex type. Pipeline::submit keeps these until Pipeline::finish.
+struct PendingDraw {
+    const ShaderKernels* kernels;
+    const void* shader;
+    const void* vertices;
+    size_t vertex_count;
+    Indices indices;
+    DrawState state;
+    Framebuffer target;
+};
+
 struct PipelineContext {
     PipelineConfig config;
     simd::Isa isa;  // of the library's rasterizer and the registered shaders' kernels
@@ -158,7 +174,9 @@ struct PipelineContext {
     std::unique_ptr<std::atomic<uint32_t>[]> tile_completed;
     PipelineCounters counters;
     TileStatsState tile_stats;
-    size_t last_batch_triangles = 0;  // the batch size the last draw used
+    size_t last_batch_triangles = 0;   // the batch size the last draw used
+    std::vector<PendingDraw> pending;  // submitted, not yet run
+    std::vector<DrawStats> done;       // of draws run early (by a draw) since the last finish
 
     PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa);
 };

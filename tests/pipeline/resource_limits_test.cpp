@@ -97,9 +97,10 @@ TEST(MemoryBudget, RequiredBytesAreExactlyWhatADrawSizesUpFront) {
     ASSERT_TRUE(p);
     EXPECT_LT(required(*p, 64, 64, 10), required(*p, 512, 512, 10));
     EXPECT_LT(required(*p, 64, 64, 10), required(*p, 64, 64, 500));
-    // One batch's worth, and two batches' worth once there are several (they overlap).
+    // One batch's worth, and with several (they overlap) one per batch up to four.
     EXPECT_LT(required(*p, 64, 64, 1000), required(*p, 64, 64, 1001));
-    EXPECT_EQ(required(*p, 64, 64, 1001), required(*p, 64, 64, 100000));
+    EXPECT_LT(required(*p, 64, 64, 1001), required(*p, 64, 64, 3001));
+    EXPECT_EQ(required(*p, 64, 64, 3001), required(*p, 64, 64, 100000));
     EXPECT_FALSE(p->required_memory_bytes<SceneShader>(0, 64, 1).ok());
     EXPECT_FALSE(p->required_memory_bytes<SceneShader>(64, kMaxImageSize + 1, 1).ok());
 }

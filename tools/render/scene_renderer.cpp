@@ -163,8 +163,26 @@ Result<DrawStats> SceneRenderer::draw(Pipeline* pipeline, const S& shader, const
                                       const DrawState& state, const Framebuffer& target) {
     const std::span<const RenderVertex> vertices(batch.vertices);
     const std::span<const uint32_t> indices(batch.indices);
-    return pipeline ? pipeline->draw(shader, vertices, indices, state, target)
-                    : reference::draw(shader, vertices, indices, state, target);
+    if (!pipeline) return reference::draw(shader, vertices, indices, state, target);
+    // Recorded, to run with the pass's other draws at finish_pass: a copy of the shader lives
+    // until then. The stats come from finish_pass.
+    auto held = std::make_shared<const S>(shader);
+    recorded_shaders_.push_back(held);
+    if (Status s = pipeline->submit(*held, vertices, indices, state, target); !s.ok()) return s;
+    return DrawStats{};
+}
+
+Result<DrawStats> SceneRenderer::finish_pass(Pipeline* pipeline, Result<DrawStats> recorded) {
+    if (!pipeline) return recorded;
+    // Run even after an error: the draws recorded before it are valid, and none may outlive
+    // the shaders held for them.
+    Result<std::vector<DrawStats>> done = pipeline->finish();
+    recorded_shaders_.clear();
+    if (!recorded.ok()) return recorded.status();
+    if (!done.ok()) return done.status();
+    DrawStats stats;
+    for (const DrawStats& s : *done) stats += s;
+    return stats;
 }
 
 BaseColor SceneRenderer::base_color(int material) const {
@@ -194,10 +212,10 @@ Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
     const DepthOnlyShader shader{light_view_projection_};
     for (const DrawBatch& batch : flat_.batches) {
         Result<DrawStats> s = draw(pipeline, shader, batch, state, shadow_target);
-        if (!s.ok()) return s.status();
+        if (!s.ok()) return finish_pass(pipeline, s.status());
         stats += *s;
     }
-    return stats;
+    return finish_pass(pipeline, stats);
 }
 
 Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
@@ -210,9 +228,11 @@ Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
         color_.clear(background);
         depth_.clear(1.0f);
     }
-    return for_each_main_draw(
-        [&](const auto& shader, const DrawBatch& batch, const DrawState& state,
-            const Framebuffer& target) { return draw(pipeline, shader, batch, state, target); });
+    return finish_pass(pipeline,
+                       for_each_main_draw([&](const auto& shader, const DrawBatch& batch,
+                                              const DrawState& state, const Framebuffer& target) {
+                           return draw(pipeline, shader, batch, state, target);
+                       }));
 }
 
 Result<FrameStats> SceneRenderer::render(Pipeline* pipeline) {

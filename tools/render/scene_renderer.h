@@ -3,6 +3,7 @@
 // Shared by tessera-render, the benchmarks and the tests.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -81,9 +82,12 @@ class SceneRenderer {
     const RenderSettings& settings() const { return settings_; }
 
   private:
+    // With the fast pipeline, records the draw (Pipeline::submit); finish_pass runs the pass's
+    // draws together, and returns their stats (or `recorded`'s error) summed.
     template <class S>
     Result<DrawStats> draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
                            const DrawState& state, const Framebuffer& target);
+    Result<DrawStats> finish_pass(Pipeline* pipeline, Result<DrawStats> recorded);
     template <bool kTextured, bool kShadowed>
     LitShader<kTextured, kShadowed> lit_shader(const DrawBatch& batch) const;
     // Calls draw(shader, state, target) with the main pass's shader for `batch`.
@@ -94,7 +98,8 @@ class SceneRenderer {
 
     RenderSettings settings_;
     FlatScene flat_;
-    std::vector<Texture> textures_;  // one per scene image, with mips
+    std::vector<Texture> textures_;                              // one per scene image, with mips
+    std::vector<std::shared_ptr<const void>> recorded_shaders_;  // until finish_pass
     std::vector<scene::Material> materials_;
     ViewCamera camera_;
     mat4 light_view_projection_;
