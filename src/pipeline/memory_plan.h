@@ -19,7 +19,7 @@ namespace tessera::detail {
 // their spans.
 struct DrawMemoryPlan {
     int workers = 0, tiles = 0;
-    int slots = 1;                  // batches in flight: 2 when batches overlap, else 1
+    int slots = 1;                  // batches in flight (batch_slots)
     int chunks = 1;                 // front-end chunks of a batch
     size_t batch_triangles = 0;     // the batch size of the draw
     size_t reserved_triangles = 0;  // faces reserved per batch: min(batch, the draw's triangles)
