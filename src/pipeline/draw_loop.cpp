@@ -244,6 +244,41 @@ void count_draw(PipelineContext& context, const DrawStats& stats) {
     c.triangles_culled += stats.triangles_culled;
 }
 
+// Sizes the buffers for `plan` (and the tile statistics for the target); out_of_memory, with
+// the buffers released, when that fails.
+std::optional<Status> prepare_run(PipelineContext& context, int width, int height,
+                                  const DrawMemoryPlan& plan, const Framebuffer& target,
+                                  TileStats*& tile_stats) {
+    try {
+        prepare_draw(context, width, height, plan);
+        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
+        return std::nullopt;
+    } catch (const std::bad_alloc&) {
+        abandon_draw(context, true);
+        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
+                                                    std::to_string(plan.total_bytes()) +
+                                                    " bytes); nothing was drawn");
+    }
+}
+
+// Runs the batches: std::bad_alloc in any worker becomes out_of_memory (the buffers released);
+// any other exception is the shader's and goes on to the caller, the pipeline ready again.
+template <class RunFn>
+std::optional<Status> run_guarded(PipelineContext& context, RunFn&& run) {
+    try {
+        return run();
+    } catch (const std::bad_alloc&) {
+        // Every worker has left the draw (the pool waits for all before rethrowing).
+        abandon_draw(context, true);
+        return Status(ErrorCode::out_of_memory,
+                      "draw: out of memory in the pipeline's buffers; the target holds some of "
+                      "the draw's fragments");
+    } catch (...) {
+        abandon_draw(context, false);
+        throw;
+    }
+}
+
 // Draws to one target with no memory budget, validated, none empty: one overlapped schedule.
 Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
                                               std::span<const PendingDraw> draws, int width,
@@ -264,15 +299,9 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
     DrawMemoryPlan plan = plans[largest];
     plan.slots = batch_slots(context, batches);
     TileStats* tile_stats = nullptr;
-    try {
-        prepare_draw(context, width, height, plan);
-        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, draws[0].target);
-    } catch (const std::bad_alloc&) {
-        abandon_draw(context, true);
-        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
-                                                    std::to_string(plan.total_bytes()) +
-                                                    " bytes); nothing was drawn");
-    }
+    if (std::optional<Status> s =
+            prepare_run(context, width, height, plan, draws[0].target, tile_stats))
+        return *s;
     std::vector<DrawWork> work;
     work.reserve(draws.size());
     for (size_t d = 0; d < draws.size(); ++d) {
@@ -289,18 +318,11 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
         w.cache_draw = 0;  // prepare_draw emptied the caches
     }
     uint64_t tiles_active = 0;
-    try {
-        tiles_active = run_batches_overlapped(context, work);
-    } catch (const std::bad_alloc&) {
-        // Every worker has left the draw (the pool waits for all before rethrowing).
-        abandon_draw(context, true);
-        return Status(ErrorCode::out_of_memory,
-                      "draw: out of memory in the pipeline's buffers; the target holds some of "
-                      "the draw's fragments");
-    } catch (...) {
-        abandon_draw(context, false);  // the shader's own exception goes on to the caller
-        throw;
-    }
+    if (std::optional<Status> s = run_guarded(context, [&]() -> std::optional<Status> {
+            tiles_active = run_batches_overlapped(context, work);
+            return std::nullopt;
+        }))
+        return *s;
     collect_counters(context, batches, tiles_active);
     std::vector<DrawStats> stats(draws.size());
     for (size_t d = 0; d < draws.size(); ++d) {
@@ -323,18 +345,12 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
         return s;
     const size_t budget = context.config.memory_budget_bytes;
     TileStats* tile_stats = nullptr;  // null unless enabled
-    try {
-        // What earlier draws left (grown bins and masks) counts too: under a budget that
-        // cannot hold it and this draw's plan together, it is released first.
-        if (held_memory_bytes(context) + plan.total_bytes() > budget) release_draw_buffers(context);
-        prepare_draw(context, width, height, plan);
-        if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, draw.target);
-    } catch (const std::bad_alloc&) {
-        abandon_draw(context, true);
-        return Status(ErrorCode::out_of_memory, "draw: cannot allocate the pipeline's buffers (" +
-                                                    std::to_string(plan.total_bytes()) +
-                                                    " bytes); nothing was drawn");
-    }
+    // What earlier draws left (grown bins and masks) counts too: under a budget that cannot
+    // hold it and this draw's plan together, it is released first.
+    if (held_memory_bytes(context) + plan.total_bytes() > budget) release_draw_buffers(context);
+    if (std::optional<Status> s =
+            prepare_run(context, width, height, plan, draw.target, tile_stats))
+        return *s;
     const size_t batch = plan.batch_triangles;
     context.last_batch_triangles = batch;
     for (WorkerState& w : context.workers) {
@@ -356,17 +372,9 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
                         0};
     DrawStats stats;
     stats.triangles_in = triangles;
-    try {
-        if (std::optional<Status> s = run_batches_in_phases(context, work, stats)) return *s;
-    } catch (const std::bad_alloc&) {
-        abandon_draw(context, true);
-        return Status(ErrorCode::out_of_memory,
-                      "draw: out of memory in the pipeline's buffers; the target holds some of "
-                      "the draw's fragments");
-    } catch (...) {
-        abandon_draw(context, false);
-        throw;
-    }
+    if (std::optional<Status> s =
+            run_guarded(context, [&] { return run_batches_in_phases(context, work, stats); }))
+        return *s;
     // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
     for (const WorkerState& w : context.workers) stats += w.run_stats[0];
     count_draw(context, stats);

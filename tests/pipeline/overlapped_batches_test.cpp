@@ -14,13 +14,6 @@
 namespace tessera::test {
 namespace {
 
-DrawState last_face_wins() {
-    DrawState state;
-    state.cull = CullMode::none;
-    state.depth_func = DepthFunc::always;
-    return state;
-}
-
 std::vector<PipelineConfig> overlapping_configs() {
     std::vector<PipelineConfig> configs;
     for (int threads : {1, 2, 3, 4, 6})

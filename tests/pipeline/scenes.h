@@ -111,6 +111,15 @@ struct Mesh {
     std::vector<uint16_t> indices16() const { return {indices.begin(), indices.end()}; }
 };
 
+// No culling and no depth test: the last face wins each pixel, so any fragment shaded out of
+// submission order shows.
+inline DrawState last_face_wins() {
+    DrawState state;
+    state.cull = CullMode::none;
+    state.depth_func = DepthFunc::always;
+    return state;
+}
+
 // Radii log-uniform between lo and hi.
 inline float log_uniform(std::mt19937& rng, float lo, float hi) {
     std::uniform_real_distribution<float> t(std::log(lo), std::log(hi));

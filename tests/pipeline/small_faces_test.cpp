@@ -73,14 +73,6 @@ std::vector<PipelineConfig> configs_for_every_isa() {
     return out;
 }
 
-// No culling and no depth test: the last face wins each pixel in both pipelines.
-DrawState last_face_wins() {
-    DrawState state;
-    state.cull = CullMode::none;
-    state.depth_func = DepthFunc::always;
-    return state;
-}
-
 TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
     for (const auto& [w, h] : {std::pair{61, 43}, std::pair{8, 8}, std::pair{130, 9}}) {
         const Mesh soup = small_faces(w * 131 + h, w, h, 600);

@@ -18,13 +18,6 @@ namespace {
 
 constexpr int kW = 133, kH = 77;
 
-DrawState last_face_wins() {
-    DrawState state;
-    state.cull = CullMode::none;
-    state.depth_func = DepthFunc::always;
-    return state;
-}
-
 // A scene of several draws with different shaders' settings and states to one target, a
 // depth-only draw to a second one, then more draws to the first.
 struct Scene {
