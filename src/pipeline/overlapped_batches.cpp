@@ -1,6 +1,7 @@
 // Batches that overlap (the seed's future work: "activating multiple pipeline stages rather than
 // just one, allowing threads to process back-to-back batches in parallel"). One pool run per
-// draw; each worker takes whatever work is ready, the oldest first:
+// run of draws (one draw, or consecutive submitted draws to one target), their batches numbered
+// in order; each worker takes whatever work is ready, the oldest first:
 //   - a tile of the oldest batch whose front end is done: rasterized and shaded at once, after
 //     the same tile of every earlier batch (a per-tile ticket keeps the order per pixel);
 //   - a front-end chunk of the next batch whose slot is free (batch k uses slot k % slots, free
