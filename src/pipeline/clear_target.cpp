@@ -21,9 +21,7 @@ Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float dept
          target.color->height() != target.depth->height()))
         return {ErrorCode::invalid_argument, "clear: the colour and depth targets differ in size"};
     if (!context_->pending.empty()) {  // recorded before the clear: they come first
-        std::vector<detail::PendingDraw> draws = std::move(context_->pending);
-        context_->pending.clear();
-        Result<std::vector<DrawStats>> r = detail::run_draws(*context_, draws);
+        Result<std::vector<DrawStats>> r = detail::run_pending(*context_);
         if (!r.ok()) return r.status();
         context_->done.insert(context_->done.end(), r->begin(), r->end());
     }

@@ -12,7 +12,6 @@
 #include "bin/binner.h"
 #include "pipeline/memory_plan.h"
 #include "raster/rasterizer.h"
-#include "tessera/kernel/validate_draw.h"
 
 namespace tessera::detail {
 
@@ -394,42 +393,38 @@ Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
     size_t i = 0;
     while (i < draws.size()) {
         const PendingDraw& first = draws[i];
-        int width = 0, height = 0;
-        if (Status s =
-                validate_draw(first.vertex_count, first.indices, first.target, width, height);
-            !s.ok())
-            return s;
         ++context.counters.draws;
         if (first.indices.size() == 0) {
-            DrawStats empty;
-            all.push_back(empty);
+            all.push_back(DrawStats{});
             ++i;
             continue;
         }
         if (context.config.memory_budget_bytes != 0) {
-            Result<DrawStats> r = run_in_phases(context, first, width, height);
+            Result<DrawStats> r = run_in_phases(context, first, first.width, first.height);
             if (!r.ok()) return r.status();
             all.push_back(*r);
             ++i;
             continue;
         }
-        // The run: the following valid, non-empty draws to the same target.
+        // The run: the following non-empty draws to the same target.
         size_t end = i + 1;
-        for (; end < draws.size() && same_target(draws[end].target, first.target); ++end) {
-            int w = 0, h = 0;
-            if (!validate_draw(draws[end].vertex_count, draws[end].indices, draws[end].target, w, h)
-                     .ok() ||
-                draws[end].indices.size() == 0)
-                break;
-        }
+        while (end < draws.size() && same_target(draws[end].target, first.target) &&
+               draws[end].indices.size() != 0)
+            ++end;
         context.counters.draws += end - i - 1;
         Result<std::vector<DrawStats>> r =
-            run_overlapped(context, draws.subspan(i, end - i), width, height);
+            run_overlapped(context, draws.subspan(i, end - i), first.width, first.height);
         if (!r.ok()) return r.status();
         all.insert(all.end(), r->begin(), r->end());
         i = end;
     }
     return all;
+}
+
+Result<std::vector<DrawStats>> run_pending(PipelineContext& context) {
+    const std::vector<PendingDraw> draws = std::move(context.pending);
+    context.pending.clear();
+    return run_draws(context, draws);
 }
 
 Result<DrawStats> run_draw(PipelineContext& context, const PendingDraw& draw) {

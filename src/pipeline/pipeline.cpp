@@ -92,19 +92,34 @@ int Pipeline::tile_rows() const { return context_->tile_stats.rows; }
 
 size_t Pipeline::internal_memory_bytes() const { return detail::held_memory_bytes(*context_); }
 
+namespace {
+
+// The draw's arguments checked once, on the way in.
+Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, const void* shader,
+                                         const void* vertices, size_t vertex_count,
+                                         const Indices& indices, const DrawState& state,
+                                         const Framebuffer& target) {
+    int width = 0, height = 0;
+    if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
+        return s;
+    return detail::PendingDraw{&kernels, shader, vertices, vertex_count, indices,
+                               state,    target, width,    height};
+}
+
+}  // namespace
+
 Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                       const void* vertices, size_t vertex_count,
                                       const Indices& indices, const DrawState& state,
                                       const Framebuffer& target) {
+    Result<detail::PendingDraw> draw =
+        checked_draw(kernels, shader, vertices, vertex_count, indices, state, target);
+    if (!draw.ok()) return draw.status();
     detail::PipelineContext& c = *context_;
-    if (c.pending.empty())
-        return detail::run_draw(c,
-                                {&kernels, shader, vertices, vertex_count, indices, state, target});
-    // Pending draws first, in one schedule with this one; their stats wait for finish().
-    c.pending.push_back({&kernels, shader, vertices, vertex_count, indices, state, target});
-    std::vector<detail::PendingDraw> draws = std::move(c.pending);
-    c.pending.clear();
-    Result<std::vector<DrawStats>> r = detail::run_draws(c, draws);
+    if (c.pending.empty()) return detail::run_draw(c, *draw);
+    // Recorded draws first, in one schedule with this one; their stats wait for finish().
+    c.pending.push_back(*draw);
+    Result<std::vector<DrawStats>> r = detail::run_pending(c);
     if (!r.ok()) return r.status();
     c.done.insert(c.done.end(), r->begin(), r->end() - 1);
     return r->back();
@@ -113,20 +128,18 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
 Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* shader,
                              const void* vertices, size_t vertex_count, const Indices& indices,
                              const DrawState& state, const Framebuffer& target) {
-    int width = 0, height = 0;
-    if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
-        return s;
-    context_->pending.push_back({&kernels, shader, vertices, vertex_count, indices, state, target});
+    Result<detail::PendingDraw> draw =
+        checked_draw(kernels, shader, vertices, vertex_count, indices, state, target);
+    if (!draw.ok()) return draw.status();
+    context_->pending.push_back(*draw);
     return Status::success();
 }
 
 Result<std::vector<DrawStats>> Pipeline::finish() {
     detail::PipelineContext& c = *context_;
-    std::vector<detail::PendingDraw> draws = std::move(c.pending);
-    c.pending.clear();
     std::vector<DrawStats> stats = std::move(c.done);
     c.done.clear();
-    Result<std::vector<DrawStats>> r = detail::run_draws(c, draws);
+    Result<std::vector<DrawStats>> r = detail::run_pending(c);
     if (!r.ok()) return r.status();
     stats.insert(stats.end(), r->begin(), r->end());
     return stats;

@@ -147,8 +147,9 @@ struct TileStatsState {
 
 struct ShaderKernels;
 
-// A draw whatever the shader: it is run through `kernels`; `vertices` is the draw's array of
-// its Vertex type. Pipeline::submit keeps these until Pipeline::finish.
+// A draw whatever the shader, its arguments checked (validate_draw): it is run through
+// `kernels`; `vertices` is the draw's array of its Vertex type; width x height is the target's
+// size. Pipeline::submit keeps these until Pipeline::finish.
 struct PendingDraw {
     const ShaderKernels* kernels;
     const void* shader;
@@ -157,6 +158,7 @@ struct PendingDraw {
     Indices indices;
     DrawState state;
     Framebuffer target;
+    int width, height;
 };
 
 struct PipelineContext {
