@@ -47,6 +47,8 @@ add_library(tessera STATIC
   src/pipeline/overlapped_batches.cpp
   src/pipeline/clear_target.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/submission.cpp
+  src/pipeline/work_in_flight.cpp
 )
 add_library(tessera::tessera ALIAS tessera)
 target_include_directories(tessera PUBLIC

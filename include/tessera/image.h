@@ -30,6 +30,13 @@ Status check_image_size(int width, int height, const char* what);
 class ColorImage {
   public:
     ColorImage() = default;
+    // Moving, assigning and destroying wait for any pipeline's submitted work first (see
+    // Pipeline::submit): a target is never freed or emptied under a draw.
+    ColorImage(const ColorImage&) = default;
+    ColorImage(ColorImage&& other) noexcept;
+    ColorImage& operator=(const ColorImage& other);
+    ColorImage& operator=(ColorImage&& other) noexcept;
+    ~ColorImage();
     static Result<ColorImage> create(int width, int height);
 
     int width() const { return width_; }
@@ -58,6 +65,13 @@ class ColorImage {
 class DepthImage {
   public:
     DepthImage() = default;
+    // Moving, assigning and destroying wait for any pipeline's submitted work first (see
+    // Pipeline::submit): a target is never freed or emptied under a draw.
+    DepthImage(const DepthImage&) = default;
+    DepthImage(DepthImage&& other) noexcept;
+    DepthImage& operator=(const DepthImage& other);
+    DepthImage& operator=(DepthImage&& other) noexcept;
+    ~DepthImage();
     static Result<DepthImage> create(int width, int height);
 
     int width() const { return width_; }

@@ -17,7 +17,8 @@
 // It covers exactly the pixels the reference pipeline covers (the same clipping and
 // fixed-point setup) and gives the same picture for every thread count, tile and batch size.
 // The calling thread works as worker 0 during a draw, so `threads = 2` uses the caller plus
-// one pool thread.
+// one pool thread; after flush() the pipeline's submission thread does instead, and the
+// caller goes on until finish().
 #pragma once
 
 #include <cstdint>
@@ -74,38 +75,53 @@ class Pipeline {
     template <Shader S>
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
-        return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(), indices,
-                         state, target);
+        return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
+                         vertices.size_bytes(), indices, state, target);
     }
 
-    // Records the draw to run at the next finish() (or the next draw), and returns at once:
-    // draws recorded one after another to the same target then run as one schedule, the next
-    // one's batches starting while the last tiles of the one before are shaded, so no worker
-    // waits at the end of each. Until finish() returns, the shader, the vertices, the indices'
-    // memory and the target's images must stay alive and unchanged, and the target must not be
-    // read: nothing of the draw may have been done yet. A draw to another target waits for
-    // every draw recorded before it (it may sample their target). Errors the draw would report
-    // for its arguments (validate_draw's) are returned here, and nothing is recorded.
+    // Records the draw and returns at once; it runs at flush() or finish() (or a draw() or
+    // clear(), which run what is recorded first). Draws recorded one after another to the same
+    // target run as one schedule, the next one's batches starting while the last tiles of the
+    // one before are shaded, so no worker waits at the end of each. A draw to another target
+    // waits for every command recorded before it (it may sample their target: render to
+    // texture, shadow maps). Errors the draw would report for its arguments (validate_draw's)
+    // are returned here, and nothing is recorded.
+    //
+    // Lifetimes, until finish() returns: the shader, the vertices and the indices' memory must
+    // stay alive and unchanged (debug builds check that they did not change: finish() reports
+    // invalid_argument and does not draw), and the target must not be read or written.
+    // Destroying, moving or assigning to a ColorImage, DepthImage or Texture while any
+    // pipeline has work waits for that work first (recorded commands are started), so a
+    // target or texture is never freed under a draw.
     template <Shader S>
     Status submit(const S& shader, std::span<const typename S::Vertex> vertices, Indices indices,
                   const DrawState& state, const Framebuffer& target) {
-        return submit_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(), indices,
-                           state, target);
+        return submit_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
+                           vertices.size_bytes(), indices, state, target);
     }
-    // Runs the recorded draws in order and returns their stats, in order (with those of draws
-    // that a draw() ran early, see below), or the first error (out_of_memory, or a budget's
-    // refusal: the draws after it are not done). A shader's exception is rethrown here. draw()
-    // with draws recorded runs them first, in one schedule with itself, and returns its own
-    // stats; theirs wait for finish().
+    // Starts the recorded commands in the background and returns at once: the pipeline's own
+    // submission thread takes the caller's place as worker 0, so `threads` workers render while
+    // the caller prepares the next frame. Flushed commands run in order, after those flushed
+    // before. Errors and exceptions wait for finish().
+    void flush();
+    // Waits for every command (running here, as worker 0, those only recorded when nothing is
+    // in flight) and returns the stats of the draws since the last finish(), in order (with
+    // those of draws that a draw() or clear() ran early, see below), or the first error
+    // (out_of_memory, a budget's refusal, or the debug check above: the commands after it are
+    // not done). A shader's exception is rethrown here. draw() with commands recorded or in
+    // flight runs after them and returns its own stats; theirs wait for finish().
+    // counters(), tile_stats() and the other accessors below first wait for flushed work.
     Result<std::vector<DrawStats>> finish();
-    size_t pending_draws() const;
+    size_t pending_draws() const;  // recorded or running, not yet returned by finish()
 
     // Fills the target's colour image with `colour` (converted as the fragment stage's writes
     // are) and its depth image with `depth`, whichever of the two it has, split over the
-    // workers, after any recorded draws (run first; their stats wait for finish()). Errors
-    // (invalid_argument, nothing written): no image, an empty one, or two of different sizes;
-    // or a recorded draw's.
+    // workers, after any recorded or flushed commands (done first; their stats wait for
+    // finish()). Errors (nothing written): no image or an empty one (invalid_argument), two of
+    // different sizes (mismatch), or an earlier command's.
     Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
+    // The same clear recorded as a command, in order with the draws (see submit).
+    Status submit_clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
 
     // The instruction set of the library's kernels and of every shader declared with
     // TESSERA_DECLARE_SHADER_KERNELS (isa_kernels.h): the best the CPU has, at most
@@ -157,11 +173,13 @@ class Pipeline {
     }
     // The draw, whatever the shader: `kernels` are the shader's vertex and fragment stages.
     Result<DrawStats> draw_with(const detail::ShaderKernels& kernels, const void* shader,
-                                const void* vertices, size_t vertex_count, const Indices& indices,
-                                const DrawState& state, const Framebuffer& target);
+                                const void* vertices, size_t vertex_count, size_t vertex_bytes,
+                                const Indices& indices, const DrawState& state,
+                                const Framebuffer& target);
     Status submit_with(const detail::ShaderKernels& kernels, const void* shader,
-                       const void* vertices, size_t vertex_count, const Indices& indices,
-                       const DrawState& state, const Framebuffer& target);
+                       const void* vertices, size_t vertex_count, size_t vertex_bytes,
+                       const Indices& indices, const DrawState& state,
+                       const Framebuffer& target);
     Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
                                              int varying_count, size_t shading_stride) const;
 

@@ -53,6 +53,13 @@ struct TextureView {
 class Texture {
   public:
     Texture() = default;
+    // Moving, assigning, build_mips and destroying wait for any pipeline's submitted work
+    // first (see Pipeline::submit): texels are never freed under a draw that samples them.
+    Texture(const Texture&) = default;
+    Texture(Texture&& other) noexcept;
+    Texture& operator=(const Texture& other);
+    Texture& operator=(Texture&& other) noexcept;
+    ~Texture();
     // Copies `width * height` texels (Rgba8 for rgba8, float for r32f) from `texels`.
     static Result<Texture> create(TextureFormat format, int width, int height, const void* texels,
                                   bool build_mips);

@@ -4,26 +4,32 @@
 
 namespace tessera::detail {
 
-Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
-                     int& width, int& height) {
+Status validate_target(const Framebuffer& target, const char* what, int& width, int& height) {
+    const std::string w = what;
     if (!target.color && !target.depth)
         return {ErrorCode::invalid_argument,
-                "draw: the framebuffer has neither a colour nor a depth target"};
+                w + ": the framebuffer has neither a colour nor a depth target"};
     if (target.color && target.color->empty())
-        return {ErrorCode::invalid_argument, "draw: the colour target is an empty image"};
+        return {ErrorCode::invalid_argument, w + ": the colour target is an empty image"};
     if (target.depth && target.depth->empty())
-        return {ErrorCode::invalid_argument, "draw: the depth target is an empty image"};
+        return {ErrorCode::invalid_argument, w + ": the depth target is an empty image"};
     if (target.color && target.depth &&
         (target.color->width() != target.depth->width() ||
          target.color->height() != target.depth->height())) {
         return {ErrorCode::mismatch,
-                "draw: colour target is " + std::to_string(target.color->width()) + "x" +
+                w + ": colour target is " + std::to_string(target.color->width()) + "x" +
                     std::to_string(target.color->height()) + " but depth target is " +
                     std::to_string(target.depth->width()) + "x" +
                     std::to_string(target.depth->height())};
     }
     width = target.color ? target.color->width() : target.depth->width();
     height = target.color ? target.color->height() : target.depth->height();
+    return Status::success();
+}
+
+Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
+                     int& width, int& height) {
+    if (Status s = validate_target(target, "draw", width, height); !s.ok()) return s;
 
     if (indices.size() % 3 != 0) {
         return {ErrorCode::invalid_argument,

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <new>
 #include <string>
+#include <utility>
 
+#include "pipeline/work_in_flight.h"
 #include "tessera/texture.h"
 
 namespace tessera {
@@ -57,6 +59,30 @@ Result<ColorImage> ColorImage::create(int width, int height) {
     return image;
 }
 
+ColorImage::ColorImage(ColorImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    pixels_ = std::move(other.pixels_);
+    other.pixels_.clear();
+}
+ColorImage& ColorImage::operator=(const ColorImage& other) {
+    detail::wait_for_work_in_flight();
+    width_ = other.width_;
+    height_ = other.height_;
+    pixels_ = other.pixels_;
+    return *this;
+}
+ColorImage& ColorImage::operator=(ColorImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    pixels_ = std::move(other.pixels_);
+    other.pixels_.clear();
+    return *this;
+}
+ColorImage::~ColorImage() { detail::wait_for_work_in_flight(); }
+
 void ColorImage::clear(Rgba8 colour) { std::fill(pixels_.begin(), pixels_.end(), colour); }
 
 TextureView ColorImage::as_texture() const {
@@ -75,6 +101,30 @@ Result<DepthImage> DepthImage::create(int width, int height) {
     image.height_ = height;
     return image;
 }
+
+DepthImage::DepthImage(DepthImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    depths_ = std::move(other.depths_);
+    other.depths_.clear();
+}
+DepthImage& DepthImage::operator=(const DepthImage& other) {
+    detail::wait_for_work_in_flight();
+    width_ = other.width_;
+    height_ = other.height_;
+    depths_ = other.depths_;
+    return *this;
+}
+DepthImage& DepthImage::operator=(DepthImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    depths_ = std::move(other.depths_);
+    other.depths_.clear();
+    return *this;
+}
+DepthImage::~DepthImage() { detail::wait_for_work_in_flight(); }
 
 void DepthImage::clear(float depth) { std::fill(depths_.begin(), depths_.end(), depth); }
 

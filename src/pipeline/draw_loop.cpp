@@ -421,12 +421,6 @@ Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
     return all;
 }
 
-Result<std::vector<DrawStats>> run_pending(PipelineContext& context) {
-    const std::vector<PendingDraw> draws = std::move(context.pending);
-    context.pending.clear();
-    return run_draws(context, draws);
-}
-
 Result<DrawStats> run_draw(PipelineContext& context, const PendingDraw& draw) {
     Result<std::vector<DrawStats>> r = run_draws(context, std::span<const PendingDraw>(&draw, 1));
     if (!r.ok()) return r.status();

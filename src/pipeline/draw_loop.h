@@ -26,9 +26,6 @@ Result<DrawStats> run_draw(PipelineContext& context, const PendingDraw& draw);
 Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
                                          std::span<const PendingDraw> draws);
 
-// run_draws on the context's recorded draws, which it takes (none is left recorded).
-Result<std::vector<DrawStats>> run_pending(PipelineContext& context);
-
 // The vertex stage and binning of triangles [begin, end) into `chunk` (its faces and bins) and
 // the batch's tile queue, timed into the worker's vertex_ms and binning_ms.
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,

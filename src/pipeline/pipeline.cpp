@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "pipeline/draw_loop.h"
 #include "pipeline/memory_plan.h"
 #include "pipeline/pipeline_context.h"
+#include "pipeline/submission.h"
 #include "tessera/kernel/validate_draw.h"
 
 namespace tessera {
@@ -70,82 +72,133 @@ Pipeline::~Pipeline() = default;
 int Pipeline::thread_count() const { return context_->config.threads; }
 int Pipeline::tile_size() const { return context_->config.tile_size; }
 int Pipeline::batch_triangles() const {
+    context_->submission->wait();
     return context_->config.batch_triangles > 0 ? context_->config.batch_triangles
                                                 : int(context_->last_batch_triangles);
 }
-const PipelineCounters& Pipeline::counters() const { return context_->counters; }
+const PipelineCounters& Pipeline::counters() const {
+    context_->submission->wait();
+    return context_->counters;
+}
 void Pipeline::reset_counters() {
+    context_->submission->wait();
     context_->counters = {};
     for (TileStats& t : context_->tile_stats.tiles) t = {};
 }
 
 void Pipeline::set_tile_stats_enabled(bool enabled) {
+    context_->submission->wait();
     detail::TileStatsState& t = context_->tile_stats;
     if (enabled == t.enabled) return;
     t = {};  // enabling starts from nothing; disabling releases the entries
     t.enabled = enabled;
 }
 bool Pipeline::tile_stats_enabled() const { return context_->tile_stats.enabled; }
-std::span<const TileStats> Pipeline::tile_stats() const { return context_->tile_stats.tiles; }
-int Pipeline::tile_columns() const { return context_->tile_stats.columns; }
-int Pipeline::tile_rows() const { return context_->tile_stats.rows; }
+std::span<const TileStats> Pipeline::tile_stats() const {
+    context_->submission->wait();
+    return context_->tile_stats.tiles;
+}
+int Pipeline::tile_columns() const {
+    context_->submission->wait();
+    return context_->tile_stats.columns;
+}
+int Pipeline::tile_rows() const {
+    context_->submission->wait();
+    return context_->tile_stats.rows;
+}
 
-size_t Pipeline::internal_memory_bytes() const { return detail::held_memory_bytes(*context_); }
+size_t Pipeline::internal_memory_bytes() const {
+    context_->submission->wait();
+    return detail::held_memory_bytes(*context_);
+}
 
 namespace {
 
 // The draw's arguments checked once, on the way in.
 Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, const void* shader,
                                          const void* vertices, size_t vertex_count,
-                                         const Indices& indices, const DrawState& state,
-                                         const Framebuffer& target) {
+                                         size_t vertex_bytes, const Indices& indices,
+                                         const DrawState& state, const Framebuffer& target) {
     int width = 0, height = 0;
     if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
         return s;
-    return detail::PendingDraw{&kernels, shader, vertices, vertex_count, indices,
-                               state,    target, width,    height};
+    detail::PendingDraw draw{&kernels, shader, vertices,     vertex_count, indices,
+                             state,    target, width,        height,       vertex_bytes};
+#ifndef NDEBUG
+    draw.input_checksum = detail::input_checksum(draw);
+#endif
+    return draw;
 }
 
 }  // namespace
 
 Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                       const void* vertices, size_t vertex_count,
-                                      const Indices& indices, const DrawState& state,
-                                      const Framebuffer& target) {
-    Result<detail::PendingDraw> draw =
-        checked_draw(kernels, shader, vertices, vertex_count, indices, state, target);
+                                      size_t vertex_bytes, const Indices& indices,
+                                      const DrawState& state, const Framebuffer& target) {
+    Result<detail::PendingDraw> draw = checked_draw(kernels, shader, vertices, vertex_count,
+                                                    vertex_bytes, indices, state, target);
     if (!draw.ok()) return draw.status();
     detail::PipelineContext& c = *context_;
-    if (c.pending.empty()) return detail::run_draw(c, *draw);
-    // Recorded draws first, in one schedule with this one; their stats wait for finish().
-    c.pending.push_back(*draw);
-    Result<std::vector<DrawStats>> r = detail::run_pending(c);
+    detail::Submission& submission = *c.submission;
+    std::optional<Result<DrawStats>> now;
+    if (submission.run_if_idle([&] { now = detail::run_draw(c, *draw); })) return *now;
+    // Commands recorded or in flight come first, in order; their stats wait for finish().
+    submission.record(*draw);
+    Result<std::vector<DrawStats>> r = submission.finish();
     if (!r.ok()) return r.status();
-    c.done.insert(c.done.end(), r->begin(), r->end() - 1);
+    submission.keep(std::span<const DrawStats>(*r).first(r->size() - 1));
     return r->back();
 }
 
 Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* shader,
-                             const void* vertices, size_t vertex_count, const Indices& indices,
-                             const DrawState& state, const Framebuffer& target) {
-    Result<detail::PendingDraw> draw =
-        checked_draw(kernels, shader, vertices, vertex_count, indices, state, target);
+                             const void* vertices, size_t vertex_count, size_t vertex_bytes,
+                             const Indices& indices, const DrawState& state,
+                             const Framebuffer& target) {
+    Result<detail::PendingDraw> draw = checked_draw(kernels, shader, vertices, vertex_count,
+                                                    vertex_bytes, indices, state, target);
     if (!draw.ok()) return draw.status();
-    context_->pending.push_back(*draw);
+    context_->submission->record(*draw);
     return Status::success();
 }
 
-Result<std::vector<DrawStats>> Pipeline::finish() {
-    detail::PipelineContext& c = *context_;
-    std::vector<DrawStats> stats = std::move(c.done);
-    c.done.clear();
-    Result<std::vector<DrawStats>> r = detail::run_pending(c);
-    if (!r.ok()) return r.status();
-    stats.insert(stats.end(), r->begin(), r->end());
-    return stats;
+namespace {
+
+Result<detail::RecordedClear> checked_clear(const Framebuffer& target, const vec4& colour,
+                                            float depth) {
+    int width = 0, height = 0;
+    if (Status s = detail::check_clear_target(target, width, height); !s.ok()) return s;
+    return detail::RecordedClear{target, to_rgba8(colour), depth, width, height};
 }
 
-size_t Pipeline::pending_draws() const { return context_->pending.size(); }
+}  // namespace
+
+Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float depth) {
+    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth);
+    if (!clear.ok()) return clear.status();
+    detail::PipelineContext& c = *context_;
+    detail::Submission& submission = *c.submission;
+    if (submission.run_if_idle([&] { detail::clear_target(c, *clear); }))
+        return Status::success();
+    submission.record(*clear);
+    Result<std::vector<DrawStats>> r = submission.finish();
+    if (!r.ok()) return r.status();
+    submission.keep(*r);
+    return Status::success();
+}
+
+Status Pipeline::submit_clear(const Framebuffer& target, const vec4& colour, float depth) {
+    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth);
+    if (!clear.ok()) return clear.status();
+    context_->submission->record(*clear);
+    return Status::success();
+}
+
+void Pipeline::flush() { context_->submission->flush(); }
+
+Result<std::vector<DrawStats>> Pipeline::finish() { return context_->submission->finish(); }
+
+size_t Pipeline::pending_draws() const { return context_->submission->outstanding_draws(); }
 
 Result<size_t> Pipeline::required_memory_bytes_for(int width, int height, size_t triangles,
                                                    int varying_count, size_t shading_stride) const {

@@ -2,6 +2,7 @@
 // bookkeeping between batches.
 #include "pipeline/pipeline_context.h"
 
+#include "pipeline/submission.h"
 #include "raster/rasterizer.h"
 
 namespace tessera::detail {
@@ -15,7 +16,10 @@ PipelineContext::PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa)
     grid.tile_size = c.tile_size;
     grid.tile_shift = 0;
     while ((1 << grid.tile_shift) < c.tile_size) ++grid.tile_shift;
+    submission = std::make_unique<Submission>(*this);
 }
+
+PipelineContext::~PipelineContext() { submission.reset(); }
 
 void reset_slot(BatchSlot& slot, size_t batch) {
     for (BinnedChunk& chunk : slot.chunks) {

@@ -146,6 +146,7 @@ struct TileStatsState {
 };
 
 struct ShaderKernels;
+class Submission;
 
 // A draw whatever the shader, its arguments checked (validate_draw): it is run through
 // `kernels`; `vertices` is the draw's array of its Vertex type; width x height is the target's
@@ -159,6 +160,8 @@ struct PendingDraw {
     DrawState state;
     Framebuffer target;
     int width, height;
+    size_t vertex_bytes = 0;      // of the vertex array
+    uint64_t input_checksum = 0;  // debug builds: input_checksum (submission.h) at submit
 };
 
 struct PipelineContext {
@@ -176,11 +179,13 @@ struct PipelineContext {
     std::unique_ptr<std::atomic<uint32_t>[]> tile_completed;
     PipelineCounters counters;
     TileStatsState tile_stats;
-    size_t last_batch_triangles = 0;   // the batch size the last draw used
-    std::vector<PendingDraw> pending;  // submitted, not yet run
-    std::vector<DrawStats> done;       // of draws run early (by a draw) since the last finish
+    size_t last_batch_triangles = 0;  // the batch size the last draw used
+    // The recorded commands and the thread that runs flushed ones (pipeline/submission.h);
+    // destroyed first, so that its work ends before the rest of the context goes.
+    std::unique_ptr<Submission> submission;
 
     PipelineContext(const PipelineConfig& c, simd::Isa kernel_isa);
+    ~PipelineContext();
 };
 
 // Bytes the internal buffers hold now (capacities), what Pipeline::internal_memory_bytes()

@@ -6,6 +6,8 @@
 #include <new>
 #include <string>
 
+#include "pipeline/work_in_flight.h"
+
 namespace tessera {
 
 namespace {
@@ -128,6 +130,27 @@ std::string size_text(int width, int height) {
 
 }  // namespace
 
+Texture::Texture(Texture&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    format_ = other.format_;
+    levels_ = std::move(other.levels_);
+    other.levels_.clear();
+}
+Texture& Texture::operator=(const Texture& other) {
+    detail::wait_for_work_in_flight();
+    format_ = other.format_;
+    levels_ = other.levels_;
+    return *this;
+}
+Texture& Texture::operator=(Texture&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    format_ = other.format_;
+    levels_ = std::move(other.levels_);
+    other.levels_.clear();
+    return *this;
+}
+Texture::~Texture() { detail::wait_for_work_in_flight(); }
+
 Result<Texture> Texture::create(TextureFormat format, int width, int height, const void* texels,
                                 bool build_mips) {
     if (format != TextureFormat::rgba8 && format != TextureFormat::r32f) {
@@ -190,6 +213,7 @@ TextureView Texture::view() const {
 // The API never throws: when memory runs out the texture is left as it was (create() notices
 // the missing levels and reports out_of_memory).
 void Texture::build_mips() {
+    detail::wait_for_work_in_flight();
     if (levels_.empty()) return;
     try {
         const int count = mip_count(levels_[0].width, levels_[0].height);

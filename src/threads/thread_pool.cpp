@@ -123,7 +123,14 @@ bool ThreadPool::enter_shared(uint64_t generation) {
     return false;
 }
 
+namespace {
+thread_local bool t_pool_thread = false;
+}
+
+bool ThreadPool::on_worker_thread() { return t_pool_thread; }
+
 void ThreadPool::worker_loop(int worker) {
+    t_pool_thread = true;
     uint64_t seen = 0;
     for (;;) {
         uint64_t now = generation_.load(std::memory_order_acquire);

@@ -25,6 +25,8 @@ class ThreadPool {
     ThreadPool& operator=(const ThreadPool&) = delete;
 
     int size() const { return workers_; }
+    // Whether the calling thread is one of a pool's own threads (not a caller of run).
+    static bool on_worker_thread();
     void run(const std::function<void(int worker)>& fn);
 
     // For work that any subset of the workers can finish (a shared queue the caller drains

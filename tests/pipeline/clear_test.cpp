@@ -44,8 +44,9 @@ TEST(PipelineClear, RefusesBadTargetsAndWritesNothing) {
     const Status none = p->clear(Framebuffer{}, vec4(1, 1, 1, 1));
     EXPECT_EQ(none.code(), ErrorCode::invalid_argument);
     const Status sizes = p->clear(Framebuffer{&color, &other}, vec4(1, 1, 1, 1));
-    EXPECT_EQ(sizes.code(), ErrorCode::invalid_argument);
-    EXPECT_NE(sizes.message().find("differ in size"), std::string::npos) << sizes.message();
+    EXPECT_EQ(sizes.code(), ErrorCode::mismatch);
+    EXPECT_NE(sizes.message().find("16x8 but depth target is 16x9"), std::string::npos)
+        << sizes.message();
     ColorImage empty;
     EXPECT_EQ(p->clear(Framebuffer{&empty, nullptr}, vec4(1, 1, 1, 1)).code(),
               ErrorCode::invalid_argument);

@@ -9,7 +9,11 @@
 
 namespace tessera::detail {
 
+// A colour or a depth image or both, none empty, both of one size; `what` starts the message.
 // On success `width` and `height` are the target's size.
+Status validate_target(const Framebuffer& target, const char* what, int& width, int& height);
+
+// The target as validate_target, a whole number of triangles, every index in range.
 Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
                      int& width, int& height);
 
