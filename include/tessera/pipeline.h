@@ -21,6 +21,7 @@
 // caller goes on until finish().
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -113,6 +114,10 @@ class Pipeline {
     // counters(), tile_stats() and the other accessors below first wait for flushed work.
     Result<std::vector<DrawStats>> finish();
     size_t pending_draws() const;  // recorded or running, not yet returned by finish()
+    // When the latest commands that finish() ran or waited for were done (for a synchronous
+    // draw or clear, when it was): a frame flushed at t took completed_at() - t, whenever the
+    // caller came to finish it.
+    std::chrono::steady_clock::time_point completed_at() const;
 
     // Fills the target's colour image with `colour` (converted as the fragment stage's writes
     // are) and its depth image with `depth`, whichever of the two it has, split over the
@@ -178,8 +183,7 @@ class Pipeline {
                                 const Framebuffer& target);
     Status submit_with(const detail::ShaderKernels& kernels, const void* shader,
                        const void* vertices, size_t vertex_count, size_t vertex_bytes,
-                       const Indices& indices, const DrawState& state,
-                       const Framebuffer& target);
+                       const Indices& indices, const DrawState& state, const Framebuffer& target);
     Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
                                              int varying_count, size_t shading_stride) const;
 

@@ -122,8 +122,8 @@ Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, c
     int width = 0, height = 0;
     if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
         return s;
-    detail::PendingDraw draw{&kernels, shader, vertices,     vertex_count, indices,
-                             state,    target, width,        height,       vertex_bytes};
+    detail::PendingDraw draw{&kernels, shader, vertices, vertex_count, indices,
+                             state,    target, width,    height,       vertex_bytes};
 #ifndef NDEBUG
     draw.input_checksum = detail::input_checksum(draw);
 #endif
@@ -136,8 +136,8 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
                                       const void* vertices, size_t vertex_count,
                                       size_t vertex_bytes, const Indices& indices,
                                       const DrawState& state, const Framebuffer& target) {
-    Result<detail::PendingDraw> draw = checked_draw(kernels, shader, vertices, vertex_count,
-                                                    vertex_bytes, indices, state, target);
+    Result<detail::PendingDraw> draw =
+        checked_draw(kernels, shader, vertices, vertex_count, vertex_bytes, indices, state, target);
     if (!draw.ok()) return draw.status();
     detail::PipelineContext& c = *context_;
     detail::Submission& submission = *c.submission;
@@ -155,8 +155,8 @@ Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* s
                              const void* vertices, size_t vertex_count, size_t vertex_bytes,
                              const Indices& indices, const DrawState& state,
                              const Framebuffer& target) {
-    Result<detail::PendingDraw> draw = checked_draw(kernels, shader, vertices, vertex_count,
-                                                    vertex_bytes, indices, state, target);
+    Result<detail::PendingDraw> draw =
+        checked_draw(kernels, shader, vertices, vertex_count, vertex_bytes, indices, state, target);
     if (!draw.ok()) return draw.status();
     context_->submission->record(*draw);
     return Status::success();
@@ -178,8 +178,7 @@ Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float dept
     if (!clear.ok()) return clear.status();
     detail::PipelineContext& c = *context_;
     detail::Submission& submission = *c.submission;
-    if (submission.run_if_idle([&] { detail::clear_target(c, *clear); }))
-        return Status::success();
+    if (submission.run_if_idle([&] { detail::clear_target(c, *clear); })) return Status::success();
     submission.record(*clear);
     Result<std::vector<DrawStats>> r = submission.finish();
     if (!r.ok()) return r.status();
@@ -199,6 +198,10 @@ void Pipeline::flush() { context_->submission->flush(); }
 Result<std::vector<DrawStats>> Pipeline::finish() { return context_->submission->finish(); }
 
 size_t Pipeline::pending_draws() const { return context_->submission->outstanding_draws(); }
+
+std::chrono::steady_clock::time_point Pipeline::completed_at() const {
+    return context_->submission->completed_at();
+}
 
 Result<size_t> Pipeline::required_memory_bytes_for(int width, int height, size_t triangles,
                                                    int varying_count, size_t shading_stride) const {

@@ -72,9 +72,7 @@ Status run_commands(PipelineContext& context, std::span<const RecordedCommand> c
     return run_recorded_draws();
 }
 
-Submission::Submission(PipelineContext& context) : context_(context) {
-    register_submission(this);
-}
+Submission::Submission(PipelineContext& context) : context_(context) { register_submission(this); }
 
 Submission::~Submission() {
     {
@@ -139,14 +137,21 @@ size_t Submission::outstanding_draws() const {
     return outstanding_draws_;
 }
 
+std::chrono::steady_clock::time_point Submission::completed_at() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return completed_at_;
+}
+
 void Submission::keep(std::span<const DrawStats> stats) {
     std::lock_guard<std::mutex> lock(mutex_);
     done_.insert(done_.begin(), stats.begin(), stats.end());
 }
 
 Submission::RunningHere::~RunningHere() {
+    const auto end = std::chrono::steady_clock::now();
     {
         std::lock_guard<std::mutex> lock(s.mutex_);
+        s.completed_at_ = end;
         s.running_ = false;
         s.update_busy_locked();
     }
@@ -168,7 +173,9 @@ void Submission::run_and_collect(std::span<const RecordedCommand> commands) {
     }
     size_t draws = 0;
     for (const RecordedCommand& c : commands) draws += std::holds_alternative<PendingDraw>(c);
+    const auto end = std::chrono::steady_clock::now();
     std::lock_guard<std::mutex> lock(mutex_);
+    completed_at_ = end;
     done_.insert(done_.end(), stats.begin(), stats.end());
     outstanding_draws_ -= draws;
     if (!error_.ok() || exception_) return;  // the first failure is the one reported

@@ -4,6 +4,7 @@
 // OpenGL submits work to the GPU").
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
@@ -78,6 +79,8 @@ class Submission {
     }
     // Draws recorded or in flight.
     size_t outstanding_draws() const;
+    // When the latest run of commands ended.
+    std::chrono::steady_clock::time_point completed_at() const;
     // Starts what is recorded and waits for all of it: what a resource about to be destroyed
     // calls (work_in_flight.h).
     void drain();
@@ -106,6 +109,7 @@ class Submission {
     std::vector<DrawStats> done_;  // since the last finish
     Status error_;
     std::exception_ptr exception_;
+    std::chrono::steady_clock::time_point completed_at_;
     std::thread runner_;
 };
 

@@ -135,10 +135,10 @@ TEST(RenderCli, StatsAreWrittenAndPrintedAsOneJsonLine) {
     ASSERT_FALSE(file.empty());
     EXPECT_EQ(file.find('\n'), file.size() - 1);
     for (const char* field :
-         {"\"frames\":4",
-          "\"frame_ms_median\":", "\"frame_ms_min\":", "\"triangles_in\":", "\"threads\":2",
-          "\"width\":64", "\"height\":36", "\"stage_ms_median\":", "\"vertex_cache_hit_rate\":",
-          "\"triangles_culled\":", "\"triangles_clipped\":", "\"fragments_shaded\":"})
+         {"\"frames\":4", "\"frame_ms_median\":", "\"frame_ms_min\":", "\"frames_per_second\":",
+          "\"triangles_in\":", "\"threads\":2", "\"width\":64", "\"height\":36",
+          "\"stage_ms_median\":", "\"vertex_cache_hit_rate\":", "\"triangles_culled\":",
+          "\"triangles_clipped\":", "\"fragments_shaded\":"})
         EXPECT_NE(file.find(field), std::string::npos) << field << " in " << file;
 }
 

@@ -124,6 +124,14 @@ TEST(ViewCli, NormalShadingScreenshotEqualsTesseraRender) {
                           1);
 }
 
+// One worker leaves a core free (on a machine with more than one): frames are submitted in the
+// background while the one before is shown, and the last is still the picture tessera-render
+// draws.
+TEST(ViewCli, FramesRenderedInTheBackgroundGiveTheSameScreenshot) {
+    REQUIRE_DISPLAY();
+    expect_same_as_render("background", "--size 144x96 --shadow-map 128 --threads 1", 4);
+}
+
 TEST(ViewCli, OverlayAndHeatMapAreDrawnIntoTheScreenshot) {
     REQUIRE_DISPLAY();
     const fs::path plain = scratch("plain.png"), overlay = scratch("overlay.png"),

@@ -197,12 +197,12 @@ BaseColor SceneRenderer::base_color(int material) const {
     return base;
 }
 
-Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
+Result<DrawStats> SceneRenderer::record_shadow_pass(Pipeline* pipeline) {
     DrawStats stats;
     if (shadow_.empty()) return stats;
     const Framebuffer shadow_target{nullptr, &shadow_};
     if (pipeline) {
-        if (Status s = pipeline->clear(shadow_target, vec4(), 1.0f); !s.ok()) return s;
+        if (Status s = pipeline->submit_clear(shadow_target, vec4(), 1.0f); !s.ok()) return s;
     } else {
         shadow_.clear(1.0f);
     }
@@ -212,35 +212,72 @@ Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
     const DepthOnlyShader shader{light_view_projection_};
     for (const DrawBatch& batch : flat_.batches) {
         Result<DrawStats> s = draw(pipeline, shader, batch, state, shadow_target);
-        if (!s.ok()) return finish_pass(pipeline, s.status());
+        if (!s.ok()) return s.status();
         stats += *s;
     }
-    return finish_pass(pipeline, stats);
+    return stats;
 }
 
-Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
+Result<DrawStats> SceneRenderer::record_main_pass(Pipeline* pipeline) {
     const vec3& bg = settings_.background;
     const vec4 background(bg.x, bg.y, bg.z, 1.0f);
     if (pipeline) {
-        if (Status s = pipeline->clear(Framebuffer{&color_, &depth_}, background, 1.0f); !s.ok())
+        if (Status s = pipeline->submit_clear(Framebuffer{&color_, &depth_}, background, 1.0f);
+            !s.ok())
             return s;
     } else {
         color_.clear(background);
         depth_.clear(1.0f);
     }
-    return finish_pass(pipeline,
-                       for_each_main_draw([&](const auto& shader, const DrawBatch& batch,
-                                              const DrawState& state, const Framebuffer& target) {
-                           return draw(pipeline, shader, batch, state, target);
-                       }));
+    return for_each_main_draw(
+        [&](const auto& shader, const DrawBatch& batch, const DrawState& state,
+            const Framebuffer& target) { return draw(pipeline, shader, batch, state, target); });
+}
+
+Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
+    return finish_pass(pipeline, record_shadow_pass(pipeline));
+}
+
+Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
+    return finish_pass(pipeline, record_main_pass(pipeline));
+}
+
+Status SceneRenderer::record_frame(Pipeline& pipeline) {
+    Result<DrawStats> shadow = record_shadow_pass(&pipeline);
+    shadow_draws_recorded_ = recorded_shaders_.size();
+    if (shadow.ok()) shadow = record_main_pass(&pipeline);
+    if (!shadow.ok()) return finish_pass(&pipeline, shadow.status()).status();
+    return Status::success();
+}
+
+Status SceneRenderer::submit_frame(Pipeline& pipeline) {
+    if (Status s = record_frame(pipeline); !s.ok()) return s;
+    pipeline.flush();
+    return Status::success();
+}
+
+Result<FrameStats> SceneRenderer::finish_frame(Pipeline& pipeline) {
+    Result<std::vector<DrawStats>> done = pipeline.finish();
+    recorded_shaders_.clear();
+    if (!done.ok()) return done.status();
+    FrameStats stats;
+    for (size_t i = 0; i < done->size(); ++i)
+        (i < shadow_draws_recorded_ ? stats.shadow_pass : stats.main_pass) += (*done)[i];
+    return stats;
 }
 
 Result<FrameStats> SceneRenderer::render(Pipeline* pipeline) {
+    if (pipeline) {
+        // Recorded as one submission (the main pass waits for the shadow map it samples) and
+        // run here at finish, the caller as worker 0.
+        if (Status s = record_frame(*pipeline); !s.ok()) return s;
+        return finish_frame(*pipeline);
+    }
     FrameStats stats;
-    Result<DrawStats> shadow = render_shadow_pass(pipeline);
+    Result<DrawStats> shadow = render_shadow_pass(nullptr);
     if (!shadow.ok()) return shadow.status();
     stats.shadow_pass = *shadow;
-    Result<DrawStats> main = render_main_pass(pipeline);
+    Result<DrawStats> main = render_main_pass(nullptr);
     if (!main.ok()) return main.status();
     stats.main_pass = *main;
     return stats;

@@ -50,6 +50,13 @@ class SceneRenderer {
     // pipeline == nullptr draws with the reference pipeline. A frame is the shadow pass (lit
     // shading with a shadow map only) and then the main pass.
     Result<FrameStats> render(Pipeline* pipeline);
+    // The frame of render() in the background: records both passes on the pipeline and
+    // flushes them (Pipeline::flush), returning at once; finish_frame waits for it and returns
+    // its stats. Between the two the renderer must not be changed (set_*, resize) nor its images
+    // read: the pipeline is drawing them.
+    Status submit_frame(Pipeline& pipeline);
+    Result<FrameStats> finish_frame(Pipeline& pipeline);
+
     // The two passes of render(), for timing one of them alone.
     Result<DrawStats> render_shadow_pass(Pipeline* pipeline);
     Result<DrawStats> render_main_pass(Pipeline* pipeline);  // clears colour and depth first
@@ -88,6 +95,11 @@ class SceneRenderer {
     Result<DrawStats> draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
                            const DrawState& state, const Framebuffer& target);
     Result<DrawStats> finish_pass(Pipeline* pipeline, Result<DrawStats> recorded);
+    // The passes' clears and draws: drawn with the reference pipeline (their stats summed), or
+    // recorded on the fast one (empty stats; they come from its finish()).
+    Result<DrawStats> record_shadow_pass(Pipeline* pipeline);
+    Result<DrawStats> record_main_pass(Pipeline* pipeline);
+    Status record_frame(Pipeline& pipeline);  // both passes, for finish_frame
     template <bool kTextured, bool kShadowed>
     LitShader<kTextured, kShadowed> lit_shader(const DrawBatch& batch) const;
     // Calls draw(shader, state, target) with the main pass's shader for `batch`.
@@ -100,6 +112,8 @@ class SceneRenderer {
     FlatScene flat_;
     std::vector<Texture> textures_;                              // one per scene image, with mips
     std::vector<std::shared_ptr<const void>> recorded_shaders_;  // until finish_pass
+    size_t shadow_draws_recorded_ =
+        0;  // of a submitted frame: its first stats are the shadow pass's
     std::vector<scene::Material> materials_;
     ViewCamera camera_;
     mat4 light_view_projection_;

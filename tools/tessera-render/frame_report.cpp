@@ -80,6 +80,9 @@ uint64_t peak_rss_kib() {
 }  // namespace
 
 double FrameTimes::median_ms() const { return median_of(frame_ms); }
+double FrameTimes::frames_per_second() const {
+    return run_seconds > 0 ? double(frame_ms.size()) / run_seconds : 0.0;
+}
 double FrameTimes::min_ms() const {
     return frame_ms.empty() ? 0.0 : *std::min_element(frame_ms.begin(), frame_ms.end());
 }
@@ -94,6 +97,7 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
     j.integer("frames", t.frame_ms.size())
         .real("frame_ms_median", t.median_ms())
         .real("frame_ms_min", t.min_ms())
+        .real("frames_per_second", t.frames_per_second())
         .integer("triangles_in", run.triangles_in)
         .integer("threads", uint64_t(run.threads))
         .integer("width", uint64_t(o.render.width))
@@ -171,8 +175,11 @@ std::string summary(const RunInfo& run, const FrameTimes& t) {
                   (unsigned long long)run.triangles_in, pipeline_name(run).c_str(), run.threads,
                   run.threads == 1 ? "" : "s", simd::isa_name(run.isa));
     s += buf;
-    std::snprintf(buf, sizeof buf, "frame time: median %.2f ms, min %.2f ms over %zu frame%s\n",
-                  t.median_ms(), t.min_ms(), t.frame_ms.size(), t.frame_ms.size() == 1 ? "" : "s");
+    std::snprintf(buf, sizeof buf,
+                  "frame time: median %.2f ms, min %.2f ms over %zu frame%s; %.1f frames per "
+                  "second over the run\n",
+                  t.median_ms(), t.min_ms(), t.frame_ms.size(), t.frame_ms.size() == 1 ? "" : "s",
+                  t.frames_per_second());
     s += buf;
     if (t.turntable && t.turntable->seconds > 0) {
         std::snprintf(buf, sizeof buf,

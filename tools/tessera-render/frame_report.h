@@ -26,7 +26,9 @@ struct FrameTimes {
     std::vector<PipelineCounters> counters;  // per frame (fast pipeline only)
     std::vector<render::FrameStats> stats;   // per frame
     std::optional<TurntableTimes> turntable;
-    double median_ms() const;  // mean of the middle two for even counts
+    double run_seconds = 0;            // from the first frame's start to the last one's end
+    double median_ms() const;          // mean of the middle two for even counts
+    double frames_per_second() const;  // over the whole run: frames / run_seconds
     double min_ms() const;
 };
 

@@ -59,10 +59,12 @@ Status render_timed_frame(render::SceneRenderer& renderer, Pipeline* pipeline,
 Status render_frames(const cli::Options& o, render::SceneRenderer& renderer, Pipeline* pipeline,
                      cli::FrameTimes& times) {
     cli::Progress progress;
+    const Clock::time_point run_start = Clock::now();
     for (int f = 0; f < o.frames; ++f) {
         if (Status s = render_timed_frame(renderer, pipeline, times); !s.ok()) return s;
         progress.update("frame " + std::to_string(f + 1) + "/" + std::to_string(o.frames));
     }
+    times.run_seconds = ms_since(run_start) / 1000.0;
     return Status::success();
 }
 
@@ -117,6 +119,7 @@ Status render_turntable(const cli::Options& o, render::SceneRenderer& renderer, 
     }
     finish_encoding();
     turntable.seconds = ms_since(run_start) / 1000.0;
+    times.run_seconds = turntable.seconds;
     times.turntable = turntable;
     return failed;
 }

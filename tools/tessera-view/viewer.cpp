@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "heat_map.h"
@@ -95,7 +96,10 @@ class Viewer {
     void toggle_heat_map();
     Status resize_to_output();
     void update_heat_map();
-    Status present();
+    // Frame N's stats into the overlay; its picture into the window's texture, then shown.
+    void frame_done(const render::FrameStats& stats, double frame_ms);
+    Status upload();
+    void show();
     void decorate(const PixelView& view);
     Status save_screenshot(const std::string& path);
 
@@ -358,7 +362,7 @@ void Viewer::decorate(const PixelView& view) {
         draw_heat_legend(view, info_, scale);
 }
 
-Status Viewer::present() {
+Status Viewer::upload() {
     const ColorImage& image = renderer_.color();
     const int w = image.width(), h = image.height();
     if (!texture_ || texture_width_ != w || texture_height_ != h) {
@@ -386,10 +390,35 @@ Status Viewer::present() {
     }
     decorate({reinterpret_cast<Rgba8*>(bytes), w, h, pitch / ptrdiff_t(sizeof(Rgba8))});
     SDL_UnlockTexture(texture_);
+    return Status::success();
+}
+
+void Viewer::show() {
     SDL_RenderClear(sdl_renderer_);
     SDL_RenderCopy(sdl_renderer_, texture_, nullptr, nullptr);
     SDL_RenderPresent(sdl_renderer_);
-    return Status::success();
+}
+
+void Viewer::frame_done(const render::FrameStats& stats, double frame_ms) {
+    const render::RenderSettings& s = renderer_.settings();
+    info_.frame_ms = frame_ms;
+    info_.counters = pipeline_.counters();
+    info_.stats = stats;
+    info_.threads = pipeline_.thread_count();
+    info_.isa = pipeline_.isa();
+    info_.tile_size = pipeline_.tile_size();
+    info_.width = s.width;
+    info_.height = s.height;
+    info_.shading = s.shading;
+    info_.shadow_map_size = s.shadow_map_size;
+    if (heat_map_) update_heat_map();
+    ++fps_frames_;
+    const double elapsed = ms_since(fps_start_);
+    if (elapsed >= 500.0) {
+        info_.fps = 1000.0 * fps_frames_ / elapsed;
+        fps_frames_ = 0;
+        fps_start_ = Clock::now();
+    }
 }
 
 Status Viewer::save_screenshot(const std::string& path) {
@@ -408,9 +437,33 @@ Status Viewer::save_screenshot(const std::string& path) {
     return out.commit();
 }
 
+// With a core to spare (fewer workers than hardware threads), frame N + 1 renders in the
+// background (SceneRenderer::submit_frame) while frame N is shown: the demo at 1920x1080 under
+// Xvfb ran 60 frames in 0.76x the time with 1 worker on 2 cores. With every core a worker the
+// overlap only made the window's copy and the workers take turns (1.07x), so the frames are
+// drawn and shown in turn. Frame N's picture is copied into the window's texture before N + 1
+// is submitted, and the events are handled between the two, so that whatever they change
+// (camera, size, shading, threads, screenshots) happens while no frame is in flight.
 Status Viewer::run() {
     const int frames = options_.common.frames;
-    for (int frame = 0; !quit_;) {
+    bool in_flight = false, uploaded = false;
+    Clock::time_point submitted;
+    for (int frame = 0;;) {
+        if (in_flight) {
+            in_flight = false;
+            Result<render::FrameStats> stats = renderer_.finish_frame(pipeline_);
+            if (!stats.ok()) return stats.status();
+            // Timed from submission to the pipeline's end of the frame, not to this return.
+            frame_done(*stats, std::chrono::duration<double, std::milli>(pipeline_.completed_at() -
+                                                                         submitted)
+                                   .count());
+            if (Status st = upload(); !st.ok()) return st;
+            uploaded = true;
+            if (frames > 0 && ++frame >= frames) {
+                show();
+                break;
+            }
+        }
         for (SDL_Event e; SDL_PollEvent(&e);) handle(e);
         if (quit_) break;
         if (frames == 0 && (SDL_GetWindowFlags(window_) & SDL_WINDOW_MINIMIZED)) {
@@ -423,30 +476,20 @@ Status Viewer::run() {
         if (camera_dirty_) apply_camera();
 
         pipeline_.reset_counters();
-        const Clock::time_point start = Clock::now();
+        submitted = Clock::now();
+        const bool overlap =
+            pipeline_.thread_count() < int(std::max(1u, std::thread::hardware_concurrency()));
+        if (overlap) {
+            if (Status s = renderer_.submit_frame(pipeline_); !s.ok()) return s;
+            in_flight = true;
+            if (uploaded) show();  // frame N, while N + 1 renders
+            continue;
+        }
         Result<render::FrameStats> stats = renderer_.render(&pipeline_);
         if (!stats.ok()) return stats.status();
-        const render::RenderSettings& s = renderer_.settings();
-        info_.frame_ms = ms_since(start);
-        info_.counters = pipeline_.counters();
-        info_.stats = *stats;
-        info_.threads = pipeline_.thread_count();
-        info_.isa = pipeline_.isa();
-        info_.tile_size = pipeline_.tile_size();
-        info_.width = s.width;
-        info_.height = s.height;
-        info_.shading = s.shading;
-        info_.shadow_map_size = s.shadow_map_size;
-        if (heat_map_) update_heat_map();
-        if (Status st = present(); !st.ok()) return st;
-
-        ++fps_frames_;
-        const double elapsed = ms_since(fps_start_);
-        if (elapsed >= 500.0) {
-            info_.fps = 1000.0 * fps_frames_ / elapsed;
-            fps_frames_ = 0;
-            fps_start_ = Clock::now();
-        }
+        frame_done(*stats, ms_since(submitted));
+        if (Status st = upload(); !st.ok()) return st;
+        show();
         if (frames > 0 && ++frame >= frames) break;
     }
     if (!options_.screenshot.empty()) {
