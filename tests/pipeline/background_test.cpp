@@ -34,8 +34,8 @@ bool done_without_the_caller(const Pipeline& p) {
     return true;
 }
 
-using DrawFn = std::function<void(const SceneShader&, const Mesh&, const DrawState&,
-                                  const Framebuffer&)>;
+using DrawFn =
+    std::function<void(const SceneShader&, const Mesh&, const DrawState&, const Framebuffer&)>;
 
 // Draws and clears to two targets, as a frame with a shadow pass would have them.
 struct Frame {
@@ -176,8 +176,7 @@ TEST(Background, ARenderToTexturePassIsDoneBeforeTheDrawThatSamplesIt) {
             Targets texture(kW, kH), copy(kW, kH);
             CopyShader copier;
             copier.source = texture.color.as_texture();
-            auto submit = [&](const auto& shader, const Mesh& m, const DrawState& st,
-                              Targets& t) {
+            auto submit = [&](const auto& shader, const Mesh& m, const DrawState& st, Targets& t) {
                 ASSERT_TRUE(p->submit(shader, std::span<const SceneVertex>(m.vertices),
                                       std::span<const uint32_t>(m.indices), st, t.framebuffer())
                                 .ok());
