@@ -317,6 +317,43 @@ TEST(Background, AShadersExceptionInFlushedWorkReachesFinishAndThePipelineGoesOn
     }
 }
 
+// A recorded clear followed by draws to its target: every pixel is cleared, those no draw
+// touches too, and also when a draw after it fails.
+TEST(Background, ARecordedClearIsDoneWholeWhateverTheDrawsAfterItTouch) {
+    Mesh corner;  // one small triangle near the top-left corner
+    for (vec2 c : {vec2(-0.95f, 0.95f), vec2(-0.9f, 0.95f), vec2(-0.95f, 0.9f)})
+        corner.vertices.push_back(SceneVertex{vec4(c.x, c.y, 0, 1), {}});
+    corner.indices = {0, 2, 1};
+    const std::span<const SceneVertex> v(corner.vertices);
+    const std::span<const uint32_t> i(corner.indices);
+    const Rgba8 cleared = to_rgba8(vec4(0.25f, 0.5f, 0.75f, 1));
+    SceneShader good;
+    ThrowingShader bad;
+    for (const PipelineConfig& config : {PipelineConfig{1, 16, 0}, PipelineConfig{2, 8, 0}}) {
+        SCOPED_TRACE(describe(config));
+        std::optional<Pipeline> p = make_pipeline(config);
+        ASSERT_TRUE(p);
+        Targets expected(kW, kH), got(kW, kH), failed(kW, kH);
+        ASSERT_TRUE(p->clear(expected.framebuffer(), vec4(0.25f, 0.5f, 0.75f, 1), 0.75f).ok());
+        ASSERT_TRUE(p->draw(good, v, i, DrawState{}, expected.framebuffer()).ok());
+        int touched = 0;
+        for (const Rgba8& c : expected.color.pixels()) touched += !(c == cleared);
+        ASSERT_GT(touched, 0);
+        ASSERT_LT(touched, 40);
+        ASSERT_TRUE(p->submit_clear(got.framebuffer(), vec4(0.25f, 0.5f, 0.75f, 1), 0.75f).ok());
+        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, got.framebuffer()).ok());
+        p->flush();
+        ASSERT_TRUE(p->finish().ok());
+        EXPECT_TRUE(images_match(expected, got, kExact));
+
+        ASSERT_TRUE(p->submit_clear(failed.framebuffer(), vec4(0.25f, 0.5f, 0.75f, 1), 0.75f).ok());
+        ASSERT_TRUE(p->submit(bad, v, i, DrawState{}, failed.framebuffer()).ok());
+        EXPECT_THROW((void)p->finish(), std::runtime_error);
+        for (const Rgba8& c : failed.color.pixels()) ASSERT_EQ(c, cleared);
+        for (float d : failed.depth.depths()) ASSERT_EQ(d, 0.75f);
+    }
+}
+
 // A pipeline destroyed with flushed work waits for it; recorded work is dropped.
 TEST(Background, APipelineDestroyedWithWorkInFlightWaitsForIt) {
     const Mesh soup = soup_2d(48, kW, kH, 300);
