@@ -1,5 +1,8 @@
 #include "tessera/status.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace tessera {
 
 const char* error_code_name(ErrorCode code) {
@@ -21,5 +24,16 @@ const char* error_code_name(ErrorCode code) {
     }
     return "unknown error";
 }
+
+namespace detail {
+
+void value_of_failed_result(const Status& status) {
+    std::fprintf(stderr, "tessera: value() of a failed Result: %s: %s\n",
+                 error_code_name(status.code()), status.message().c_str());
+    std::fflush(stderr);
+    std::abort();
+}
+
+}  // namespace detail
 
 }  // namespace tessera

@@ -1,9 +1,12 @@
 // What a draw call is given besides its shader: the index buffer and the fixed-function state.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <ranges>
 #include <span>
+#include <type_traits>
 
 namespace tessera {
 
@@ -22,13 +25,24 @@ struct DrawState {
 
 enum class IndexType { u16, u32 };
 
-// A triangle list: three indices per triangle, u16 or u32.
+// A triangle list: three indices per triangle, u16 or u32, from any contiguous range of them
+// (a std::vector, std::array, std::span, C array); it refers to the range's memory, which must
+// outlive the draw (for Pipeline::submit, until finish()).
 class Indices {
   public:
     Indices(std::span<const uint16_t> indices)
         : data_(indices.data()), count_(indices.size()), type_(IndexType::u16) {}
     Indices(std::span<const uint32_t> indices)
         : data_(indices.data()), count_(indices.size()), type_(IndexType::u32) {}
+    // A temporary container is fine for draw() (it lives until the call returns), never for
+    // Pipeline::submit.
+    template <std::ranges::contiguous_range R>
+    requires std::ranges::sized_range<R> &&
+        (std::same_as<std::remove_cv_t<std::ranges::range_value_t<R>>, uint16_t> ||
+         std::same_as<std::remove_cv_t<std::ranges::range_value_t<R>>, uint32_t>)
+            Indices(R&& indices)
+        : Indices(std::span<const std::remove_cv_t<std::ranges::range_value_t<R>>>(
+              std::ranges::data(indices), std::ranges::size(indices))) {}
 
     size_t size() const { return count_; }
     IndexType type() const { return type_; }

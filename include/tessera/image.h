@@ -37,7 +37,7 @@ class ColorImage {
     ColorImage& operator=(const ColorImage& other);
     ColorImage& operator=(ColorImage&& other) noexcept;
     ~ColorImage();
-    static Result<ColorImage> create(int width, int height);
+    static Result<ColorImage> create(int width, int height);  // every pixel {0, 0, 0, 0}
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -72,6 +72,8 @@ class DepthImage {
     DepthImage& operator=(const DepthImage& other);
     DepthImage& operator=(DepthImage&& other) noexcept;
     ~DepthImage();
+    // Every depth 1.0 (the far plane, what a cleared depth buffer holds), so that a new target
+    // draws with the default test (less) without a clear first.
     static Result<DepthImage> create(int width, int height);
 
     int width() const { return width_; }

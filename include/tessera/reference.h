@@ -125,7 +125,8 @@ namespace reference {
 
 // Draws a triangle list: `indices` picks three vertices per triangle from `vertices`.
 // Errors (nothing is drawn): index count not a multiple of 3, an index >= vertices.size(), no
-// target, or colour and depth targets of different sizes. Triangles with a NaN or infinite
+// target, colour and depth targets of different sizes, or a DrawState field outside its
+// enumeration (invalid_argument, naming the field). Triangles with a NaN or infinite
 // position are dropped and counted in DrawStats::triangles_invalid.
 template <Shader S>
 Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
@@ -133,7 +134,7 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
     using namespace detail;
     constexpr int K = S::varying_count;
     int width = 0, height = 0;
-    if (Status s = validate_draw(vertices.size(), indices, target, width, height); !s.ok())
+    if (Status s = validate_draw(vertices.size(), indices, state, target, width, height); !s.ok())
         return s;
 
     const TargetShape shape{width, height, ClipSpace::for_target(width, height)};

@@ -41,6 +41,11 @@ class [[nodiscard]] Status {
     std::string message_;
 };
 
+namespace detail {
+// Prints "tessera: value() of a failed Result: <code>: <message>" to stderr and aborts.
+[[noreturn]] void value_of_failed_result(const Status& status);
+}  // namespace detail
+
 // A value or the Status that explains why there is none.
 template <class T>
 class [[nodiscard]] Result {
@@ -53,16 +58,25 @@ class [[nodiscard]] Result {
     explicit operator bool() const { return ok(); }
     const Status& status() const { return status_; }
 
-    // Only valid when ok().
-    T& value() & { return *value_; }
-    const T& value() const& { return *value_; }
-    T&& value() && { return std::move(*value_); }
-    T* operator->() { return &*value_; }
-    const T* operator->() const { return &*value_; }
-    T& operator*() & { return *value_; }
-    const T& operator*() const& { return *value_; }
+    // The value; on an error the program stops with the status's message on stderr (a bug in
+    // the caller, who should have checked ok(), never a read of a value that is not there).
+    T& value() & { return *checked(); }
+    const T& value() const& { return *checked(); }
+    T&& value() && { return std::move(*checked()); }
+    T* operator->() { return checked(); }
+    const T* operator->() const { return checked(); }
+    T& operator*() & { return *checked(); }
+    const T& operator*() const& { return *checked(); }
 
   private:
+    T* checked() {
+        if (!value_) detail::value_of_failed_result(status_);
+        return &*value_;
+    }
+    const T* checked() const {
+        if (!value_) detail::value_of_failed_result(status_);
+        return &*value_;
+    }
     Status status_;
     std::optional<T> value_;
 };

@@ -27,9 +27,25 @@ Status validate_target(const Framebuffer& target, const char* what, int& width, 
     return Status::success();
 }
 
-Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
-                     int& width, int& height) {
+Status validate_state(const DrawState& state) {
+    // Values outside the enumerations (a cast integer, memory never initialised) would reach
+    // the kernels' tables: refused by name here.
+    if (int(state.cull) < int(CullMode::none) || int(state.cull) > int(CullMode::front))
+        return {ErrorCode::invalid_argument, "draw: DrawState::cull is " +
+                                                 std::to_string(int(state.cull)) +
+                                                 ", not a CullMode (none, back or front)"};
+    if (int(state.depth_func) < int(DepthFunc::never) ||
+        int(state.depth_func) > int(DepthFunc::always))
+        return {ErrorCode::invalid_argument, "draw: DrawState::depth_func is " +
+                                                 std::to_string(int(state.depth_func)) +
+                                                 ", not a DepthFunc (never .. always)"};
+    return Status::success();
+}
+
+Status validate_draw(size_t vertex_count, const Indices& indices, const DrawState& state,
+                     const Framebuffer& target, int& width, int& height) {
     if (Status s = validate_target(target, "draw", width, height); !s.ok()) return s;
+    if (Status s = validate_state(state); !s.ok()) return s;
 
     if (indices.size() % 3 != 0) {
         return {ErrorCode::invalid_argument,

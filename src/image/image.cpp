@@ -20,10 +20,11 @@ uint8_t to_unorm8(float c) {
 }
 
 template <class Pixel>
-Status allocate(std::vector<Pixel>& storage, int width, int height, const char* what) {
+Status allocate(std::vector<Pixel>& storage, int width, int height, const char* what,
+                Pixel initial = Pixel{}) {
     if (Status s = check_image_size(width, height, what); !s.ok()) return s;
     try {
-        storage.assign(size_t(width) * size_t(height), Pixel{});
+        storage.assign(size_t(width) * size_t(height), initial);
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory,
                 std::string("cannot allocate ") + what + " of " + std::to_string(width) + "x" +
@@ -96,7 +97,8 @@ TextureView ColorImage::as_texture() const {
 
 Result<DepthImage> DepthImage::create(int width, int height) {
     DepthImage image;
-    if (Status s = allocate(image.depths_, width, height, "depth image"); !s.ok()) return s;
+    // 1.0, the far plane, as a cleared depth buffer: a new target draws with the default test.
+    if (Status s = allocate(image.depths_, width, height, "depth image", 1.0f); !s.ok()) return s;
     image.width_ = width;
     image.height_ = height;
     return image;

@@ -120,7 +120,7 @@ Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, c
                                          size_t vertex_bytes, const Indices& indices,
                                          const DrawState& state, const Framebuffer& target) {
     int width = 0, height = 0;
-    if (Status s = detail::validate_draw(vertex_count, indices, target, width, height); !s.ok())
+    if (Status s = detail::validate_draw(vertex_count, indices, state, target, width, height); !s.ok())
         return s;
     detail::PendingDraw draw{&kernels, shader, vertices, vertex_count, indices,
                              state,    target, width,    height,       vertex_bytes};

@@ -13,8 +13,12 @@ namespace tessera::detail {
 // On success `width` and `height` are the target's size.
 Status validate_target(const Framebuffer& target, const char* what, int& width, int& height);
 
-// The target as validate_target, a whole number of triangles, every index in range.
-Status validate_draw(size_t vertex_count, const Indices& indices, const Framebuffer& target,
-                     int& width, int& height);
+// Every field of the state one the pipelines support.
+Status validate_state(const DrawState& state);
+
+// The target as validate_target, the state as validate_state, a whole number of triangles, every
+// index in range.
+Status validate_draw(size_t vertex_count, const Indices& indices, const DrawState& state,
+                     const Framebuffer& target, int& width, int& height);
 
 }  // namespace tessera::detail
