@@ -131,7 +131,7 @@ class StageRig {
         worker().cache_tags.assign(kVertexCacheSize, kNoVertex);
         stats_ = {};
         worker().vertex_ms = worker().binning_ms = 0;
-        vertex_and_bin(kernels_, &shader_, work_.vertices.data(), indices_, 0, triangles_,
+        vertex_and_bin(kernels_, &shader_, work_.vertices.data(), indices_, 0, triangles_, 0,
                        DrawState{}, shape_, context_->grid, chunk(), queue(), worker(), stats_);
     }
 

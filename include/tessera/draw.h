@@ -23,6 +23,15 @@ struct DrawState {
     bool color_write = true;
 };
 
+// An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle
+// of the draw is drawn once per instance, instance first + i after all of instance
+// first + i - 1's, with the vertex shader given the instance's index (vertex(v, instance)).
+// count 0 draws nothing; first + count must fit in 32 bits.
+struct Instances {
+    uint32_t count = 1;
+    uint32_t first = 0;
+};
+
 enum class IndexType { u16, u32 };
 
 // A triangle list: three indices per triangle, u16 or u32, from any contiguous range of them
@@ -59,7 +68,7 @@ class Indices {
 
 // Counters of one draw.
 struct DrawStats {
-    uint64_t triangles_in = 0;          // index count / 3
+    uint64_t triangles_in = 0;          // index count / 3, times the instance count
     uint64_t triangles_invalid = 0;     // a vertex position was NaN or infinite
     uint64_t triangles_culled = 0;      // back/front-face culled, outside the frustum, or zero area
     uint64_t triangles_clipped = 0;     // crossed a clip plane and were cut

@@ -77,7 +77,16 @@ class Pipeline {
     Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
                            Indices indices, const DrawState& state, const Framebuffer& target) {
         return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
-                         vertices.size_bytes(), indices, state, target);
+                         vertices.size_bytes(), indices, Instances{}, state, target);
+    }
+    // An instanced draw (Instances, draw.h): the instances run as consecutive draws of one
+    // schedule, and the stats are their sum.
+    template <Shader S>
+    Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
+                           Indices indices, Instances instances, const DrawState& state,
+                           const Framebuffer& target) {
+        return draw_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
+                         vertices.size_bytes(), indices, instances, state, target);
     }
 
     // Records the draw and returns at once; it runs at flush() or finish() (or a draw() or
@@ -98,7 +107,13 @@ class Pipeline {
     Status submit(const S& shader, std::span<const typename S::Vertex> vertices, Indices indices,
                   const DrawState& state, const Framebuffer& target) {
         return submit_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
-                           vertices.size_bytes(), indices, state, target);
+                           vertices.size_bytes(), indices, Instances{}, state, target);
+    }
+    template <Shader S>
+    Status submit(const S& shader, std::span<const typename S::Vertex> vertices, Indices indices,
+                  Instances instances, const DrawState& state, const Framebuffer& target) {
+        return submit_with(kernels_for<S>(), &shader, vertices.data(), vertices.size(),
+                           vertices.size_bytes(), indices, instances, state, target);
     }
     // Starts the recorded commands in the background and returns at once: the pipeline's own
     // submission thread takes the caller's place as worker 0, so `threads` workers render while
@@ -179,11 +194,12 @@ class Pipeline {
     // The draw, whatever the shader: `kernels` are the shader's vertex and fragment stages.
     Result<DrawStats> draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                 const void* vertices, size_t vertex_count, size_t vertex_bytes,
-                                const Indices& indices, const DrawState& state,
+                                const Indices& indices, Instances instances, const DrawState& state,
                                 const Framebuffer& target);
     Status submit_with(const detail::ShaderKernels& kernels, const void* shader,
                        const void* vertices, size_t vertex_count, size_t vertex_bytes,
-                       const Indices& indices, const DrawState& state, const Framebuffer& target);
+                       const Indices& indices, Instances instances, const DrawState& state,
+                       const Framebuffer& target);
     Result<size_t> required_memory_bytes_for(int width, int height, size_t triangles,
                                              int varying_count, size_t shading_stride) const;
 

@@ -128,33 +128,50 @@ namespace reference {
 // target, colour and depth targets of different sizes, or a DrawState field outside its
 // enumeration (invalid_argument, naming the field). Triangles with a NaN or infinite
 // position are dropped and counted in DrawStats::triangles_invalid.
+//
+// With `instances`, every triangle is drawn once per instance, in instance order, the vertex
+// shader given the instance's index (Instances, shader.h).
 template <Shader S>
 Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
-                       Indices indices, const DrawState& state, const Framebuffer& target) {
+                       Indices indices, Instances instances, const DrawState& state,
+                       const Framebuffer& target) {
     using namespace detail;
     constexpr int K = S::varying_count;
     int width = 0, height = 0;
-    if (Status s = validate_draw(vertices.size(), indices, state, target, width, height); !s.ok())
+    if (Status s = validate_draw(vertices.size(), indices, instances, state, target, width, height);
+        !s.ok())
         return s;
 
     const TargetShape shape{width, height, ClipSpace::for_target(width, height)};
     DrawStats stats;
-    stats.triangles_in = indices.size() / 3;
+    stats.triangles_in = indices.size() / 3 * instances.count;
     std::array<ClipVertex, kMaxClippedVertices> polygon;
     SetUpTriangle triangles[kMaxSetUpTriangles];
 
-    for (size_t t = 0; t < indices.size(); t += 3) {
-        ClipVertex corner[3];
-        for (int i = 0; i < 3; ++i) {
-            const VertexOutput<K> out = shader.vertex(vertices[indices[t + i]]);
-            corner[i].position = out.position;
-            for (int j = 0; j < K; ++j) corner[i].varyings[j] = out.varyings[j];
+    for (uint32_t n = 0; n < instances.count; ++n) {
+        const uint32_t instance = instances.first + n;
+        for (size_t t = 0; t < indices.size(); t += 3) {
+            ClipVertex corner[3];
+            for (int i = 0; i < 3; ++i) {
+                const VertexOutput<K> out =
+                    shade_vertex(shader, vertices[indices[t + i]], instance);
+                corner[i].position = out.position;
+                for (int j = 0; j < K; ++j) corner[i].varyings[j] = out.varyings[j];
+            }
+            const int count =
+                setup_primitive(corner, K, state.cull, shape, polygon, stats, triangles);
+            for (int k = 0; k < count; ++k)
+                reference_rasterize(shader, triangles[k].setup, triangles[k].v, state, target,
+                                    stats);
         }
-        const int count = setup_primitive(corner, K, state.cull, shape, polygon, stats, triangles);
-        for (int k = 0; k < count; ++k)
-            reference_rasterize(shader, triangles[k].setup, triangles[k].v, state, target, stats);
     }
     return stats;
+}
+
+template <Shader S>
+Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vertices,
+                       Indices indices, const DrawState& state, const Framebuffer& target) {
+    return draw(shader, vertices, indices, Instances{}, state, target);
 }
 
 }  // namespace reference

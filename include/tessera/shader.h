@@ -5,6 +5,8 @@
 //   using Vertex = ...;                              // element type of the vertex buffer
 //   static constexpr int varying_count = K;          // floats passed vertex -> fragment, <= 32
 //   VertexOutput<K> vertex(const Vertex& v) const;   // clip-space position + varyings
+//     or, for instanced draws (Instances), with the instance's index:
+//   VertexOutput<K> vertex(const Vertex& v, uint32_t instance) const;
 //   template <int N>
 //   void fragment(const FragmentInput<N, K>& in, FragmentOutput<N>& out) const;
 //
@@ -16,6 +18,7 @@
 
 #include <array>
 #include <concepts>
+#include <cstdint>
 
 #include "tessera/math/vec.h"
 
@@ -92,12 +95,33 @@ struct FragmentOutput {
     void discard() { discarded = Mask<N>(true); }
 };
 
+// A vertex shader that takes the instance index (it is called instead of vertex(v)).
+template <class S>
+concept InstancedVertexShader = requires(const S& shader, const typename S::Vertex& vertex,
+                                         uint32_t instance) {
+    { shader.vertex(vertex, instance) } -> std::same_as<VertexOutput<S::varying_count>>;
+};
+
 template <class S>
 concept Shader = requires(const S& shader, const typename S::Vertex& vertex,
                           const FragmentInput<1, S::varying_count>& in, FragmentOutput<1>& out) {
     requires S::varying_count >= 0 && S::varying_count <= kMaxVaryings;
-    { shader.vertex(vertex) } -> std::same_as<VertexOutput<S::varying_count>>;
+    requires InstancedVertexShader<S> || requires {
+        { shader.vertex(vertex) } -> std::same_as<VertexOutput<S::varying_count>>;
+    };
     shader.template fragment<1>(in, out);
 };
+
+namespace detail {
+// The vertex shader of instance `instance` (shaders without the instanced form ignore it).
+template <class S>
+[[gnu::always_inline]] inline VertexOutput<S::varying_count> shade_vertex(
+    const S& shader, const typename S::Vertex& vertex, uint32_t instance) {
+    if constexpr (InstancedVertexShader<S>)
+        return shader.vertex(vertex, instance);
+    else
+        return shader.vertex(vertex);
+}
+}  // namespace detail
 
 }  // namespace tessera

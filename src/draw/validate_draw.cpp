@@ -42,10 +42,14 @@ Status validate_state(const DrawState& state) {
     return Status::success();
 }
 
-Status validate_draw(size_t vertex_count, const Indices& indices, const DrawState& state,
-                     const Framebuffer& target, int& width, int& height) {
+Status validate_draw(size_t vertex_count, const Indices& indices, const Instances& instances,
+                     const DrawState& state, const Framebuffer& target, int& width, int& height) {
     if (Status s = validate_target(target, "draw", width, height); !s.ok()) return s;
     if (Status s = validate_state(state); !s.ok()) return s;
+    if (uint64_t(instances.first) + instances.count > uint64_t(UINT32_MAX) + 1)
+        return {ErrorCode::invalid_argument, "draw: instances " + std::to_string(instances.first) +
+                                                 " + " + std::to_string(instances.count) +
+                                                 " go past the last 32-bit instance index"};
 
     if (indices.size() % 3 != 0) {
         return {ErrorCode::invalid_argument,

@@ -73,14 +73,15 @@ void collect_counters(PipelineContext& context, size_t batches, uint64_t tiles_a
 }
 
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
-                    const Indices& indices, size_t begin, size_t end, const DrawState& state,
-                    const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
-                    TileQueue& queue, WorkerState& worker, DrawStats& stats) {
+                    const Indices& indices, size_t begin, size_t end, uint32_t instance,
+                    const DrawState& state, const TargetShape& shape, const TileGrid& grid,
+                    BinnedChunk& chunk, TileQueue& queue, WorkerState& worker, DrawStats& stats) {
     const auto start = std::chrono::steady_clock::now();
     VertexJob job{vertices,
                   &indices,
                   begin,
                   end,
+                  instance,
                   state.cull,
                   shape,
                   worker.cache_tags.data(),
@@ -106,12 +107,12 @@ void DrawWork::front_end(size_t k, int c, const TileGrid& grid, BatchSlot& slot,
     chunk_range(k, c, int(slot.chunks.size()), begin, end);
     BinnedChunk& chunk = slot.chunks[size_t(c)];
     chunk.faces.stride = kernels.shading_stride;  // the chunk is empty: its slot was reset
-    if (worker.cache_draw != index) {             // the cache holds another draw's vertices
+    if (worker.cache_draw != cache_key) {         // the cache holds another draw's vertices
         std::fill(worker.cache_tags.begin(), worker.cache_tags.end(), kNoVertex);
-        worker.cache_draw = index;
+        worker.cache_draw = cache_key;
     }
-    vertex_and_bin(kernels, shader, vertices, indices, begin, end, state, shape, grid, chunk,
-                   slot.queue, worker, worker.run_stats[index]);
+    vertex_and_bin(kernels, shader, vertices, indices, begin, end, instance, state, shape, grid,
+                   chunk, slot.queue, worker, worker.run_stats[index]);
 }
 
 void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
@@ -291,8 +292,9 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
                                         k.varying_count, k.shading_stride, plans[d]);
             !s.ok())
             return s;
-        const size_t triangles = draws[d].indices.size() / 3;
-        batches += (triangles + plans[d].batch_triangles - 1) / plans[d].batch_triangles;
+        const size_t triangles = draws[d].triangles();
+        batches += (triangles + plans[d].batch_triangles - 1) / plans[d].batch_triangles *
+                   draws[d].instances.count;
         if (plans[d].total_bytes() > plans[largest].total_bytes()) largest = d;
     }
     DrawMemoryPlan plan = plans[largest];
@@ -301,15 +303,20 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
     if (std::optional<Status> s =
             prepare_run(context, width, height, plan, draws[0].target, tile_stats))
         return *s;
+    // One DrawWork per instance of each draw, in order.
     std::vector<DrawWork> work;
-    work.reserve(draws.size());
     for (size_t d = 0; d < draws.size(); ++d) {
         const PendingDraw& p = draws[d];
-        const size_t triangles = p.indices.size() / 3, batch = plans[d].batch_triangles;
-        work.push_back(DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
-                                TargetShape{width, height, ClipSpace::for_target(width, height)},
-                                &p.target, choose_tile_kernel(*p.kernels, p.state, p.target),
-                                tile_stats, triangles, batch, (triangles + batch - 1) / batch, d});
+        const size_t triangles = p.triangles(), batch = plans[d].batch_triangles;
+        for (uint32_t n = 0; n < p.instances.count; ++n) {
+            work.push_back(
+                DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
+                         TargetShape{width, height, ClipSpace::for_target(width, height)},
+                         &p.target, choose_tile_kernel(*p.kernels, p.state, p.target), tile_stats,
+                         triangles, batch, (triangles + batch - 1) / batch, d});
+            work.back().instance = p.instances.first + n;
+            work.back().cache_key = work.size() - 1;
+        }
     }
     context.last_batch_triangles = plans.back().batch_triangles;
     for (WorkerState& w : context.workers) {
@@ -325,7 +332,7 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
     collect_counters(context, batches, tiles_active);
     std::vector<DrawStats> stats(draws.size());
     for (size_t d = 0; d < draws.size(); ++d) {
-        stats[d].triangles_in = draws[d].indices.size() / 3;
+        stats[d].triangles_in = draws[d].triangles() * draws[d].instances.count;
         for (const WorkerState& w : context.workers) stats[d] += w.run_stats[d];
         count_draw(context, stats[d]);
     }
@@ -356,24 +363,28 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
         w.run_stats.assign(1, DrawStats{});
         w.cache_draw = 0;
     }
-    const DrawWork work{kernels,
-                        draw.shader,
-                        draw.vertices,
-                        draw.indices,
-                        draw.state,
-                        TargetShape{width, height, ClipSpace::for_target(width, height)},
-                        &draw.target,
-                        choose_tile_kernel(kernels, draw.state, draw.target),
-                        tile_stats,
-                        triangles,
-                        batch,
-                        (triangles + batch - 1) / batch,
-                        0};
+    DrawWork work{kernels,
+                  draw.shader,
+                  draw.vertices,
+                  draw.indices,
+                  draw.state,
+                  TargetShape{width, height, ClipSpace::for_target(width, height)},
+                  &draw.target,
+                  choose_tile_kernel(kernels, draw.state, draw.target),
+                  tile_stats,
+                  triangles,
+                  batch,
+                  (triangles + batch - 1) / batch,
+                  0};
     DrawStats stats;
-    stats.triangles_in = triangles;
-    if (std::optional<Status> s =
-            run_guarded(context, [&] { return run_batches_in_phases(context, work, stats); }))
-        return *s;
+    stats.triangles_in = triangles * draw.instances.count;
+    for (uint32_t n = 0; n < draw.instances.count; ++n) {
+        work.instance = draw.instances.first + n;
+        work.cache_key = n;
+        if (std::optional<Status> s =
+                run_guarded(context, [&] { return run_batches_in_phases(context, work, stats); }))
+            return *s;
+    }
     // The workers' stats hold only the vertex stage's counts (fragments are already in stats).
     for (const WorkerState& w : context.workers) stats += w.run_stats[0];
     count_draw(context, stats);
@@ -394,7 +405,7 @@ Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
     while (i < draws.size()) {
         const PendingDraw& first = draws[i];
         ++context.counters.draws;
-        if (first.indices.size() == 0) {
+        if (first.empty()) {
             all.push_back(DrawStats{});
             ++i;
             continue;
@@ -409,7 +420,7 @@ Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
         // The run: the following non-empty draws to the same target.
         size_t end = i + 1;
         while (end < draws.size() && same_target(draws[end].target, first.target) &&
-               draws[end].indices.size() != 0)
+               !draws[end].empty())
             ++end;
         context.counters.draws += end - i - 1;
         Result<std::vector<DrawStats>> r =

@@ -29,9 +29,9 @@ Result<std::vector<DrawStats>> run_draws(PipelineContext& context,
 // The vertex stage and binning of triangles [begin, end) into `chunk` (its faces and bins) and
 // the batch's tile queue, timed into the worker's vertex_ms and binning_ms.
 void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void* vertices,
-                    const Indices& indices, size_t begin, size_t end, const DrawState& state,
-                    const TargetShape& shape, const TileGrid& grid, BinnedChunk& chunk,
-                    TileQueue& queue, WorkerState& worker, DrawStats& stats);
+                    const Indices& indices, size_t begin, size_t end, uint32_t instance,
+                    const DrawState& state, const TargetShape& shape, const TileGrid& grid,
+                    BinnedChunk& chunk, TileQueue& queue, WorkerState& worker, DrawStats& stats);
 
 // The fragment kernel for the draw's state: depth mode (none without a depth target or for
 // `always` without writes, less on its own, any other function through DepthTest's masks) and
@@ -52,6 +52,10 @@ struct DrawWork {
     TileStats* tile_stats;  // null unless enabled
     size_t triangles, batch_triangles, batches;
     size_t index;  // in the run of draws: the workers' run_stats entry
+    // An instance of the draw: given to the vertex shader, and the vertex caches' key (unique
+    // in the run: the instances of one draw share `index`, not their vertices).
+    uint32_t instance = 0;
+    size_t cache_key = 0;
 
     // Triangles [begin, end) of chunk c of batch k (of `chunks`).
     void chunk_range(size_t k, int c, int chunks, size_t& begin, size_t& end) const {

@@ -118,12 +118,16 @@ namespace {
 Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, const void* shader,
                                          const void* vertices, size_t vertex_count,
                                          size_t vertex_bytes, const Indices& indices,
-                                         const DrawState& state, const Framebuffer& target) {
+                                         Instances instances, const DrawState& state,
+                                         const Framebuffer& target) {
     int width = 0, height = 0;
-    if (Status s = detail::validate_draw(vertex_count, indices, state, target, width, height); !s.ok())
+    if (Status s =
+            detail::validate_draw(vertex_count, indices, instances, state, target, width, height);
+        !s.ok())
         return s;
     detail::PendingDraw draw{&kernels, shader, vertices, vertex_count, indices,
                              state,    target, width,    height,       vertex_bytes};
+    draw.instances = instances;
 #ifndef NDEBUG
     draw.input_checksum = detail::input_checksum(draw);
 #endif
@@ -135,9 +139,10 @@ Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, c
 Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, const void* shader,
                                       const void* vertices, size_t vertex_count,
                                       size_t vertex_bytes, const Indices& indices,
-                                      const DrawState& state, const Framebuffer& target) {
-    Result<detail::PendingDraw> draw =
-        checked_draw(kernels, shader, vertices, vertex_count, vertex_bytes, indices, state, target);
+                                      Instances instances, const DrawState& state,
+                                      const Framebuffer& target) {
+    Result<detail::PendingDraw> draw = checked_draw(
+        kernels, shader, vertices, vertex_count, vertex_bytes, indices, instances, state, target);
     if (!draw.ok()) return draw.status();
     detail::PipelineContext& c = *context_;
     detail::Submission& submission = *c.submission;
@@ -153,10 +158,10 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
 
 Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* shader,
                              const void* vertices, size_t vertex_count, size_t vertex_bytes,
-                             const Indices& indices, const DrawState& state,
+                             const Indices& indices, Instances instances, const DrawState& state,
                              const Framebuffer& target) {
-    Result<detail::PendingDraw> draw =
-        checked_draw(kernels, shader, vertices, vertex_count, vertex_bytes, indices, state, target);
+    Result<detail::PendingDraw> draw = checked_draw(
+        kernels, shader, vertices, vertex_count, vertex_bytes, indices, instances, state, target);
     if (!draw.ok()) return draw.status();
     context_->submission->record(*draw);
     return Status::success();

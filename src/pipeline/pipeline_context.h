@@ -63,7 +63,7 @@ struct alignas(128) WorkerState {
 
     // Direct-mapped post-transform vertex cache: tag = vertex index, data laid out by the shader,
     // for the vertices of draw `cache_draw` of the current run.
-    size_t cache_draw = 0;
+    size_t cache_draw = 0;  // DrawWork::cache_key
     std::vector<uint32_t> cache_tags;
     std::vector<float> cache_data;
     std::vector<VertexClass> cache_class;
@@ -162,6 +162,10 @@ struct PendingDraw {
     int width, height;
     size_t vertex_bytes = 0;      // of the vertex array
     uint64_t input_checksum = 0;  // debug builds: input_checksum (submission.h) at submit
+    Instances instances;          // drawn one after another, as consecutive draws
+
+    size_t triangles() const { return indices.size() / 3; }
+    bool empty() const { return indices.size() == 0 || instances.count == 0; }
 };
 
 struct PipelineContext {

@@ -82,6 +82,7 @@ struct VertexJob {
     const void* vertices;  // the draw's array of the shader's Vertex
     const Indices* indices;
     size_t begin, end;
+    uint32_t instance;  // given to the vertex shader
     CullMode cull;
     TargetShape shape;
     uint32_t* cache_tags;

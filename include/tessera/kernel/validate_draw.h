@@ -16,9 +16,10 @@ Status validate_target(const Framebuffer& target, const char* what, int& width, 
 // Every field of the state one the pipelines support.
 Status validate_state(const DrawState& state);
 
-// The target as validate_target, the state as validate_state, a whole number of triangles, every
+// The target as validate_target, the state as validate_state, instances whose indices fit
+// in 32 bits, a whole number of triangles, every
 // index in range.
-Status validate_draw(size_t vertex_count, const Indices& indices, const DrawState& state,
-                     const Framebuffer& target, int& width, int& height);
+Status validate_draw(size_t vertex_count, const Indices& indices, const Instances& instances,
+                     const DrawState& state, const Framebuffer& target, int& width, int& height);
 
 }  // namespace tessera::detail

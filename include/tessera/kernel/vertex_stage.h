@@ -74,7 +74,7 @@ void shade_vertices(const void* shader_ptr, VertexJob& job) {
             ++job.cache_hits;
         } else {
             if (pending.holds(slot)) set_up_pending();
-            const VertexOutput<K> out = shader.vertex(vertices[index]);
+            const VertexOutput<K> out = shade_vertex(shader, vertices[index], job.instance);
             float* entry = job.cache_data + slot * kEntry;
             for (int c = 0; c < 4; ++c) entry[c] = out.position[c];
             for (int j = 0; j < K; ++j) entry[4 + j] = out.varyings[j];
