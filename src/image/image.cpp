@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "image/pixel_fill.h"
 #include "pipeline/work_in_flight.h"
 #include "tessera/texture.h"
 
@@ -84,7 +85,9 @@ ColorImage& ColorImage::operator=(ColorImage&& other) noexcept {
 }
 ColorImage::~ColorImage() { detail::wait_for_work_in_flight(); }
 
-void ColorImage::clear(Rgba8 colour) { std::fill(pixels_.begin(), pixels_.end(), colour); }
+void ColorImage::clear(Rgba8 colour) {
+    detail::fill_pixels(pixels_.data(), pixels_.size(), colour);
+}
 
 TextureView ColorImage::as_texture() const {
     TextureView view;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "image/pixel_fill.h"
 #include "pipeline/submission.h"
 #include "tessera/kernel/validate_draw.h"
 
@@ -25,7 +26,7 @@ void clear_target(PipelineContext& context, const RecordedClear& clear) {
             const size_t count =
                 size_t(std::min(kStripRows, height - s * kStripRows)) * size_t(width);
             if (target.color)
-                std::fill_n(target.color->pixels().begin() + first, count, clear.colour);
+                fill_pixels(target.color->pixels().data() + first, count, clear.colour);
             if (target.depth)
                 std::fill_n(target.depth->depths().begin() + first, count, clear.depth);
         }
