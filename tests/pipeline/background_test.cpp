@@ -3,8 +3,8 @@
 // which the rest of the suite holds to the reference). Also: a render-to-texture pass is done
 // before the draw that samples it and not overwritten before that draw ran; destroying, moving
 // or reallocating a target or a texture that pending work uses waits for that work; a shader's
-// exception in background work reaches finish(); debug builds refuse a draw whose vertices
-// changed after submit.
+// debug builds refuse a draw whose vertices changed after submit. (A shader's exception in
+// background work: submit_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -63,26 +63,13 @@ TEST(Background, FlushedCommandsRunWithoutTheCallerAndMatchDrawsMadeOneByOne) {
         ASSERT_TRUE(p);
         Targets a(kW, kH), b(kW, kH), got_a(kW, kH), got_b(kW, kH);
         std::vector<DrawStats> expected;
-        frame.each(
-            a, b,
-            [&](const SceneShader& s, const Mesh& m, const DrawState& st, const Framebuffer& t) {
-                const Result<DrawStats> r = p->draw(s, std::span<const SceneVertex>(m.vertices),
-                                                    std::span<const uint32_t>(m.indices), st, t);
-                ASSERT_TRUE(r.ok()) << r.status().message();
-                expected.push_back(*r);
-            },
-            [&](const Framebuffer& t, vec4 c, float d) { ASSERT_TRUE(p->clear(t, c, d).ok()); });
+        frame.each(a, b, drawing_with(*p, expected), [&](const Framebuffer& t, vec4 c, float d) {
+            ASSERT_TRUE(p->clear(t, c, d).ok());
+        });
         (void)p->finish();
-        frame.each(
-            got_a, got_b,
-            [&](const SceneShader& s, const Mesh& m, const DrawState& st, const Framebuffer& t) {
-                ASSERT_TRUE(p->submit(s, std::span<const SceneVertex>(m.vertices),
-                                      std::span<const uint32_t>(m.indices), st, t)
-                                .ok());
-            },
-            [&](const Framebuffer& t, vec4 c, float d) {
-                ASSERT_TRUE(p->submit_clear(t, c, d).ok());
-            });
+        frame.each(got_a, got_b, submitting_to(*p), [&](const Framebuffer& t, vec4 c, float d) {
+            ASSERT_TRUE(p->submit_clear(t, c, d).ok());
+        });
         EXPECT_EQ(p->pending_draws(), expected.size());
         p->flush();
         ASSERT_TRUE(done_without_the_caller(*p));
@@ -268,52 +255,6 @@ TEST(Background, ResourcesThatPendingWorkUsesWaitForItBeforeTheyGo) {
         const Result<std::vector<DrawStats>> r = p->finish();
         ASSERT_TRUE(r.ok());
         EXPECT_EQ(r->size(), 4u);
-    }
-}
-
-struct ThrowingShader {
-    using Vertex = SceneVertex;
-    static constexpr int varying_count = 6;
-    SceneShader inner;
-    VertexOutput<6> vertex(const Vertex& v) const { return inner.vertex(v); }
-    template <int N>
-    void fragment(const FragmentInput<N, 6>&, FragmentOutput<N>&) const {
-        throw std::runtime_error("fragment failed in the background");
-    }
-};
-
-TEST(Background, AShadersExceptionInFlushedWorkReachesFinishAndThePipelineGoesOn) {
-    const Mesh soup = soup_2d(47, kW, kH, 200);
-    const std::span<const SceneVertex> v(soup.vertices);
-    const std::span<const uint32_t> i(soup.indices);
-    SceneShader good;
-    ThrowingShader bad;
-    for (int threads : {1, 2, 3}) {
-        std::optional<Pipeline> p = make_pipeline({threads, 16, 30});
-        ASSERT_TRUE(p);
-        Targets t(kW, kH);
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
-        ASSERT_TRUE(p->submit(bad, v, i, last_face_wins(), t.framebuffer()).ok());
-        p->flush();
-        // Flushed after the failure: not done.
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
-        p->flush();
-        try {
-            (void)p->finish();
-            ADD_FAILURE() << "finish() did not rethrow the shader's exception";
-        } catch (const std::runtime_error& e) {
-            EXPECT_STREQ(e.what(), "fragment failed in the background");
-        }
-        EXPECT_EQ(p->pending_draws(), 0u);
-        Targets expected(kW, kH), again(kW, kH);
-        std::optional<Pipeline> fresh = make_pipeline({1, 64, 0});
-        ASSERT_TRUE(fresh->draw(good, v, i, DrawState{}, expected.framebuffer()).ok());
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, again.framebuffer()).ok());
-        p->flush();
-        const Result<std::vector<DrawStats>> r = p->finish();
-        ASSERT_TRUE(r.ok());
-        EXPECT_EQ(r->size(), 1u);
-        EXPECT_TRUE(images_match(expected, again, kExact));
     }
 }
 

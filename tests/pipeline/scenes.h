@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "pipeline/compare.h"
@@ -118,6 +119,38 @@ inline DrawState last_face_wins() {
     state.cull = CullMode::none;
     state.depth_func = DepthFunc::always;
     return state;
+}
+
+// SceneShader's vertices, and a fragment shader that throws std::runtime_error("fragment
+// failed"): a shader's failure in any worker.
+struct ThrowingShader {
+    using Vertex = SceneVertex;
+    static constexpr int varying_count = 6;
+    SceneShader inner;
+    VertexOutput<6> vertex(const Vertex& v) const { return inner.vertex(v); }
+    template <int N>
+    void fragment(const FragmentInput<N, 6>&, FragmentOutput<N>&) const {
+        throw std::runtime_error("fragment failed");
+    }
+};
+
+// Callbacks (shader, mesh, state, target) for scenes drawn twice: each mesh drawn at once with
+// its stats kept, or submitted.
+inline auto drawing_with(Pipeline& p, std::vector<DrawStats>& stats) {
+    return [&p, &stats](const SceneShader& s, const Mesh& m, const DrawState& st,
+                        const Framebuffer& t) {
+        const Result<DrawStats> r = p.draw(s, std::span<const SceneVertex>(m.vertices),
+                                           std::span<const uint32_t>(m.indices), st, t);
+        ASSERT_TRUE(r.ok()) << r.status().message();
+        stats.push_back(*r);
+    };
+}
+inline auto submitting_to(Pipeline& p) {
+    return [&p](const SceneShader& s, const Mesh& m, const DrawState& st, const Framebuffer& t) {
+        ASSERT_TRUE(p.submit(s, std::span<const SceneVertex>(m.vertices),
+                             std::span<const uint32_t>(m.indices), st, t)
+                        .ok());
+    };
 }
 
 // Radii log-uniform between lo and hi.

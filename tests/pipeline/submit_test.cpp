@@ -50,21 +50,8 @@ TEST(Submit, RecordedDrawsGiveTheSequentialPicturesAndStats) {
         ASSERT_TRUE(p);
         Targets a(kW, kH), b(kW, kH), sa(kW, kH), sb(kW, kH);
         std::vector<DrawStats> expected;
-        scene.each(
-            a, b,
-            [&](const SceneShader& s, const Mesh& m, const DrawState& st, const Framebuffer& t) {
-                const Result<DrawStats> r = p->draw(s, std::span<const SceneVertex>(m.vertices),
-                                                    std::span<const uint32_t>(m.indices), st, t);
-                ASSERT_TRUE(r.ok()) << r.status().message();
-                expected.push_back(*r);
-            });
-        scene.each(
-            sa, sb,
-            [&](const SceneShader& s, const Mesh& m, const DrawState& st, const Framebuffer& t) {
-                ASSERT_TRUE(p->submit(s, std::span<const SceneVertex>(m.vertices),
-                                      std::span<const uint32_t>(m.indices), st, t)
-                                .ok());
-            });
+        scene.each(a, b, drawing_with(*p, expected));
+        scene.each(sa, sb, submitting_to(*p));
         EXPECT_EQ(p->pending_draws(), 5u);
         const Result<std::vector<DrawStats>> got = p->finish();
         ASSERT_TRUE(got.ok()) << got.status().message();
@@ -161,43 +148,43 @@ TEST(Submit, BadArgumentsAreRefusedAtSubmitAndNothingIsRecorded) {
     EXPECT_TRUE(none->empty());
 }
 
-struct ThrowingShader {
-    using Vertex = SceneVertex;
-    static constexpr int varying_count = 6;
-    SceneShader inner;
-    VertexOutput<6> vertex(const Vertex& v) const { return inner.vertex(v); }
-    template <int N>
-    void fragment(const FragmentInput<N, 6>&, FragmentOutput<N>&) const {
-        throw std::runtime_error("fragment failed");
-    }
-};
-
+// With the draws run at finish() and flushed to the submission thread (the draw after the
+// failing one flushed on its own, after the failure).
 TEST(Submit, AShadersExceptionReachesFinishAndThePipelineGoesOn) {
     const Mesh soup = soup_2d(31, kW, kH, 200);
-    for (int threads : {1, 2, 4}) {
-        std::optional<Pipeline> p = make_pipeline({threads, 16, 30});
-        ASSERT_TRUE(p);
-        SceneShader good;
-        ThrowingShader bad;
-        const std::span<const SceneVertex> v(soup.vertices);
-        const std::span<const uint32_t> i(soup.indices);
-        Targets t(kW, kH);
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
-        ASSERT_TRUE(p->submit(bad, v, i, last_face_wins(), t.framebuffer()).ok());
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
-        try {
-            (void)p->finish();
-            ADD_FAILURE() << "finish() did not rethrow the shader's exception";
-        } catch (const std::runtime_error& e) {
-            EXPECT_STREQ(e.what(), "fragment failed");
+    const std::span<const SceneVertex> v(soup.vertices);
+    const std::span<const uint32_t> i(soup.indices);
+    SceneShader good;
+    ThrowingShader bad;
+    Targets expected(kW, kH);
+    std::optional<Pipeline> fresh = make_pipeline({1, 64, 0});
+    ASSERT_TRUE(fresh->draw(good, v, i, DrawState{}, expected.framebuffer()).ok());
+    for (bool flush : {false, true}) {
+        for (int threads : {1, 2, 4}) {
+            SCOPED_TRACE(std::to_string(threads) + (flush ? " threads, flushed" : " threads"));
+            std::optional<Pipeline> p = make_pipeline({threads, 16, 30});
+            ASSERT_TRUE(p);
+            Targets t(kW, kH);
+            ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
+            ASSERT_TRUE(p->submit(bad, v, i, last_face_wins(), t.framebuffer()).ok());
+            if (flush) p->flush();
+            ASSERT_TRUE(p->submit(good, v, i, DrawState{}, t.framebuffer()).ok());
+            if (flush) p->flush();
+            try {
+                (void)p->finish();
+                ADD_FAILURE() << "finish() did not rethrow the shader's exception";
+            } catch (const std::runtime_error& e) {
+                EXPECT_STREQ(e.what(), "fragment failed");
+            }
+            EXPECT_EQ(p->pending_draws(), 0u);
+            Targets again(kW, kH);
+            ASSERT_TRUE(p->submit(good, v, i, DrawState{}, again.framebuffer()).ok());
+            if (flush) p->flush();
+            const Result<std::vector<DrawStats>> r = p->finish();
+            ASSERT_TRUE(r.ok());
+            EXPECT_EQ(r->size(), 1u);
+            EXPECT_TRUE(images_match(expected, again, kExact));
         }
-        EXPECT_EQ(p->pending_draws(), 0u);
-        Targets expected(kW, kH), again(kW, kH);
-        std::optional<Pipeline> fresh = make_pipeline({1, 64, 0});
-        ASSERT_TRUE(fresh->draw(good, v, i, DrawState{}, expected.framebuffer()).ok());
-        ASSERT_TRUE(p->submit(good, v, i, DrawState{}, again.framebuffer()).ok());
-        ASSERT_TRUE(p->finish().ok());
-        EXPECT_TRUE(images_match(expected, again, kExact));
     }
 }
 
