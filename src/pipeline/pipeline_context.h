@@ -162,7 +162,7 @@ struct PendingDraw {
     int width, height;
     size_t vertex_bytes = 0;      // of the vertex array
     uint64_t input_checksum = 0;  // debug builds: input_checksum (submission.h) at submit
-    Instances instances;          // drawn one after another, as consecutive draws
+    Instances instances = {};     // drawn one after another, as consecutive draws
 
     size_t triangles() const { return indices.size() / 3; }
     bool empty() const { return indices.size() == 0 || instances.count == 0; }
