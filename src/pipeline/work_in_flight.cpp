@@ -14,13 +14,16 @@ std::atomic<int> g_busy_submissions{0};
 
 namespace {
 
+// Never destroyed, so that a pipeline held by a static object can unregister at exit whatever
+// the order of static destruction (a static map made empty before the first pipeline existed
+// outlived a destroyed registry: ASan's run of the fuzz replays).
 std::mutex& registry_mutex() {
-    static std::mutex m;
-    return m;
+    static std::mutex* m = new std::mutex;
+    return *m;
 }
 std::vector<Submission*>& registry() {
-    static std::vector<Submission*> r;
-    return r;
+    static std::vector<Submission*>* r = new std::vector<Submission*>;
+    return *r;
 }
 thread_local int t_work_scopes = 0;
 
