@@ -128,6 +128,12 @@ Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, c
     detail::PendingDraw draw{&kernels, shader, vertices, vertex_count, indices,
                              state,    target, width,    height,       vertex_bytes};
     draw.instances = instances;
+    return draw;
+}
+
+// A draw kept to run later. Debug builds note what its vertices and indices hold now, for the
+// check that they did not change before it runs (a draw run at once needs no such note).
+detail::PendingDraw for_later(detail::PendingDraw draw) {
 #ifndef NDEBUG
     draw.input_checksum = detail::input_checksum(draw);
 #endif
@@ -149,7 +155,7 @@ Result<DrawStats> Pipeline::draw_with(const detail::ShaderKernels& kernels, cons
     std::optional<Result<DrawStats>> now;
     if (submission.run_if_idle([&] { now = detail::run_draw(c, *draw); })) return *now;
     // Commands recorded or in flight come first, in order; their stats wait for finish().
-    submission.record(*draw);
+    submission.record(for_later(*draw));
     Result<std::vector<DrawStats>> r = submission.finish();
     if (!r.ok()) return r.status();
     submission.keep(std::span<const DrawStats>(*r).first(r->size() - 1));
@@ -163,7 +169,7 @@ Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* s
     Result<detail::PendingDraw> draw = checked_draw(
         kernels, shader, vertices, vertex_count, vertex_bytes, indices, instances, state, target);
     if (!draw.ok()) return draw.status();
-    context_->submission->record(*draw);
+    context_->submission->record(for_later(*draw));
     return Status::success();
 }
 

@@ -123,13 +123,13 @@ void Submission::flush() {
 
 void Submission::wait() {
     std::unique_lock<std::mutex> lock(mutex_);
-    idle_.wait(lock, [this] { return flushed_.empty() && !running_; });
+    idle_.wait(lock, [this] { return flushed_done_locked(); });
 }
 
 void Submission::drain() {
     std::unique_lock<std::mutex> lock(mutex_);
     flush_locked();
-    idle_.wait(lock, [this] { return flushed_.empty() && !running_; });
+    idle_.wait(lock, [this] { return flushed_done_locked(); });
 }
 
 size_t Submission::outstanding_draws() const {
@@ -220,7 +220,7 @@ Result<std::vector<DrawStats>> Submission::finish() {
         lock.lock();
     } else {
         flush_locked();
-        idle_.wait(lock, [this] { return flushed_.empty() && !running_; });
+        idle_.wait(lock, [this] { return flushed_done_locked(); });
     }
     std::vector<DrawStats> stats = std::move(done_);
     done_.clear();

@@ -91,7 +91,8 @@ class Submission {
         explicit RunningHere(Submission& submission) : s(submission) {}
         ~RunningHere();
     };
-    bool idle_locked() const { return recorded_.empty() && flushed_.empty() && !running_; }
+    bool flushed_done_locked() const { return flushed_.empty() && !running_; }
+    bool idle_locked() const { return recorded_.empty() && flushed_done_locked(); }
     void update_busy_locked();
     void flush_locked();
     void run_and_collect(std::span<const RecordedCommand> commands);
