@@ -164,8 +164,9 @@ class StageRig {
         const Framebuffer target{&color_, &depth_};
         const ShaderKernels::TileKernel shade_tile =
             choose_tile_kernel(kernels_, DrawState{}, target);
+        const BlendState no_blending;
         const TileJob job{batch().chunk_faces.data(), context_->grid.tile_size, &target,
-                          DepthFunc::less};
+                          DepthFunc::less, &no_blending};
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i)
             shade_tile(&shader_, job, q.masks[q.tiles[i]], worker().shaded);

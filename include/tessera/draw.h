@@ -8,6 +8,8 @@
 #include <span>
 #include <type_traits>
 
+#include "tessera/math/vec.h"
+
 namespace tessera {
 
 // Counter-clockwise (as seen in the picture) triangles are front faces.
@@ -16,11 +18,88 @@ enum class CullMode { none, back, front };
 // Passes when `fragment_depth FUNC stored_depth`.
 enum class DepthFunc { never, less, lequal, equal, greater, gequal, notequal, always };
 
+// OpenGL's blend equations (glBlendEquationSeparate): how the weighted source (the fragment's
+// colour) and destination (the stored colour) combine. min and max ignore the factors.
+enum class BlendOp { add, subtract, reverse_subtract, min, max };
+
+// OpenGL's blend factors (glBlendFuncSeparate). src_alpha_saturate is min(As, 1 - Ad) for red,
+// green and blue and 1 for alpha; the constant ones read BlendState::constant.
+enum class BlendFactor {
+    zero,
+    one,
+    src_color,
+    one_minus_src_color,
+    dst_color,
+    one_minus_dst_color,
+    src_alpha,
+    one_minus_src_alpha,
+    dst_alpha,
+    one_minus_dst_alpha,
+    constant_color,
+    one_minus_constant_color,
+    constant_alpha,
+    one_minus_constant_alpha,
+    src_alpha_saturate,
+};
+
+// Blending into the RGBA8 colour target, as OpenGL blends into an 8-bit normalized one: the
+// source colour, the destination (stored byte / 255), the constant and the factors each
+// clamped to [0, 1] (a NaN as 0), then per channel
+//   add: S * Fs + D * Fd   subtract: S * Fs - D * Fd   reverse_subtract: D * Fd - S * Fs
+//   min: min(S, D)         max: max(S, D)
+// in float, and the result stored as round(clamp(result, 0, 1) * 255). Red, green and blue use
+// the colour factors and op, alpha the alpha ones. Disabled, the fragment's colour is stored.
+struct BlendState {
+    bool enabled = false;
+    BlendFactor src_color = BlendFactor::one;
+    BlendFactor dst_color = BlendFactor::zero;
+    BlendOp color_op = BlendOp::add;
+    BlendFactor src_alpha = BlendFactor::one;
+    BlendFactor dst_alpha = BlendFactor::zero;
+    BlendOp alpha_op = BlendOp::add;
+    vec4 constant = vec4(0.0f, 0.0f, 0.0f, 0.0f);  // glBlendColor
+
+    // Straight (not premultiplied) alpha, "over": colour S * As + D * (1 - As), alpha
+    // As + Ad * (1 - As).
+    static constexpr BlendState alpha();
+    // Premultiplied alpha, "over": S + D * (1 - As) for colour and alpha.
+    static constexpr BlendState premultiplied_alpha();
+    // Additive: S + D for colour and alpha.
+    static constexpr BlendState additive();
+};
+
+constexpr BlendState BlendState::alpha() {
+    BlendState b;
+    b.enabled = true;
+    b.src_color = BlendFactor::src_alpha;
+    b.dst_color = BlendFactor::one_minus_src_alpha;
+    b.src_alpha = BlendFactor::one;
+    b.dst_alpha = BlendFactor::one_minus_src_alpha;
+    return b;
+}
+
+constexpr BlendState BlendState::premultiplied_alpha() {
+    BlendState b;
+    b.enabled = true;
+    b.dst_color = BlendFactor::one_minus_src_alpha;
+    b.dst_alpha = BlendFactor::one_minus_src_alpha;
+    return b;
+}
+
+constexpr BlendState BlendState::additive() {
+    BlendState b;
+    b.enabled = true;
+    b.dst_color = BlendFactor::one;
+    b.dst_alpha = BlendFactor::one;
+    return b;
+}
+
 struct DrawState {
     CullMode cull = CullMode::back;
     DepthFunc depth_func = DepthFunc::less;
     bool depth_write = true;  // passing fragments store their depth (ALWAYS + no write = no test)
     bool color_write = true;
+    BlendState blend;  // after the depth test, when colour is written
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

@@ -7,6 +7,7 @@
 // fixed-point setup (setup_primitive, kernel/primitive_setup.h).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <string>
@@ -43,6 +44,83 @@ inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
 }
 
 namespace detail {
+
+// [0, 1], a NaN as 0: what OpenGL does to blending's inputs for an 8-bit normalized target.
+inline float clamp_unit(float c) { return !(c > 0.0f) ? 0.0f : c > 1.0f ? 1.0f : c; }
+
+// One blend factor for channel `channel` (3 = alpha) of source s and destination d, each
+// already clamped; OpenGL's table of glBlendFuncSeparate.
+inline float blend_factor(BlendFactor f, int channel, const vec4& s, const vec4& d,
+                          const vec4& constant) {
+    switch (f) {
+        case BlendFactor::zero:
+            return 0.0f;
+        case BlendFactor::one:
+            return 1.0f;
+        case BlendFactor::src_color:
+            return s[channel];
+        case BlendFactor::one_minus_src_color:
+            return 1.0f - s[channel];
+        case BlendFactor::dst_color:
+            return d[channel];
+        case BlendFactor::one_minus_dst_color:
+            return 1.0f - d[channel];
+        case BlendFactor::src_alpha:
+            return s.w;
+        case BlendFactor::one_minus_src_alpha:
+            return 1.0f - s.w;
+        case BlendFactor::dst_alpha:
+            return d.w;
+        case BlendFactor::one_minus_dst_alpha:
+            return 1.0f - d.w;
+        case BlendFactor::constant_color:
+            return constant[channel];
+        case BlendFactor::one_minus_constant_color:
+            return 1.0f - constant[channel];
+        case BlendFactor::constant_alpha:
+            return constant.w;
+        case BlendFactor::one_minus_constant_alpha:
+            return 1.0f - constant.w;
+        case BlendFactor::src_alpha_saturate:
+            return channel == 3 ? 1.0f : std::min(s.w, 1.0f - d.w);
+    }
+    return 0.0f;
+}
+
+// The colour stored when `colour` is blended over `stored` (BlendState, draw.h).
+inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) {
+    const vec4 stored_unit =
+        vec4(float(stored.r), float(stored.g), float(stored.b), float(stored.a)) / 255.0f;
+    vec4 s, d, constant, result;
+    for (int i = 0; i < 4; ++i) {
+        s[i] = clamp_unit(colour[i]);
+        d[i] = stored_unit[i];
+        constant[i] = clamp_unit(b.constant[i]);
+    }
+    for (int i = 0; i < 4; ++i) {
+        const bool alpha = i == 3;
+        const float ws = s[i] * blend_factor(alpha ? b.src_alpha : b.src_color, i, s, d, constant);
+        const float wd = d[i] * blend_factor(alpha ? b.dst_alpha : b.dst_color, i, s, d, constant);
+        switch (alpha ? b.alpha_op : b.color_op) {
+            case BlendOp::add:
+                result[i] = ws + wd;
+                break;
+            case BlendOp::subtract:
+                result[i] = ws - wd;
+                break;
+            case BlendOp::reverse_subtract:
+                result[i] = wd - ws;
+                break;
+            case BlendOp::min:
+                result[i] = std::min(s[i], d[i]);
+                break;
+            case BlendOp::max:
+                result[i] = std::max(s[i], d[i]);
+                break;
+        }
+    }
+    return to_rgba8(result);
+}
 
 template <Shader S>
 void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVertex* const v[3],
@@ -113,7 +191,10 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
             if (use_depth && state.depth_write) target.depth->at(px, py) = depth;
             if (target.color && state.color_write) {
                 const Vec4<Float<1>>& c = out.color;
-                target.color->at(px, py) = to_rgba8(vec4(c.x.v, c.y.v, c.z.v, c.w.v));
+                const vec4 colour(c.x.v, c.y.v, c.z.v, c.w.v);
+                Rgba8& stored = target.color->at(px, py);
+                stored = state.blend.enabled ? blend_rgba8(state.blend, colour, stored)
+                                             : to_rgba8(colour);
             }
         }
     }

@@ -1,4 +1,5 @@
 #include <string>
+#include <utility>
 
 #include "tessera/kernel/validate_draw.h"
 
@@ -39,6 +40,30 @@ Status validate_state(const DrawState& state) {
         return {ErrorCode::invalid_argument, "draw: DrawState::depth_func is " +
                                                  std::to_string(int(state.depth_func)) +
                                                  ", not a DepthFunc (never .. always)"};
+    const auto is_factor = [](BlendFactor f) {
+        return int(f) >= int(BlendFactor::zero) && int(f) <= int(BlendFactor::src_alpha_saturate);
+    };
+    const auto is_op = [](BlendOp op) {
+        return int(op) >= int(BlendOp::add) && int(op) <= int(BlendOp::max);
+    };
+    const BlendState& b = state.blend;
+    const std::pair<const char*, BlendFactor> factors[] = {{"src_color", b.src_color},
+                                                           {"dst_color", b.dst_color},
+                                                           {"src_alpha", b.src_alpha},
+                                                           {"dst_alpha", b.dst_alpha}};
+    for (const auto& [name, f] : factors)
+        if (!is_factor(f))
+            return {ErrorCode::invalid_argument,
+                    std::string("draw: DrawState::blend.") + name + " is " +
+                        std::to_string(int(f)) +
+                        ", not a BlendFactor (zero .. src_alpha_saturate)"};
+    const std::pair<const char*, BlendOp> ops[] = {{"color_op", b.color_op},
+                                                   {"alpha_op", b.alpha_op}};
+    for (const auto& [name, op] : ops)
+        if (!is_op(op))
+            return {ErrorCode::invalid_argument, std::string("draw: DrawState::blend.") + name +
+                                                     " is " + std::to_string(int(op)) +
+                                                     ", not a BlendOp (add .. max)"};
     return Status::success();
 }
 

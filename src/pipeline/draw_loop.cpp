@@ -123,7 +123,8 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
-    const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target, state.depth_func};
+    const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target, state.depth_func,
+                      &state.blend};
     shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
@@ -139,10 +140,26 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     }
 }
 
+namespace {
+
+// Blending that stores the source unchanged (one, zero, add: the default factors) runs as a
+// plain write: the same bytes, without reading the target.
+bool writes_blended(const BlendState& b) {
+    const auto passes_source = [](BlendFactor src, BlendFactor dst, BlendOp op) {
+        return src == BlendFactor::one && dst == BlendFactor::zero && op == BlendOp::add;
+    };
+    return b.enabled && !(passes_source(b.src_color, b.dst_color, b.color_op) &&
+                          passes_source(b.src_alpha, b.dst_alpha, b.alpha_op));
+}
+
+}  // namespace
+
 ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const DrawState& state,
                                              const Framebuffer& target) {
     const bool has_depth = target.depth != nullptr;
-    const bool color = target.color != nullptr && state.color_write;
+    const ColorMode color = target.color == nullptr || !state.color_write ? ColorMode::none
+                            : writes_blended(state.blend)                 ? ColorMode::blend
+                                                                          : ColorMode::write;
     const bool depth_write = has_depth && state.depth_write;
     const DepthMode depth = !has_depth || (state.depth_func == DepthFunc::always && !depth_write)
                                 ? DepthMode::none
@@ -208,7 +225,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
         start = std::chrono::steady_clock::now();
         queue.next.store(0);
         const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, work.target,
-                          work.state.depth_func};
+                          work.state.depth_func, &work.state.blend};
         context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {

@@ -50,6 +50,20 @@ inline std::vector<PipelineConfig> big_scene_configs() {
     return {{1, 64, 0}, {2, 32, 7}, {3, 16, 1000}, {8, 128, 0}, {2, 64, 0}};
 }
 
+// Two configurations for each instruction set this CPU has (PipelineConfig::max_isa): each
+// set's kernels are distinct functions.
+inline std::vector<PipelineConfig> configs_for_every_isa() {
+    std::vector<PipelineConfig> out;
+    for (simd::Isa isa : {simd::Isa::scalar, simd::Isa::sse4, simd::Isa::avx2, simd::Isa::avx512}) {
+        if (!simd::cpu_supports(isa)) continue;
+        for (PipelineConfig config : {PipelineConfig{1, 16, 0}, PipelineConfig{2, 64, 7}}) {
+            config.max_isa = isa;
+            out.push_back(config);
+        }
+    }
+    return out;
+}
+
 inline std::optional<Pipeline> make_pipeline(const PipelineConfig& config) {
     Result<Pipeline> r = Pipeline::create(config);
     if (!r.ok()) {

@@ -61,18 +61,6 @@ Mesh corner_cuts(int w, int h, uint32_t first_id) {
     return m;
 }
 
-std::vector<PipelineConfig> configs_for_every_isa() {
-    std::vector<PipelineConfig> out;
-    for (simd::Isa isa : {simd::Isa::scalar, simd::Isa::sse4, simd::Isa::avx2, simd::Isa::avx512}) {
-        if (!simd::cpu_supports(isa)) continue;
-        for (PipelineConfig config : {PipelineConfig{1, 16, 0}, PipelineConfig{2, 64, 7}}) {
-            config.max_isa = isa;
-            out.push_back(config);
-        }
-    }
-    return out;
-}
-
 TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
     for (const auto& [w, h] : {std::pair{61, 43}, std::pair{8, 8}, std::pair{130, 9}}) {
         const Mesh soup = small_faces(w * 131 + h, w, h, 600);

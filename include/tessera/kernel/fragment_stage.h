@@ -3,8 +3,9 @@
 // one perspective divide per lane, the user's shader on a full lane, and masked writes. The
 // few pixels of small faces are interpolated at once and queued (fragment_queue.h), several
 // faces' pixels to one register, so that the shader runs on full lanes there too.
-// The depth mode and the write masks are template parameters, any depth function but the
-// default four lane masks (DepthTest): the loop carries no branch on any of them.
+// The depth mode, the depth write and the colour mode (none, write, blend) are template
+// parameters, any depth function but the default four lane masks (DepthTest) and any blend
+// factors lane masks too (Blender, blend.h): the loop carries no branch on any of them.
 #pragma once
 
 #include <bit>
@@ -13,6 +14,7 @@
 #include <span>
 
 #include "tessera/image.h"
+#include "tessera/kernel/blend.h"
 #include "tessera/kernel/face_shading.h"
 #include "tessera/kernel/fragment_queue.h"
 #include "tessera/kernel/stage_io.h"
@@ -75,7 +77,7 @@ struct LaneOffsets {
     }
 };
 
-template <Shader S, DepthMode Depth, bool DepthWrite, bool ColorWrite>
+template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color>
 class TileShader {
     static_assert(Depth != DepthMode::none || !DepthWrite);
 
@@ -90,6 +92,7 @@ class TileShader {
           job_(job),
           target_(*job.target),
           depth_test_(job.depth_func),
+          blender_(Color == ColorMode::blend ? *job.blend : BlendState{}),
           tile_mask_(job.tile_size - 1),
           queued_pixels_(job.tile_size) {}
 
@@ -159,7 +162,8 @@ class TileShader {
         return nullptr;
     }
     int32_t* color_at(int x, int y) const {
-        if constexpr (ColorWrite) return reinterpret_cast<int32_t*>(target_.color->row(y) + x);
+        if constexpr (Color != ColorMode::none)
+            return reinterpret_cast<int32_t*>(target_.color->row(y) + x);
         return nullptr;
     }
     ptrdiff_t depth_stride() const { return target_.depth ? target_.depth->width() : 0; }
@@ -229,8 +233,12 @@ class TileShader {
         FragmentOutput<N> out;
         const Mask<N> write = run_shader(in, out, counters);
         if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
-        if constexpr (ColorWrite)
+        if constexpr (Color == ColorMode::write)
             simd::store_group<N>(color, color_stride(), write, pack_rgba8(out.color));
+        if constexpr (Color == ColorMode::blend) {
+            const Int<N> stored = simd::load_group<N>(color, color_stride(), write);
+            simd::store_group<N>(color, color_stride(), write, blender_.blend(out.color, stored));
+        }
     }
 
     // The pixels `bits` (at most N) of a face in the block at (bx, by): early depth test and
@@ -305,10 +313,20 @@ class TileShader {
                 depth[queue_.depth_offset[l]] = queue_.depth[l];
             }
         }
-        if constexpr (ColorWrite) {
-            alignas(64) int32_t packed[N];
-            pack_rgba8(out.color).store(packed);
+        if constexpr (Color != ColorMode::none) {
             int32_t* const color = color_at(tile_x_, tile_y_);
+            alignas(64) int32_t packed[N];
+            if constexpr (Color == ColorMode::write) {
+                pack_rgba8(out.color).store(packed);
+            } else {
+                // The queued pixels are distinct, so each reads what the faces before it left.
+                alignas(64) int32_t stored[N] = {};
+                for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                    const int l = std::countr_zero(b);
+                    std::memcpy(&stored[l], color + queue_.color_offset[l], sizeof(int32_t));
+                }
+                blender_.blend(out.color, Int<N>::load(stored)).store(packed);
+            }
             for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
                 const int l = std::countr_zero(b);
                 // memcpy: the colour target holds Rgba8.
@@ -337,6 +355,7 @@ class TileShader {
     const TileJob& job_;
     const Framebuffer& target_;
     DepthTest<N> depth_test_;
+    Blender<N> blender_;
     LaneOffsets<N> lanes_;
     const int tile_mask_;
     int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
@@ -345,10 +364,10 @@ class TileShader {
 };
 
 // The fragment stage of one tile: its coverage masks, in order.
-template <Shader S, DepthMode Depth, bool DepthWrite, bool ColorWrite>
+template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color>
 void shade_tile(const void* shader, const TileJob& job, std::span<const CoverageSpan> tile_masks,
                 ShadeCounters& counters) {
-    TileShader<S, Depth, DepthWrite, ColorWrite>(*static_cast<const S*>(shader), job)
+    TileShader<S, Depth, DepthWrite, Color>(*static_cast<const S*>(shader), job)
         .shade(tile_masks, counters);
 }
 

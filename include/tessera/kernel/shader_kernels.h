@@ -1,9 +1,10 @@
 // The per-shader table through which the pipeline's core (src/pipeline) runs a shader: the
 // vertex stage and the fragment stage compiled for one shader type, once per fragment state
-// (depth mode x depth write x colour write). Everything else a draw does (batches, threads,
+// (depth mode x depth write x colour mode). Everything else a draw does (batches, threads,
 // binning, rasterization) is compiled once, in the library, and does not depend on the shader.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <span>
 
@@ -23,29 +24,38 @@ struct ShaderKernels {
     int varying_count;
     size_t shading_stride;  // bytes per face in FaceBuffer::shading
     VertexKernel shade_vertices;
-    // [DepthMode][depth write][colour write]; null for DepthMode::none with depth writes, which
+    // [DepthMode][depth write][ColorMode]; null for DepthMode::none with depth writes, which
     // no draw asks for (no depth target, or `always` without writes).
-    TileKernel shade_tile[3][2][2];
+    using ColorKernels = std::array<TileKernel, 3>;    // by ColorMode
+    using DepthKernels = std::array<ColorKernels, 2>;  // by depth write
+    std::array<DepthKernels, 3> shade_tile;            // by DepthMode
 
-    TileKernel tile_kernel(DepthMode depth, bool depth_write, bool color_write) const {
-        return shade_tile[int(depth)][depth_write ? 1 : 0][color_write ? 1 : 0];
+    TileKernel tile_kernel(DepthMode depth, bool depth_write, ColorMode color) const {
+        return shade_tile[int(depth)][depth_write ? 1 : 0][int(color)];
     }
 };
 
 // Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
 inline namespace TESSERA_KERNEL_NAMESPACE {
 
+// One depth state's kernels, by ColorMode.
+template <Shader S, DepthMode Depth, bool DepthWrite>
+constexpr ShaderKernels::ColorKernels tile_kernels() {
+    return {&shade_tile<S, Depth, DepthWrite, ColorMode::none>,
+            &shade_tile<S, Depth, DepthWrite, ColorMode::write>,
+            &shade_tile<S, Depth, DepthWrite, ColorMode::blend>};
+}
+
 template <Shader S>
 inline constexpr ShaderKernels kShaderKernels = {
     S::varying_count,
     shading_stride<S::varying_count>(),
     &shade_vertices<S>,
-    {{{&shade_tile<S, DepthMode::none, false, false>, &shade_tile<S, DepthMode::none, false, true>},
-      {nullptr, nullptr}},
-     {{&shade_tile<S, DepthMode::less, false, false>, &shade_tile<S, DepthMode::less, false, true>},
-      {&shade_tile<S, DepthMode::less, true, false>, &shade_tile<S, DepthMode::less, true, true>}},
-     {{&shade_tile<S, DepthMode::any, false, false>, &shade_tile<S, DepthMode::any, false, true>},
-      {&shade_tile<S, DepthMode::any, true, false>, &shade_tile<S, DepthMode::any, true, true>}}},
+    {ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::none, false>(), {}},
+     ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::less, false>(),
+                                 tile_kernels<S, DepthMode::less, true>()},
+     ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::any, false>(),
+                                 tile_kernels<S, DepthMode::any, true>()}},
 };
 
 }  // namespace TESSERA_KERNEL_NAMESPACE

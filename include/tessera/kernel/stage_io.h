@@ -102,12 +102,17 @@ struct ShadeCounters {
 // the default function less, or with any function through DepthTest.
 enum class DepthMode { none, less, any };
 
+// How a fragment loop writes colour: not at all (no colour target, or colour writes off), the
+// fragment's colour, or blended over the stored one (BlendState).
+enum class ColorMode { none, write, blend };
+
 // What the fragment stage needs to shade the tiles of one batch.
 struct TileJob {
     const FaceBuffer* const* faces;  // per chunk, indexed by a mask's face >> kFaceIndexBits
     int tile_size;
     const Framebuffer* target;
     DepthFunc depth_func;
+    const BlendState* blend;  // read by ColorMode::blend
 };
 
 }  // namespace tessera::detail
