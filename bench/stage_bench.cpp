@@ -100,9 +100,19 @@ void BM_Fill(benchmark::State& state) {
     }();
     DrawState s;
     s.depth_func = DepthFunc::always;
+    // Arg: 0 colour written, 1 blended with BlendState::alpha(), 2 with every factor taking
+    // a source (one_minus_dst_color, src_alpha_saturate): blending costs the same whatever
+    // its factors.
+    if (state.range(0) == 1) s.blend = BlendState::alpha();
+    if (state.range(0) == 2) {
+        s.blend = BlendState::alpha();
+        s.blend.src_color = BlendFactor::one_minus_dst_color;
+        s.blend.dst_color = BlendFactor::src_alpha_saturate;
+        s.blend.color_op = BlendOp::reverse_subtract;
+    }
     draw_scene(state, scene, s, 1920, 1080);
     state.SetItemsProcessed(int64_t(state.iterations()) * 8 * 1920 * 1080);
 }
-BENCHMARK(BM_Fill)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fill)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -158,8 +158,9 @@ ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const
                                              const Framebuffer& target) {
     const bool has_depth = target.depth != nullptr;
     const ColorMode color = target.color == nullptr || !state.color_write ? ColorMode::none
-                            : writes_blended(state.blend)                 ? ColorMode::blend
-                                                                          : ColorMode::write;
+                            : !writes_blended(state.blend)                ? ColorMode::write
+                            : is_source_alpha_blend(state.blend) ? ColorMode::blend_by_source_alpha
+                                                                 : ColorMode::blend;
     const bool depth_write = has_depth && state.depth_write;
     const DepthMode depth = !has_depth || (state.depth_func == DepthFunc::always && !depth_write)
                                 ? DepthMode::none

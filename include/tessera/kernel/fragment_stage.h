@@ -84,6 +84,8 @@ class TileShader {
   public:
     static constexpr int N = simd::kWidth;
     static constexpr int K = S::varying_count;
+    static constexpr bool kBlends =
+        Color == ColorMode::blend_by_source_alpha || Color == ColorMode::blend;
     using F = Float<N>;
     using G = simd::PixelGroup<N>;
 
@@ -92,7 +94,7 @@ class TileShader {
           job_(job),
           target_(*job.target),
           depth_test_(job.depth_func),
-          blender_(Color == ColorMode::blend ? *job.blend : BlendState{}),
+          blender_(kBlends ? *job.blend : BlendState{}),
           tile_mask_(job.tile_size - 1),
           queued_pixels_(job.tile_size) {}
 
@@ -235,9 +237,9 @@ class TileShader {
         if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
         if constexpr (Color == ColorMode::write)
             simd::store_group<N>(color, color_stride(), write, pack_rgba8(out.color));
-        if constexpr (Color == ColorMode::blend) {
+        if constexpr (kBlends) {
             const Int<N> stored = simd::load_group<N>(color, color_stride(), write);
-            simd::store_group<N>(color, color_stride(), write, blender_.blend(out.color, stored));
+            simd::store_group<N>(color, color_stride(), write, blend(out.color, stored));
         }
     }
 
@@ -325,7 +327,7 @@ class TileShader {
                     const int l = std::countr_zero(b);
                     std::memcpy(&stored[l], color + queue_.color_offset[l], sizeof(int32_t));
                 }
-                blender_.blend(out.color, Int<N>::load(stored)).store(packed);
+                blend(out.color, Int<N>::load(stored)).store(packed);
             }
             for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
                 const int l = std::countr_zero(b);
@@ -336,6 +338,10 @@ class TileShader {
         queue_.count = queue_.faces = 0;
         queue_.active = 0;
         queued_pixels_.clear();
+    }
+
+    Int<N> blend(const Vec4<F>& colour, Int<N> stored) const {
+        return blender_.template blend<Color == ColorMode::blend_by_source_alpha>(colour, stored);
     }
 
     // Depth of each lane at (lx, ly) in the block at (bx, by) straight from the double-precision

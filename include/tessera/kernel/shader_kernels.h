@@ -26,7 +26,7 @@ struct ShaderKernels {
     VertexKernel shade_vertices;
     // [DepthMode][depth write][ColorMode]; null for DepthMode::none with depth writes, which
     // no draw asks for (no depth target, or `always` without writes).
-    using ColorKernels = std::array<TileKernel, 3>;    // by ColorMode
+    using ColorKernels = std::array<TileKernel, 4>;    // by ColorMode
     using DepthKernels = std::array<ColorKernels, 2>;  // by depth write
     std::array<DepthKernels, 3> shade_tile;            // by DepthMode
 
@@ -43,6 +43,7 @@ template <Shader S, DepthMode Depth, bool DepthWrite>
 constexpr ShaderKernels::ColorKernels tile_kernels() {
     return {&shade_tile<S, Depth, DepthWrite, ColorMode::none>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::write>,
+            &shade_tile<S, Depth, DepthWrite, ColorMode::blend_by_source_alpha>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::blend>};
 }
 
