@@ -111,7 +111,7 @@ class StageRig {
           context_(std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0}, isa)),
           color_(ColorImage::create(kWidth, kHeight).value()),
           depth_(DepthImage::create(kWidth, kHeight).value()),
-          shape_{kWidth, kHeight, ClipSpace::for_target(kWidth, kHeight)} {
+          shape_(TargetShape::for_draw(kWidth, kHeight, Scissor{})) {
         DrawMemoryPlan plan = plan_draw_memory(*context_, kWidth, kHeight, triangles_, triangles_,
                                                StageShader::varying_count, kStride);
         prepare_draw(*context_, kWidth, kHeight, plan);
@@ -154,8 +154,9 @@ class StageRig {
         worker().coverage.clear();
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i) q.masks[q.tiles[i]].clear();
+        const PixelRect everything{0, 0, context_->grid.width - 1, context_->grid.height - 1};
         for (uint32_t i = 0; i < active; ++i)
-            rasterize_tile(*context_, q.tiles[i], batch(), worker());
+            rasterize_tile(*context_, q.tiles[i], everything, batch(), worker());
     }
 
     // The fragment stage over every active tile (depth LESS with writes, colour writes).

@@ -94,12 +94,23 @@ constexpr BlendState BlendState::additive() {
     return b;
 }
 
+// OpenGL's scissor test (glScissor): when enabled, only the pixels (px, py) with
+// x <= px < x + width and y <= py < y + height are drawn. In the target's pixels, row 0 at the
+// top (this library's window convention; OpenGL counts rows from the bottom). The rectangle may
+// reach beyond the target; an empty one draws nothing.
+struct Scissor {
+    bool enabled = false;
+    int x = 0, y = 0;
+    int width = 0, height = 0;  // not negative
+};
+
 struct DrawState {
     CullMode cull = CullMode::back;
     DepthFunc depth_func = DepthFunc::less;
     bool depth_write = true;  // passing fragments store their depth (ALWAYS + no write = no test)
     bool color_write = true;
     BlendState blend;  // after the depth test, when colour is written
+    Scissor scissor;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

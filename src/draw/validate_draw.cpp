@@ -40,6 +40,10 @@ Status validate_state(const DrawState& state) {
         return {ErrorCode::invalid_argument, "draw: DrawState::depth_func is " +
                                                  std::to_string(int(state.depth_func)) +
                                                  ", not a DepthFunc (never .. always)"};
+    if (state.scissor.width < 0 || state.scissor.height < 0)
+        return {ErrorCode::invalid_argument,
+                "draw: DrawState::scissor is " + std::to_string(state.scissor.width) + "x" +
+                    std::to_string(state.scissor.height) + ": a size cannot be negative"};
     const auto is_factor = [](BlendFactor f) {
         return int(f) >= int(BlendFactor::zero) && int(f) <= int(BlendFactor::src_alpha_saturate);
     };

@@ -1,7 +1,9 @@
 // The one path from three shaded vertices to set-up triangles (kernel/primitive_setup.h).
 #include "tessera/kernel/primitive_setup.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "geometry/clip.h"
 #include "geometry/triangle_setup.h"
@@ -9,10 +11,22 @@
 
 namespace tessera::detail {
 
+TargetShape TargetShape::for_draw(int width, int height, const Scissor& scissor) {
+    PixelRect drawable{0, 0, width - 1, height - 1};
+    if (scissor.enabled) {
+        // In 64 bits: x + width may pass INT_MAX.
+        drawable.min_x = int(std::max<int64_t>(scissor.x, 0));
+        drawable.min_y = int(std::max<int64_t>(scissor.y, 0));
+        drawable.max_x = int(std::min<int64_t>(int64_t(scissor.x) + scissor.width, width) - 1);
+        drawable.max_y = int(std::min<int64_t>(int64_t(scissor.y) + scissor.height, height) - 1);
+    }
+    return {width, height, ClipSpace::for_target(width, height), drawable};
+}
+
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
     if (setup_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
-                       cull, target.width, target.height, setup) != SetupResult::ok) {
+                       cull, target.drawable, setup) != SetupResult::ok) {
         ++stats.triangles_culled;
         return false;
     }
@@ -90,8 +104,8 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
     int emitted = 0;
     for (int i = 1; i + 1 < count; ++i) {
         SetUpTriangle& t = out[emitted];
-        if (setup_triangle(window[0], window[i], window[i + 1], cull, target.width, target.height,
-                           t.setup) != SetupResult::ok)
+        if (setup_triangle(window[0], window[i], window[i + 1], cull, target.drawable, t.setup) !=
+            SetupResult::ok)
             continue;
         const int fan[3] = {0, i, i + 1};
         for (int k = 0; k < 3; ++k) t.v[k] = poly[fan[t.setup.order[k]]];

@@ -46,6 +46,11 @@ void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowV
 
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, int width, int height, TriangleSetup& out) {
+    return setup_triangle(a, b, c, cull, PixelRect{0, 0, width - 1, height - 1}, out);
+}
+
+SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                           CullMode cull, const PixelRect& drawable, TriangleSetup& out) {
     const int64_t area = make_edge(b, c).at(a.x, a.y);
     if (area == 0) return SetupResult::degenerate;
     if ((cull == CullMode::back && area < 0) || (cull == CullMode::front && area > 0))
@@ -55,10 +60,10 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
 
     const int64_t x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
     const int64_t y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
-    out.min_x = std::max(first_pixel_at_or_after(x0), 0);
-    out.max_x = std::min(last_pixel_at_or_before(x1), width - 1);
-    out.min_y = std::max(first_pixel_at_or_after(y0), 0);
-    out.max_y = std::min(last_pixel_at_or_before(y1), height - 1);
+    out.min_x = std::max(first_pixel_at_or_after(x0), drawable.min_x);
+    out.max_x = std::min(last_pixel_at_or_before(x1), drawable.max_x);
+    out.min_y = std::max(first_pixel_at_or_after(y0), drawable.min_y);
+    out.max_y = std::min(last_pixel_at_or_before(y1), drawable.max_y);
     if (out.min_x > out.max_x || out.min_y > out.max_y) return SetupResult::empty;
     return SetupResult::ok;
 }

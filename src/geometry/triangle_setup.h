@@ -21,6 +21,10 @@ enum class SetupResult {
 void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                      int64_t signed_area, TriangleSetup& out);
 
+// The box is clamped to `drawable` (empty: no pixel centre of it inside the box).
+SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
+                           CullMode cull, const PixelRect& drawable, TriangleSetup& out);
+// On a whole width x height target.
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, int width, int height, TriangleSetup& out);
 

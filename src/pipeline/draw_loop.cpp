@@ -119,7 +119,7 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
                         WorkerState& worker) const {
     const auto start = std::chrono::steady_clock::now();
     worker.coverage.clear();
-    rasterize_tile(context, tile, slot, worker);
+    rasterize_tile(context, tile, shape.drawable, slot, worker);
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
@@ -216,7 +216,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
             WorkerState& worker = context.workers[size_t(w)];
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
                 const auto tile_start = std::chrono::steady_clock::now();
-                rasterize_tile(context, queue.tiles[i], slot, worker);
+                rasterize_tile(context, queue.tiles[i], work.shape.drawable, slot, worker);
                 if (tile_stats) tile_stats[queue.tiles[i]].raster_ms += elapsed_ms(tile_start);
             }
         });
@@ -327,11 +327,11 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
         const PendingDraw& p = draws[d];
         const size_t triangles = p.triangles(), batch = plans[d].batch_triangles;
         for (uint32_t n = 0; n < p.instances.count; ++n) {
-            work.push_back(
-                DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
-                         TargetShape{width, height, ClipSpace::for_target(width, height)},
-                         &p.target, choose_tile_kernel(*p.kernels, p.state, p.target), tile_stats,
-                         triangles, batch, (triangles + batch - 1) / batch, d});
+            work.push_back(DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
+                                    TargetShape::for_draw(width, height, p.state.scissor),
+                                    &p.target, choose_tile_kernel(*p.kernels, p.state, p.target),
+                                    tile_stats, triangles, batch, (triangles + batch - 1) / batch,
+                                    d});
             work.back().instance = p.instances.first + n;
             work.back().cache_key = work.size() - 1;
         }
@@ -386,7 +386,7 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
                   draw.vertices,
                   draw.indices,
                   draw.state,
-                  TargetShape{width, height, ClipSpace::for_target(width, height)},
+                  TargetShape::for_draw(width, height, draw.state.scissor),
                   &draw.target,
                   choose_tile_kernel(kernels, draw.state, draw.target),
                   tile_stats,

@@ -172,7 +172,8 @@ struct PipelineContext {
     PipelineConfig config;
     simd::Isa isa;  // of the library's rasterizer and the registered shaders' kernels
     // rasterize_tile compiled for `isa` (raster/rasterizer.h).
-    void (*rasterizer)(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out);
+    void (*rasterizer)(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                       BatchSlot& batch, WorkerState& out);
     ThreadPool pool;
     std::vector<WorkerState> workers;
     TileGrid grid;

@@ -18,11 +18,14 @@ namespace {
 using simd::PixelGroup;
 
 // Pixels of the block at (bx, by) that lie inside the target.
-uint64_t target_mask(int bx, int by, int width, int height) {
-    const int w = std::min(kBlockSize, width - bx), h = std::min(kBlockSize, height - by);
-    const uint64_t row = w >= 8 ? 0xFFull : (1ull << w) - 1;
+// The pixels of the block at (bx, by) inside `drawable` (the target, or its scissored part).
+uint64_t drawable_mask(int bx, int by, const PixelRect& drawable) {
+    const int x0 = std::max(drawable.min_x - bx, 0), x1 = std::min(drawable.max_x - bx, 7);
+    const int y0 = std::max(drawable.min_y - by, 0), y1 = std::min(drawable.max_y - by, 7);
+    if (x0 > x1 || y0 > y1) return 0;
+    const uint64_t row = ((0xFFull >> (7 - x1)) >> x0) << x0;
     uint64_t m = 0;
-    for (int y = 0; y < h; ++y) m |= row << (y * 8);
+    for (int y = y0; y <= y1; ++y) m |= row << (y * 8);
     return m;
 }
 
@@ -174,7 +177,8 @@ class MaskWriter {
 };
 
 template <int N>
-void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out) {
+void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                          BatchSlot& batch, WorkerState& out) {
     const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
     const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
     const int px1 = std::min(px0 + grid.tile_size, grid.width) - 1;
@@ -203,11 +207,12 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, BatchSlot& batch,
                                    last))
                     continue;
                 for (int bx = first; bx <= last; bx += kBlockSize) {
-                    const bool interior =
-                        bx + kBlockSize <= grid.width && by + kBlockSize <= grid.height;
+                    const bool interior = bx >= drawable.min_x && by >= drawable.min_y &&
+                                          bx + kBlockSize - 1 <= drawable.max_x &&
+                                          by + kBlockSize - 1 <= drawable.max_y;
                     if (short_edges) {
                         uint64_t bits = short_edged_face_mask<N>(face, bx, by);
-                        if (!interior) bits &= target_mask(bx, by, grid.width, grid.height);
+                        if (!interior) bits &= drawable_mask(bx, by, drawable);
                         if (bits == 0) continue;
                         // All 64 pixels: what the general walk calls a block mask.
                         const MaskKind kind = bits == ~0ull ? MaskKind::block : MaskKind::partial;
@@ -228,8 +233,7 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, BatchSlot& batch,
                         if (edge_min(e, bx, by, bx1, by1) < 0) crossing |= 1u << i;
                     }
                     if (rejected) continue;
-                    const uint64_t inside =
-                        interior ? ~0ull : target_mask(bx, by, grid.width, grid.height);
+                    const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
                     if (crossing == 0 && inside == ~0ull) {
                         writer.emit(~0ull, face_id, bx, by, MaskKind::block);
                         ++out.masks_block;

@@ -15,8 +15,9 @@ TESSERA_TARGET_PUSH("sse4.1,avx2,fma")
 
 namespace tessera::detail {
 
-void rasterize_tile_avx2(uint32_t tile, const TileGrid& grid, BatchSlot& batch, WorkerState& out) {
-    rasterize_tile_lanes<8>(tile, grid, batch, out);
+void rasterize_tile_avx2(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                         BatchSlot& batch, WorkerState& out) {
+    rasterize_tile_lanes<8>(tile, grid, drawable, batch, out);
 }
 
 }  // namespace tessera::detail

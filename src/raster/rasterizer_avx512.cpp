@@ -15,9 +15,9 @@ TESSERA_TARGET_PUSH("sse4.1,avx2,fma,avx512f")
 
 namespace tessera::detail {
 
-void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, BatchSlot& batch,
-                           WorkerState& out) {
-    rasterize_tile_lanes<16>(tile, grid, batch, out);
+void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                           BatchSlot& batch, WorkerState& out) {
+    rasterize_tile_lanes<16>(tile, grid, drawable, batch, out);
 }
 
 }  // namespace tessera::detail

@@ -5,9 +5,9 @@
 
 namespace tessera::detail {
 
-void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, BatchSlot& batch,
-                           WorkerState& out) {
-    rasterize_tile_lanes<1>(tile, grid, batch, out);
+void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                           BatchSlot& batch, WorkerState& out) {
+    rasterize_tile_lanes<1>(tile, grid, drawable, batch, out);
 }
 
 }  // namespace tessera::detail

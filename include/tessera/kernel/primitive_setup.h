@@ -40,9 +40,18 @@ struct ClipSpace {
     static ClipSpace for_target(int width, int height);
 };
 
+// Pixels [min_x, max_x] x [min_y, max_y]; empty when a max is below its min.
+struct PixelRect {
+    int min_x = 0, min_y = 0, max_x = -1, max_y = -1;
+};
+
 struct TargetShape {
     int width, height;
     ClipSpace space;
+    PixelRect drawable;  // the pixels the draw may write: the target, cut by the scissor
+
+    // A draw's shape on a width x height target (the scissor's rectangle when enabled).
+    static TargetShape for_draw(int width, int height, const Scissor& scissor);
 };
 
 // A vertex after the perspective divide and viewport transform.
