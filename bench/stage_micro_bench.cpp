@@ -111,7 +111,7 @@ class StageRig {
           context_(std::make_unique<PipelineContext>(PipelineConfig{1, 64, 0}, isa)),
           color_(ColorImage::create(kWidth, kHeight).value()),
           depth_(DepthImage::create(kWidth, kHeight).value()),
-          shape_(TargetShape::for_draw(kWidth, kHeight, Scissor{})) {
+          shape_(TargetShape::for_draw(kWidth, kHeight, DrawState{})) {
         DrawMemoryPlan plan = plan_draw_memory(*context_, kWidth, kHeight, triangles_, triangles_,
                                                StageShader::varying_count, kStride);
         prepare_draw(*context_, kWidth, kHeight, plan);

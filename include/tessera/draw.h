@@ -104,6 +104,19 @@ struct Scissor {
     int width = 0, height = 0;  // not negative
 };
 
+// OpenGL's viewport and depth range (glViewport, glDepthRange): where normalized device
+// coordinates land in the target,
+//   x_w = x + (x_ndc + 1) / 2 * width,   y_w = y + (1 - y_ndc) / 2 * height  (row 0 at the top),
+//   z_w = min_depth + (max_depth - min_depth) * (z_ndc + 1) / 2,
+// and nothing is drawn outside it. 0 x 0 (the default) is the whole target. Otherwise width
+// and height are 1 to 8192 and the rectangle lies within [-8192, 8192] on both axes (it may
+// reach beyond the target); depths are clamped to [0, 1], as OpenGL does.
+struct Viewport {
+    int x = 0, y = 0;
+    int width = 0, height = 0;
+    float min_depth = 0.0f, max_depth = 1.0f;
+};
+
 struct DrawState {
     CullMode cull = CullMode::back;
     DepthFunc depth_func = DepthFunc::less;
@@ -111,6 +124,7 @@ struct DrawState {
     bool color_write = true;
     BlendState blend;  // after the depth test, when colour is written
     Scissor scissor;
+    Viewport viewport;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

@@ -223,7 +223,7 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
         !s.ok())
         return s;
 
-    const TargetShape shape = TargetShape::for_draw(width, height, state.scissor);
+    const TargetShape shape = TargetShape::for_draw(width, height, state);
     DrawStats stats;
     stats.triangles_in = indices.size() / 3 * instances.count;
     std::array<ClipVertex, kMaxClippedVertices> polygon;

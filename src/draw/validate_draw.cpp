@@ -1,3 +1,5 @@
+#include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -44,6 +46,24 @@ Status validate_state(const DrawState& state) {
         return {ErrorCode::invalid_argument,
                 "draw: DrawState::scissor is " + std::to_string(state.scissor.width) + "x" +
                     std::to_string(state.scissor.height) + ": a size cannot be negative"};
+    const Viewport& vp = state.viewport;
+    const std::string viewport = "draw: DrawState::viewport " + std::to_string(vp.x) + ", " +
+                                 std::to_string(vp.y) + ", " + std::to_string(vp.width) + "x" +
+                                 std::to_string(vp.height);
+    if (vp.width != 0 || vp.height != 0) {
+        constexpr int64_t kLimit = 8192;  // keeps the guard band's coordinates within +-2^22
+        if (vp.width < 1 || vp.height < 1 || vp.width > kLimit || vp.height > kLimit)
+            return {ErrorCode::invalid_argument,
+                    viewport + ": width and height must be 1 to 8192 (or both 0: the target)"};
+        if (vp.x < -kLimit || vp.y < -kLimit || int64_t(vp.x) + vp.width > kLimit ||
+            int64_t(vp.y) + vp.height > kLimit)
+            return {ErrorCode::invalid_argument,
+                    viewport + ": the rectangle must lie within [-8192, 8192] on both axes"};
+    }
+    if (!std::isfinite(vp.min_depth) || !std::isfinite(vp.max_depth))
+        return {ErrorCode::invalid_argument, viewport + ": the depth range " +
+                                                 std::to_string(vp.min_depth) + " .. " +
+                                                 std::to_string(vp.max_depth) + " is not finite"};
     const auto is_factor = [](BlendFactor f) {
         return int(f) >= int(BlendFactor::zero) && int(f) <= int(BlendFactor::src_alpha_saturate);
     };

@@ -11,16 +11,38 @@
 
 namespace tessera::detail {
 
-TargetShape TargetShape::for_draw(int width, int height, const Scissor& scissor) {
-    PixelRect drawable{0, 0, width - 1, height - 1};
-    if (scissor.enabled) {
-        // In 64 bits: x + width may pass INT_MAX.
-        drawable.min_x = int(std::max<int64_t>(scissor.x, 0));
-        drawable.min_y = int(std::max<int64_t>(scissor.y, 0));
-        drawable.max_x = int(std::min<int64_t>(int64_t(scissor.x) + scissor.width, width) - 1);
-        drawable.max_y = int(std::min<int64_t>(int64_t(scissor.y) + scissor.height, height) - 1);
+namespace {
+
+// `r` cut to [x, x + w) x [y, y + h), in 64 bits: x + w may pass INT_MAX.
+void intersect(PixelRect& r, int x, int y, int w, int h) {
+    r.min_x = int(std::max<int64_t>(r.min_x, x));
+    r.min_y = int(std::max<int64_t>(r.min_y, y));
+    r.max_x = int(std::min<int64_t>(r.max_x, int64_t(x) + w - 1));
+    r.max_y = int(std::min<int64_t>(r.max_y, int64_t(y) + h - 1));
+}
+
+float unit_depth(float d) { return std::clamp(d, 0.0f, 1.0f); }
+
+}  // namespace
+
+TargetShape TargetShape::for_draw(int width, int height, const DrawState& state) {
+    ViewportTransform vp{0,
+                         0,
+                         width,
+                         height,
+                         unit_depth(state.viewport.min_depth),
+                         unit_depth(state.viewport.max_depth)};
+    if (state.viewport.width != 0 || state.viewport.height != 0) {
+        vp.x = state.viewport.x, vp.y = state.viewport.y;
+        vp.width = state.viewport.width, vp.height = state.viewport.height;
     }
-    return {width, height, ClipSpace::for_target(width, height), drawable};
+    PixelRect drawable{0, 0, width - 1, height - 1};
+    // Faces are clipped to the guard band, not to the viewport: its rectangle cuts them.
+    intersect(drawable, vp.x, vp.y, vp.width, vp.height);
+    if (state.scissor.enabled)
+        intersect(drawable, state.scissor.x, state.scissor.y, state.scissor.width,
+                  state.scissor.height);
+    return {width, height, ClipSpace::for_target(vp.width, vp.height), drawable, vp};
 }
 
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
@@ -96,7 +118,7 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
                     ++stats.triangles_culled;
                     return 0;
                 }
-                window[i] = to_window(polygon[i].position, target.width, target.height);
+                window[i] = to_window(polygon[i].position, target.viewport);
             }
             break;
     }

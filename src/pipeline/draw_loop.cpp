@@ -328,10 +328,9 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
         const size_t triangles = p.triangles(), batch = plans[d].batch_triangles;
         for (uint32_t n = 0; n < p.instances.count; ++n) {
             work.push_back(DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
-                                    TargetShape::for_draw(width, height, p.state.scissor),
-                                    &p.target, choose_tile_kernel(*p.kernels, p.state, p.target),
-                                    tile_stats, triangles, batch, (triangles + batch - 1) / batch,
-                                    d});
+                                    TargetShape::for_draw(width, height, p.state), &p.target,
+                                    choose_tile_kernel(*p.kernels, p.state, p.target), tile_stats,
+                                    triangles, batch, (triangles + batch - 1) / batch, d});
             work.back().instance = p.instances.first + n;
             work.back().cache_key = work.size() - 1;
         }
@@ -386,7 +385,7 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
                   draw.vertices,
                   draw.indices,
                   draw.state,
-                  TargetShape::for_draw(width, height, draw.state.scissor),
+                  TargetShape::for_draw(width, height, draw.state),
                   &draw.target,
                   choose_tile_kernel(kernels, draw.state, draw.target),
                   tile_stats,

@@ -16,7 +16,7 @@ namespace tessera::detail {
 namespace {
 
 constexpr int kWidth = 320, kHeight = 200;
-const TargetShape kShape = TargetShape::for_draw(kWidth, kHeight, Scissor{});
+const TargetShape kShape = TargetShape::for_draw(kWidth, kHeight, DrawState{});
 
 unsigned expected_outcode(const vec4& p) {
     const double x = p.x, y = p.y, z = p.z, w = p.w;

@@ -45,13 +45,20 @@ struct PixelRect {
     int min_x = 0, min_y = 0, max_x = -1, max_y = -1;
 };
 
+// A draw's viewport transform (Viewport, draw.h) with its defaults resolved.
+struct ViewportTransform {
+    int x = 0, y = 0, width = 1, height = 1;
+    float min_depth = 0.0f, max_depth = 1.0f;
+};
+
 struct TargetShape {
     int width, height;
-    ClipSpace space;
-    PixelRect drawable;  // the pixels the draw may write: the target, cut by the scissor
+    ClipSpace space;     // the guard band around the viewport
+    PixelRect drawable;  // the pixels the draw may write: target, viewport and scissor
+    ViewportTransform viewport;
 
-    // A draw's shape on a width x height target (the scissor's rectangle when enabled).
-    static TargetShape for_draw(int width, int height, const Scissor& scissor);
+    // A draw's shape on a width x height target.
+    static TargetShape for_draw(int width, int height, const DrawState& state);
 };
 
 // A vertex after the perspective divide and viewport transform.

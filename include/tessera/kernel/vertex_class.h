@@ -50,18 +50,27 @@ inline int32_t snap_to_fixed(double fixed) {
 // the guard band whatever w is. The three quotients are one division of a vector (the same
 // IEEE quotient in each lane as one at a time), not three in a row: with the snapping after
 // each, they were the longest chain of the vertex stage.
-[[gnu::always_inline]] inline WindowVertex to_window(const vec4& clip, int width, int height) {
+[[gnu::always_inline]] inline WindowVertex to_window(const vec4& clip,
+                                                     const ViewportTransform& viewport) {
     using Double4 = double __attribute__((vector_size(32)));
     const Double4 ndc =
         Double4{double(clip.x), double(clip.y), double(clip.z), 1.0} / double(clip.w);
-    const double half_w = double(width) * double(kSubPixelScale / 2);
-    const double half_h = double(height) * double(kSubPixelScale / 2);
+    const double half_w = double(viewport.width) * double(kSubPixelScale / 2);
+    const double half_h = double(viewport.height) * double(kSubPixelScale / 2);
+    const double x0 = double(viewport.x) * kSubPixelScale, y0 = double(viewport.y) * kSubPixelScale;
     WindowVertex v;
-    v.x = snap_to_fixed(ndc[0] * half_w + half_w);
-    v.y = snap_to_fixed(half_h - ndc[1] * half_h);
-    v.z = float(ndc[2] * 0.5 + 0.5);
+    v.x = snap_to_fixed(ndc[0] * half_w + half_w + x0);
+    v.y = snap_to_fixed(half_h - ndc[1] * half_h + y0);
+    // With the default range [0, 1], exactly z_ndc * 0.5 + 0.5.
+    const double n = viewport.min_depth, f = viewport.max_depth;
+    v.z = float(n + (f - n) * (ndc[2] * 0.5 + 0.5));
     v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
     return v;
+}
+
+// On a whole width x height target, depth range [0, 1].
+[[gnu::always_inline]] inline WindowVertex to_window(const vec4& clip, int width, int height) {
+    return to_window(clip, ViewportTransform{0, 0, width, height, 0.0f, 1.0f});
 }
 
 // Writes the class in place: the vertex stage classifies into its cache and reads the fields
@@ -76,7 +85,7 @@ inline int32_t snap_to_fixed(double fixed) {
     }
     c.outcode = uint8_t(outcode(p, target.space));
     c.positive_w = p.w > 0.0f;
-    if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.width, target.height);
+    if (c.outcode == 0 && c.positive_w) c.window = to_window(p, target.viewport);
 }
 
 }  // namespace TESSERA_KERNEL_NAMESPACE
