@@ -117,6 +117,16 @@ struct Viewport {
     float min_depth = 0.0f, max_depth = 1.0f;
 };
 
+// OpenGL's polygon offset (glPolygonOffset with GL_POLYGON_OFFSET_FILL): every fragment of a
+// face has o = m * factor + r * units added to its depth before the depth test, m the larger of
+// the face's window-space depth slopes |dz/dx| and |dz/dy|, r = 2^(e - 23) for a float depth
+// target, e the exponent of the face's largest vertex depth; then the depth is clamped to
+// [0, 1]. Negative values pull a decal in front of the surface it lies on. Finite values only.
+struct PolygonOffset {
+    float factor = 0.0f;
+    float units = 0.0f;
+};
+
 struct DrawState {
     CullMode cull = CullMode::back;
     DepthFunc depth_func = DepthFunc::less;
@@ -125,6 +135,7 @@ struct DrawState {
     BlendState blend;  // after the depth test, when colour is written
     Scissor scissor;
     Viewport viewport;
+    PolygonOffset polygon_offset;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

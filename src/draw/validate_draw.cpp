@@ -64,6 +64,10 @@ Status validate_state(const DrawState& state) {
         return {ErrorCode::invalid_argument, viewport + ": the depth range " +
                                                  std::to_string(vp.min_depth) + " .. " +
                                                  std::to_string(vp.max_depth) + " is not finite"};
+    if (!std::isfinite(state.polygon_offset.factor) || !std::isfinite(state.polygon_offset.units))
+        return {ErrorCode::invalid_argument,
+                "draw: DrawState::polygon_offset " + std::to_string(state.polygon_offset.factor) +
+                    ", " + std::to_string(state.polygon_offset.units) + " is not finite"};
     const auto is_factor = [](BlendFactor f) {
         return int(f) >= int(BlendFactor::zero) && int(f) <= int(BlendFactor::src_alpha_saturate);
     };

@@ -42,8 +42,32 @@ TargetShape TargetShape::for_draw(int width, int height, const DrawState& state)
     if (state.scissor.enabled)
         intersect(drawable, state.scissor.x, state.scissor.y, state.scissor.width,
                   state.scissor.height);
-    return {width, height, ClipSpace::for_target(vp.width, vp.height), drawable, vp};
+    return {width,    height, ClipSpace::for_target(vp.width, vp.height),
+            drawable, vp,     state.polygon_offset};
 }
+
+namespace {
+
+// Polygon offset (PolygonOffset, draw.h) added to the face's vertex depths: the depth planes of
+// both pipelines are made from them, so every fragment of the face moves by the same o.
+void offset_depth(const PolygonOffset& offset, TriangleSetup& t) {
+    if (offset.factor == 0.0f && offset.units == 0.0f) return;
+    // The plane's slopes per pixel, from the edge functions (barycentric i = edge i / area).
+    double dz_dx = 0, dz_dy = 0, largest = 0;
+    for (int i = 0; i < 3; ++i) {
+        dz_dx += double(t.edge[i].a) * kSubPixelScale * double(t.v[i].z);
+        dz_dy += double(t.edge[i].b) * kSubPixelScale * double(t.v[i].z);
+        largest = std::max(largest, std::fabs(double(t.v[i].z)));
+    }
+    const double m = std::max(std::fabs(dz_dx), std::fabs(dz_dy)) / double(t.area);
+    int exponent = 0;
+    std::frexp(largest, &exponent);  // largest = f * 2^exponent, f in [0.5, 1)
+    const double r = std::ldexp(1.0, exponent - 1 - 23);
+    const double o = m * double(offset.factor) + r * double(offset.units);
+    for (WindowVertex& v : t.v) v.z = float(double(v.z) + o);
+}
+
+}  // namespace
 
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
@@ -52,16 +76,19 @@ bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode
         ++stats.triangles_culled;
         return false;
     }
+    offset_depth(target.polygon_offset, setup);
     ++stats.triangles_rasterized;
     return true;
 }
 
 void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
-                            int min_x, int min_y, int max_x, int max_y, TriangleSetup& setup) {
+                            int min_x, int min_y, int max_x, int max_y, const TargetShape& target,
+                            TriangleSetup& setup) {
     orient_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
                     signed_area, setup);
     setup.min_x = min_x, setup.min_y = min_y;
     setup.max_x = max_x, setup.max_y = max_y;
+    offset_depth(target.polygon_offset, setup);
 }
 
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
@@ -129,6 +156,7 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
         if (setup_triangle(window[0], window[i], window[i + 1], cull, target.drawable, t.setup) !=
             SetupResult::ok)
             continue;
+        offset_depth(target.polygon_offset, t.setup);
         const int fan[3] = {0, i, i + 1};
         for (int k = 0; k < 3; ++k) t.v[k] = poly[fan[t.setup.order[k]]];
         ++emitted;

@@ -56,6 +56,7 @@ struct TargetShape {
     ClipSpace space;     // the guard band around the viewport
     PixelRect drawable;  // the pixels the draw may write: target, viewport and scissor
     ViewportTransform viewport;
+    PolygonOffset polygon_offset;
 
     // A draw's shape on a width x height target.
     static TargetShape for_draw(int width, int height, const DrawState& state);
@@ -119,7 +120,8 @@ inline bool is_inside(const VertexClass& c) { return c.outcode == 0 && c.positiv
 // (cull_and_bound computed them in lanes and kept it): its vertices in order, its edge functions
 // and the box, as setup_triangle writes them.
 void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
-                            int min_x, int min_y, int max_x, int max_y, TriangleSetup& setup);
+                            int min_x, int min_y, int max_x, int max_y, const TargetShape& target,
+                            TriangleSetup& setup);
 
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.

@@ -124,7 +124,7 @@ struct PendingTriangles {
             TriangleSetup setup;
             if ((exact >> l) & 1u) {
                 finish_inside_triangle(corner_class, area[l], min_x[l], min_y[l], max_x[l],
-                                       max_y[l], setup);
+                                       max_y[l], target, setup);
             } else if (!setup_inside_triangle(corner_class, cull, target, stats, setup)) {
                 continue;
             }
