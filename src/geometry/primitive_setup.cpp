@@ -26,16 +26,11 @@ float unit_depth(float d) { return std::clamp(d, 0.0f, 1.0f); }
 }  // namespace
 
 TargetShape TargetShape::for_draw(int width, int height, const DrawState& state) {
-    ViewportTransform vp{0,
-                         0,
-                         width,
-                         height,
-                         unit_depth(state.viewport.min_depth),
-                         unit_depth(state.viewport.max_depth)};
-    if (state.viewport.width != 0 || state.viewport.height != 0) {
-        vp.x = state.viewport.x, vp.y = state.viewport.y;
-        vp.width = state.viewport.width, vp.height = state.viewport.height;
-    }
+    const Viewport& v = state.viewport;
+    const bool whole = v.width == 0 && v.height == 0;
+    const ViewportTransform vp = ViewportTransform::make(
+        whole ? 0 : v.x, whole ? 0 : v.y, whole ? width : v.width, whole ? height : v.height,
+        unit_depth(v.min_depth), unit_depth(v.max_depth));
     PixelRect drawable{0, 0, width - 1, height - 1};
     // Faces are clipped to the guard band, not to the viewport: its rectangle cuts them.
     intersect(drawable, vp.x, vp.y, vp.width, vp.height);

@@ -45,10 +45,30 @@ struct PixelRect {
     int min_x = 0, min_y = 0, max_x = -1, max_y = -1;
 };
 
-// A draw's viewport transform (Viewport, draw.h) with its defaults resolved.
+// A draw's viewport transform (Viewport, draw.h) with its defaults resolved, as to_window
+// applies it to normalized device coordinates (in fixed point: 1/256 pixel):
+//   x = x_ndc * scale_x + offset_x,  y = offset_y - y_ndc * scale_y,
+//   z = near + depth_scale * (z_ndc * 0.5 + 0.5).
 struct ViewportTransform {
     int x = 0, y = 0, width = 1, height = 1;
-    float min_depth = 0.0f, max_depth = 1.0f;
+    double scale_x = 0, scale_y = 0, offset_x = 0, offset_y = 0;
+    double near = 0, depth_scale = 1;
+
+    static ViewportTransform make(int x, int y, int width, int height, float min_depth,
+                                  float max_depth) {
+        const double half_w = double(width) * double(kSubPixelScale / 2);
+        const double half_h = double(height) * double(kSubPixelScale / 2);
+        return {x,
+                y,
+                width,
+                height,
+                half_w,
+                half_h,
+                half_w + double(x) * kSubPixelScale,
+                half_h + double(y) * kSubPixelScale,
+                double(min_depth),
+                double(max_depth) - double(min_depth)};
+    }
 };
 
 struct TargetShape {

@@ -55,22 +55,18 @@ inline int32_t snap_to_fixed(double fixed) {
     using Double4 = double __attribute__((vector_size(32)));
     const Double4 ndc =
         Double4{double(clip.x), double(clip.y), double(clip.z), 1.0} / double(clip.w);
-    const double half_w = double(viewport.width) * double(kSubPixelScale / 2);
-    const double half_h = double(viewport.height) * double(kSubPixelScale / 2);
-    const double x0 = double(viewport.x) * kSubPixelScale, y0 = double(viewport.y) * kSubPixelScale;
     WindowVertex v;
-    v.x = snap_to_fixed(ndc[0] * half_w + half_w + x0);
-    v.y = snap_to_fixed(half_h - ndc[1] * half_h + y0);
+    v.x = snap_to_fixed(ndc[0] * viewport.scale_x + viewport.offset_x);
+    v.y = snap_to_fixed(viewport.offset_y - ndc[1] * viewport.scale_y);
     // With the default range [0, 1], exactly z_ndc * 0.5 + 0.5.
-    const double n = viewport.min_depth, f = viewport.max_depth;
-    v.z = float(n + (f - n) * (ndc[2] * 0.5 + 0.5));
+    v.z = float(viewport.near + viewport.depth_scale * (ndc[2] * 0.5 + 0.5));
     v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
     return v;
 }
 
 // On a whole width x height target, depth range [0, 1].
 [[gnu::always_inline]] inline WindowVertex to_window(const vec4& clip, int width, int height) {
-    return to_window(clip, ViewportTransform{0, 0, width, height, 0.0f, 1.0f});
+    return to_window(clip, ViewportTransform::make(0, 0, width, height, 0.0f, 1.0f));
 }
 
 // Writes the class in place: the vertex stage classifies into its cache and reads the fields
