@@ -82,7 +82,9 @@ TEST(Scissor, DrawsTheUnscissoredPictureInsideTheRectangleOnly) {
                     shaded_inside += unscissored.record.count[unscissored.record.index(x, y)] -
                                      first_only.record.count[first_only.record.index(x, y)];
         EXPECT_EQ(scissored.per_draw.at(1).fragments_shaded, shaded_inside) << r.name;
-        if (r.name == "disabled") EXPECT_EQ(inside_count, uint64_t(w) * uint64_t(h));
+        if (r.name == "disabled") {
+            EXPECT_EQ(inside_count, uint64_t(w) * uint64_t(h));
+        }
 
         std::vector<PipelineConfig> configs = configs_for_every_isa();
         for (const PipelineConfig& c : some_configs()) configs.push_back(c);
