@@ -37,26 +37,6 @@ struct TranslucentShader {
     }
 };
 
-const BlendFactor kFactors[] = {
-    BlendFactor::zero,
-    BlendFactor::one,
-    BlendFactor::src_color,
-    BlendFactor::one_minus_src_color,
-    BlendFactor::dst_color,
-    BlendFactor::one_minus_dst_color,
-    BlendFactor::src_alpha,
-    BlendFactor::one_minus_src_alpha,
-    BlendFactor::dst_alpha,
-    BlendFactor::one_minus_dst_alpha,
-    BlendFactor::constant_color,
-    BlendFactor::one_minus_constant_color,
-    BlendFactor::constant_alpha,
-    BlendFactor::one_minus_constant_alpha,
-    BlendFactor::src_alpha_saturate,
-};
-const BlendOp kOps[] = {BlendOp::add, BlendOp::subtract, BlendOp::reverse_subtract, BlendOp::min,
-                        BlendOp::max};
-
 struct NamedBlend {
     std::string name;
     BlendState state;
@@ -68,16 +48,16 @@ std::vector<NamedBlend> blend_states() {
                                    {"premultiplied", BlendState::premultiplied_alpha()},
                                    {"additive", BlendState::additive()},
                                    {"one-zero-add", BlendState{.enabled = true}}};
-    constexpr int F = int(std::size(kFactors)), O = int(std::size(kOps));
+    constexpr int F = int(std::size(kBlendFactors)), O = int(std::size(kBlendOps));
     for (int f = 0; f < F; ++f) {
         BlendState b;
         b.enabled = true;
-        b.src_color = kFactors[f];
-        b.dst_color = kFactors[(f + 5) % F];
-        b.color_op = kOps[f % O];
-        b.src_alpha = kFactors[(f + 9) % F];
-        b.dst_alpha = kFactors[(f + 2) % F];
-        b.alpha_op = kOps[(f + 2) % O];
+        b.src_color = kBlendFactors[f];
+        b.dst_color = kBlendFactors[(f + 5) % F];
+        b.color_op = kBlendOps[f % O];
+        b.src_alpha = kBlendFactors[(f + 9) % F];
+        b.dst_alpha = kBlendFactors[(f + 2) % F];
+        b.alpha_op = kBlendOps[(f + 2) % O];
         b.constant = vec4(0.3f, 1.7f, -0.2f, 0.45f);
         out.push_back({"factor " + std::to_string(f), b});
     }
@@ -139,11 +119,6 @@ TEST(Blending, ColourOnlyTargetsAndColourWritesOff) {
 
 // A blend state holding a value outside its enumeration is refused by name, by both pipelines.
 TEST(Blending, StateOutsideTheEnumerationsIsRefused) {
-    Targets t(8, 8);
-    const Mesh m = soup_2d(1, 8, 8, 2);
-    std::optional<Pipeline> p = make_pipeline({1, 16, 0});
-    ASSERT_TRUE(p);
-    TranslucentShader s;
     const std::pair<const char*, void (*)(BlendState&)> broken[] = {
         {"blend.src_color", [](BlendState& b) { b.src_color = BlendFactor(15); }},
         {"blend.dst_alpha", [](BlendState& b) { b.dst_alpha = BlendFactor(-1); }},
@@ -154,14 +129,7 @@ TEST(Blending, StateOutsideTheEnumerationsIsRefused) {
         DrawState st;
         st.blend = BlendState::alpha();
         spoil(st.blend);
-        const std::span<const SceneVertex> v(m.vertices);
-        const Indices i(m.indices);
-        for (const Result<DrawStats>& r : {p->draw(s, v, i, st, t.framebuffer()),
-                                           reference::draw(s, v, i, st, t.framebuffer())}) {
-            ASSERT_FALSE(r.ok()) << field;
-            EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
-            EXPECT_NE(r.status().message().find(field), std::string::npos) << r.status().message();
-        }
+        expect_refused(st, field);
     }
 }
 

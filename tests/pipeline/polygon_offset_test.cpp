@@ -119,22 +119,10 @@ TEST(PolygonOffset, PullsADecalInFrontOfItsSurface) {
 }
 
 TEST(PolygonOffset, NonFiniteValuesAreRefused) {
-    Targets t(8, 8);
-    const Mesh m = soup_2d(1, 8, 8, 2);
-    std::optional<Pipeline> p = make_pipeline({1, 16, 0});
-    ASSERT_TRUE(p);
-    SceneShader s;
     for (const PolygonOffset bad : {PolygonOffset{NAN, 0.0f}, PolygonOffset{0.0f, -INFINITY}}) {
         DrawState st;
         st.polygon_offset = bad;
-        const std::span<const SceneVertex> v(m.vertices);
-        const Indices i(m.indices);
-        for (const Result<DrawStats>& r : {p->draw(s, v, i, st, t.framebuffer()),
-                                           reference::draw(s, v, i, st, t.framebuffer())}) {
-            ASSERT_FALSE(r.ok());
-            EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
-            EXPECT_NE(r.status().message().find("polygon_offset"), std::string::npos);
-        }
+        expect_refused(st, "polygon_offset");
     }
 }
 

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pipeline/compare.h"
@@ -188,6 +189,24 @@ inline Mesh soup_2d(uint32_t seed, int w, int h, int count, bool flat_layers = f
         m.add_triangle(p[0], p[1], p[2], first_id + uint32_t(t), rng);
     }
     return m;
+}
+
+// A draw with `state` is refused by both pipelines as invalid_argument, the message naming
+// `field`; nothing else about the draw is wrong.
+inline void expect_refused(const DrawState& state, const std::string& field) {
+    Targets t(8, 8);
+    const Mesh m = soup_2d(1, 8, 8, 2);
+    Result<Pipeline> p = Pipeline::create({1, 16, 0});
+    ASSERT_TRUE(p.ok());
+    const SceneShader s;
+    const std::span<const SceneVertex> v(m.vertices);
+    const Indices i(m.indices);
+    for (const Result<DrawStats>& r : {p->draw(s, v, i, state, t.framebuffer()),
+                                       reference::draw(s, v, i, state, t.framebuffer())}) {
+        ASSERT_FALSE(r.ok()) << field;
+        EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
+        EXPECT_NE(r.status().message().find(field), std::string::npos) << r.status().message();
+    }
 }
 
 // Long thin triangles (5 to 150 pixels long, 0.3 to 4 wide) at any angle, each vertex at its own

@@ -118,22 +118,10 @@ TEST(Scissor, CutsWholeTilesAndBlocks) {
 }
 
 TEST(Scissor, ANegativeSizeIsRefused) {
-    Targets t(8, 8);
-    const Mesh m = soup_2d(1, 8, 8, 2);
-    std::optional<Pipeline> p = make_pipeline({1, 16, 0});
-    ASSERT_TRUE(p);
-    SceneShader s;
     for (const Scissor& bad : {Scissor{true, 0, 0, -1, 4}, Scissor{false, 0, 0, 4, -3}}) {
         DrawState st;
         st.scissor = bad;
-        const std::span<const SceneVertex> v(m.vertices);
-        const Indices i(m.indices);
-        for (const Result<DrawStats>& r : {p->draw(s, v, i, st, t.framebuffer()),
-                                           reference::draw(s, v, i, st, t.framebuffer())}) {
-            ASSERT_FALSE(r.ok());
-            EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
-            EXPECT_NE(r.status().message().find("scissor"), std::string::npos);
-        }
+        expect_refused(st, "scissor");
     }
 }
 

@@ -125,11 +125,6 @@ TEST(Viewport, TheDepthRangeMapsEveryStoredDepth) {
 }
 
 TEST(Viewport, OutOfRangeValuesAreRefused) {
-    Targets t(8, 8);
-    const Mesh m = soup_2d(1, 8, 8, 2);
-    std::optional<Pipeline> p = make_pipeline({1, 16, 0});
-    ASSERT_TRUE(p);
-    SceneShader s;
     const Viewport bad[] = {{0, 0, 10, 0},
                             {0, 0, -4, 4},
                             {0, 0, 8193, 4},
@@ -140,15 +135,7 @@ TEST(Viewport, OutOfRangeValuesAreRefused) {
     for (const Viewport& vp : bad) {
         DrawState st;
         st.viewport = vp;
-        const std::span<const SceneVertex> v(m.vertices);
-        const Indices i(m.indices);
-        for (const Result<DrawStats>& r : {p->draw(s, v, i, st, t.framebuffer()),
-                                           reference::draw(s, v, i, st, t.framebuffer())}) {
-            ASSERT_FALSE(r.ok());
-            EXPECT_EQ(r.status().code(), ErrorCode::invalid_argument);
-            EXPECT_NE(r.status().message().find("viewport"), std::string::npos)
-                << r.status().message();
-        }
+        expect_refused(st, "viewport");
     }
 }
 

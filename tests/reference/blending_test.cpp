@@ -14,26 +14,6 @@
 namespace tessera::test {
 namespace {
 
-constexpr BlendFactor kFactors[] = {
-    BlendFactor::zero,
-    BlendFactor::one,
-    BlendFactor::src_color,
-    BlendFactor::one_minus_src_color,
-    BlendFactor::dst_color,
-    BlendFactor::one_minus_dst_color,
-    BlendFactor::src_alpha,
-    BlendFactor::one_minus_src_alpha,
-    BlendFactor::dst_alpha,
-    BlendFactor::one_minus_dst_alpha,
-    BlendFactor::constant_color,
-    BlendFactor::one_minus_constant_color,
-    BlendFactor::constant_alpha,
-    BlendFactor::one_minus_constant_alpha,
-    BlendFactor::src_alpha_saturate,
-};
-constexpr BlendOp kOps[] = {BlendOp::add, BlendOp::subtract, BlendOp::reverse_subtract,
-                            BlendOp::min, BlendOp::max};
-
 double unit(double x) { return std::isnan(x) ? 0.0 : std::clamp(x, 0.0, 1.0); }
 
 // The specification's table, as (R, G, B, A) factor vectors of source s, destination d and
@@ -123,18 +103,18 @@ TEST(ReferenceBlending, EveryFactorPairAndOpFollowsTheSpecification) {
     const uint32_t indices[6] = {0, 1, 2, 0, 2, 3};
     ColorImage target = ColorImage::create(size, size).value();
     int checked = 0;
-    const int F = int(std::size(kFactors));
+    const int F = int(std::size(kBlendFactors));
     for (int sf = 0; sf < F; ++sf) {
         for (int df = 0; df < F; ++df) {
-            for (BlendOp op : kOps) {
+            for (BlendOp op : kBlendOps) {
                 BlendState b;
                 b.enabled = true;
-                b.src_color = kFactors[sf];
-                b.dst_color = kFactors[df];
+                b.src_color = kBlendFactors[sf];
+                b.dst_color = kBlendFactors[df];
                 b.color_op = op;
-                b.src_alpha = kFactors[(sf + df) % F];
-                b.dst_alpha = kFactors[(sf + 2 * df + 1) % F];
-                b.alpha_op = kOps[(sf + df) % 5];
+                b.src_alpha = kBlendFactors[(sf + df) % F];
+                b.dst_alpha = kBlendFactors[(sf + 2 * df + 1) % F];
+                b.alpha_op = kBlendOps[(sf + df) % 5];
                 b.constant = vec4(colour(rng), colour(rng), colour(rng), colour(rng));
                 const std::array<float, 4> src = {colour(rng), colour(rng), colour(rng),
                                                   colour(rng)};

@@ -11,6 +11,27 @@
 
 namespace tessera::test {
 
+// Every BlendFactor and BlendOp, in their enumerations' order.
+inline constexpr BlendFactor kBlendFactors[] = {
+    BlendFactor::zero,
+    BlendFactor::one,
+    BlendFactor::src_color,
+    BlendFactor::one_minus_src_color,
+    BlendFactor::dst_color,
+    BlendFactor::one_minus_dst_color,
+    BlendFactor::src_alpha,
+    BlendFactor::one_minus_src_alpha,
+    BlendFactor::dst_alpha,
+    BlendFactor::one_minus_dst_alpha,
+    BlendFactor::constant_color,
+    BlendFactor::one_minus_constant_color,
+    BlendFactor::constant_alpha,
+    BlendFactor::one_minus_constant_alpha,
+    BlendFactor::src_alpha_saturate,
+};
+inline constexpr BlendOp kBlendOps[] = {BlendOp::add, BlendOp::subtract, BlendOp::reverse_subtract,
+                                        BlendOp::min, BlendOp::max};
+
 // A vertex given directly in clip space, with four free attributes.
 struct ClipSpaceVertex {
     vec4 position;
