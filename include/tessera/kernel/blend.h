@@ -2,7 +2,8 @@
 // Any factors and ops run through one loop without a branch on them: each factor is
 // base + scale * (one of S, As, D, Ad, min(As, 1 - Ad)), the one an index made once a tile
 // picks, and each op weights of 0 and +-1 on the two weighted terms, min(S, D) and max(S, D).
-// (Picking with lane masks measured three times slower: a mask register reloaded per pick.)
+// (Picking with lane masks measured slower, 39 against 31 ns a group of 16 lanes: a mask
+// register reloaded from memory per pick.)
 // With bases and scales of 0, 1 and -1, every value is bit for bit the one OpenGL's table
 // names, so the result is the reference pipeline's (blend_rgba8, reference.h) exactly.
 #pragma once

@@ -3,15 +3,17 @@
 // one perspective divide per lane, the user's shader on a full lane, and masked writes. The
 // few pixels of small faces are interpolated at once and queued (fragment_queue.h), several
 // faces' pixels to one register, so that the shader runs on full lanes there too.
-// The depth mode, the depth write and the colour mode (none, write, blend) are template
-// parameters, any depth function but the default four lane masks (DepthTest) and any blend
-// factors lane masks too (Blender, blend.h): the loop carries no branch on any of them.
+// The depth mode, the depth write and the colour mode (none, write, blend by source alpha,
+// blend) are template parameters, any depth function but the default four lane masks
+// (DepthTest) and any blend factors constants made once a tile (Blender, blend.h): the loop
+// carries no branch on any of them.
 #pragma once
 
 #include <bit>
 #include <cstddef>
 #include <cstring>
 #include <span>
+#include <type_traits>
 
 #include "tessera/image.h"
 #include "tessera/kernel/blend.h"
@@ -94,7 +96,7 @@ class TileShader {
           job_(job),
           target_(*job.target),
           depth_test_(job.depth_func),
-          blender_(kBlends ? *job.blend : BlendState{}),
+          blender_(*job.blend),
           tile_mask_(job.tile_size - 1),
           queued_pixels_(job.tile_size) {}
 
@@ -361,7 +363,11 @@ class TileShader {
     const TileJob& job_;
     const Framebuffer& target_;
     DepthTest<N> depth_test_;
-    Blender<N> blender_;
+    // Made only by the kernels that blend (a few hundred bytes of constants a tile).
+    struct NoBlender {
+        explicit NoBlender(const BlendState&) {}
+    };
+    [[no_unique_address]] std::conditional_t<kBlends, Blender<N>, NoBlender> blender_;
     LaneOffsets<N> lanes_;
     const int tile_mask_;
     int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
