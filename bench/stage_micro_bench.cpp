@@ -166,8 +166,12 @@ class StageRig {
         const ShaderKernels::TileKernel shade_tile =
             choose_tile_kernel(kernels_, DrawState{}, target);
         const BlendState no_blending;
-        const TileJob job{batch().chunk_faces.data(), context_->grid.tile_size, &target,
-                          DepthFunc::less, &no_blending};
+        const TileJob job{batch().chunk_faces.data(),
+                          context_->grid.tile_size,
+                          &target,
+                          DepthFunc::less,
+                          &no_blending,
+                          DepthBounds{}};
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i)
             shade_tile(&shader_, job, q.masks[q.tiles[i]], worker().shaded);

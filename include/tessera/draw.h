@@ -136,6 +136,12 @@ struct DrawState {
     Scissor scissor;
     Viewport viewport;
     PolygonOffset polygon_offset;
+    // OpenGL's depth clamp (GL_DEPTH_CLAMP): faces are not clipped at the near and far planes,
+    // and every fragment's depth is clamped to the depth range [min(n, f), max(n, f)] (Viewport)
+    // before the depth test, so geometry in front of the near plane or beyond the far one is
+    // drawn at the range's end instead of cut away (shadow volumes, shadow maps of casters
+    // behind the light's near plane). Off, depths are clamped to [0, 1] as before.
+    bool depth_clamp = false;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

@@ -124,7 +124,8 @@ inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) 
 
 template <Shader S>
 void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVertex* const v[3],
-                         const DrawState& state, const Framebuffer& target, DrawStats& stats) {
+                         const DrawState& state, const DepthBounds& bounds,
+                         const Framebuffer& target, DrawStats& stats) {
     constexpr int K = S::varying_count;
     const double inv_area = 1.0 / double(t.area);
 
@@ -164,7 +165,8 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
             for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
 
             double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
-            const float depth = float(z < 0.0 ? 0.0 : z > 1.0 ? 1.0 : z);
+            const double lo = bounds.min, hi = bounds.max;
+            const float depth = float(z < lo ? lo : z > hi ? hi : z);
             if (use_depth && !depth_test_passes(state.depth_func, depth, target.depth->at(px, py)))
                 continue;
 
@@ -242,8 +244,8 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
             const int count =
                 setup_primitive(corner, K, state.cull, shape, polygon, stats, triangles);
             for (int k = 0; k < count; ++k)
-                reference_rasterize(shader, triangles[k].setup, triangles[k].v, state, target,
-                                    stats);
+                reference_rasterize(shader, triangles[k].setup, triangles[k].v, state,
+                                    shape.fragment_depth, target, stats);
         }
     }
     return stats;

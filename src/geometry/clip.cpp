@@ -74,9 +74,9 @@ void intersect(const ClipVertex& in, double d_in, const ClipVertex& out, double 
 
 }  // namespace
 
-ClipSpace ClipSpace::for_target(int width, int height) {
+ClipSpace ClipSpace::for_target(int width, int height, uint8_t planes) {
     return {1.0f + 2.0f * float(kGuardBandPixels) / float(width),
-            1.0f + 2.0f * float(kGuardBandPixels) / float(height)};
+            1.0f + 2.0f * float(kGuardBandPixels) / float(height), planes};
 }
 
 ClipResult clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,

@@ -37,8 +37,15 @@ TargetShape TargetShape::for_draw(int width, int height, const DrawState& state)
     if (state.scissor.enabled)
         intersect(drawable, state.scissor.x, state.scissor.y, state.scissor.width,
                   state.scissor.height);
-    return {width,    height, ClipSpace::for_target(vp.width, vp.height),
-            drawable, vp,     state.polygon_offset};
+    const uint8_t planes = state.depth_clamp ? ClipSpace::kSidePlanes : ClipSpace::kAllPlanes;
+    DepthBounds fragment_depth;
+    if (state.depth_clamp) {
+        const float near = unit_depth(v.min_depth), far = unit_depth(v.max_depth);
+        fragment_depth = {std::min(near, far), std::max(near, far)};
+    }
+    return {width,         height, ClipSpace::for_target(vp.width, vp.height, planes),
+            drawable,      vp,     state.polygon_offset,
+            fragment_depth};
 }
 
 namespace {
@@ -59,7 +66,7 @@ void offset_depth(const PolygonOffset& offset, TriangleSetup& t) {
     std::frexp(largest, &exponent);  // largest = f * 2^exponent, f in [0.5, 1)
     const double r = std::ldexp(1.0, exponent - 1 - 23);
     const double o = m * double(offset.factor) + r * double(offset.units);
-    for (WindowVertex& v : t.v) v.z = float(double(v.z) + o);
+    for (WindowVertex& v : t.v) v.z = window_depth(double(v.z) + o);
 }
 
 }  // namespace

@@ -90,6 +90,30 @@ TEST(Clip, OutcodesFollowThePlaneInequalities) {
     EXPECT_NE(outcode(vec4(0, 0, 0, -1), s) & (3u << 4), 0u);
 }
 
+// Depth clamp: only the four side planes clip. A point behind the eye (w < 0) is still outside
+// one of them, as x >= -g w and x <= g w together need w >= 0.
+TEST(Clip, WithoutNearAndFarOnlyTheSidePlanesClip) {
+    const ClipSpace s = ClipSpace::for_target(kWidth, kHeight, ClipSpace::kSidePlanes);
+    EXPECT_EQ(outcode(vec4(0, 0, -2, 1), s), 0u);
+    EXPECT_EQ(outcode(vec4(0, 0, 1e30f, 1), s), 0u);
+    EXPECT_EQ(outcode(vec4(s.guard_x * 2.0f, 0, 5, 1), s), 1u << 1);
+    EXPECT_NE(outcode(vec4(0.5f, 0.5f, 0, -1), s) & 3u, 0u);
+    EXPECT_NE(outcode(vec4(-0.5f, -0.5f, 0, -1), s) & 3u, 0u);
+    // Cut only by the side plane it crosses, never at z = -w.
+    const ClipVertex a{vec4(0, 0, -5, 1), {}}, b{vec4(s.guard_x * 3.0f, 0, -5, 1), {}},
+        c{vec4(0, 1, 5, 1), {}};
+    std::array<ClipVertex, kMaxClippedVertices> out;
+    int count = 0;
+    ASSERT_EQ(clip_triangle(a, b, c, 0, s, out, count), ClipResult::clipped);
+    EXPECT_EQ(count, 4);
+    bool beyond_near = false;
+    for (int i = 0; i < count; ++i) {
+        EXPECT_LE(out[i].position.x, s.guard_x * out[i].position.w * 1.000001f);
+        beyond_near |= out[i].position.z < -out[i].position.w;
+    }
+    EXPECT_TRUE(beyond_near);
+}
+
 TEST(Clip, InsideAndOutsideNeedNoPolygon) {
     const ClipSpace s = ClipSpace::for_target(kWidth, kHeight);
     std::array<ClipVertex, kMaxClippedVertices> out{};

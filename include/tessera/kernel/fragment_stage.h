@@ -97,6 +97,8 @@ class TileShader {
           target_(*job.target),
           depth_test_(job.depth_func),
           blender_(*job.blend),
+          depth_min_(job.fragment_depth.min),
+          depth_max_(job.fragment_depth.max),
           tile_mask_(job.tile_size - 1),
           queued_pixels_(job.tile_size) {}
 
@@ -179,11 +181,12 @@ class TileShader {
                      face.z_ref_dy * (double(by) + 0.5 - double(face.y0)));
     }
 
-    // Window depth of the lanes at (lx, ly) in the block at (bx, by), clamped to [0, 1].
-    static F lane_depth(const FaceShading<K>& face, int bx, int by, F lx, F ly, float z_block) {
+    // Window depth of the lanes at (lx, ly) in the block at (bx, by), clamped to the draw's
+    // bounds ([0, 1], or the depth range with depth clamp).
+    F lane_depth(const FaceShading<K>& face, int bx, int by, F lx, F ly, float z_block) const {
         F z_plane = F(z_block) + F(face.z_dx) * lx + F(face.z_dy) * ly;
         if (face.steep_depth) z_plane = steep_depth(face, bx, by, lx, ly);
-        return min(max(z_plane, F(0.0f)), F(1.0f));
+        return min(max(z_plane, depth_min_), depth_max_);
     }
 
     // 1/q and the perspective-correct varyings at the pixel centres (px, py). Every lane's
@@ -369,6 +372,7 @@ class TileShader {
     };
     [[no_unique_address]] std::conditional_t<kBlends, Blender<N>, NoBlender> blender_;
     LaneOffsets<N> lanes_;
+    const F depth_min_, depth_max_;
     const int tile_mask_;
     int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
     FragmentQueue<N, K> queue_;

@@ -7,8 +7,10 @@
 // reference pipeline) exchange with it; how clipping and setup work is private to src/geometry.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "tessera/draw.h"
 #include "tessera/math/vec.h"
@@ -34,10 +36,15 @@ struct ClipVertex {
     std::array<float, kMaxVaryings> varyings;
 };
 
-// The guard-band factors g_x, g_y for a target of this size.
+// The clip planes of a draw: the guard-band factors g_x, g_y for a target of this size, and
+// which of the six planes (bit i: -x, +x, -y, +y, near, far) clip; depth clamp leaves out near
+// and far.
 struct ClipSpace {
+    static constexpr uint8_t kAllPlanes = 0x3f;
+    static constexpr uint8_t kSidePlanes = 0x0f;
     float guard_x, guard_y;
-    static ClipSpace for_target(int width, int height);
+    uint8_t planes = kAllPlanes;
+    static ClipSpace for_target(int width, int height, uint8_t planes = kAllPlanes);
 };
 
 // Pixels [min_x, max_x] x [min_y, max_y]; empty when a max is below its min.
@@ -71,21 +78,37 @@ struct ViewportTransform {
     }
 };
 
+// The range a fragment's depth is clamped to before the depth test: [0, 1], or with depth clamp
+// the depth range [min(n, f), max(n, f)].
+struct DepthBounds {
+    float min = 0.0f, max = 1.0f;
+};
+
 struct TargetShape {
     int width, height;
-    ClipSpace space;     // the guard band around the viewport
+    ClipSpace space;     // the guard band around the viewport, and the planes that clip
     PixelRect drawable;  // the pixels the draw may write: target, viewport and scissor
     ViewportTransform viewport;
     PolygonOffset polygon_offset;
+    DepthBounds fragment_depth;
 
     // A draw's shape on a width x height target.
     static TargetShape for_draw(int width, int height, const DrawState& state);
 };
 
+// A window depth from double: rounded to float, saturating at the float range rather than
+// overflowing to inf (with depth clamp z_ndc has no bound, and an infinite corner depth would
+// make the face's depth plane NaN).
+inline float window_depth(double z) {
+    constexpr double kFloatMax = double(std::numeric_limits<float>::max());
+    return float(std::clamp(z, -kFloatMax, kFloatMax));
+}
+
 // A vertex after the perspective divide and viewport transform.
 struct WindowVertex {
     int32_t x, y;  // window position in 1/256 pixel, row 0 on top, y growing downward
-    float z;       // window depth, z_ndc * 0.5 + 0.5
+    float z;       // window depth, z_ndc * 0.5 + 0.5 (within +-FLT_MAX: with depth clamp
+                   // z_ndc is unbounded)
     float q;       // 1 / w_clip, for perspective-correct interpolation (inf for w < 2^-128:
                    // coverage is unaffected, but such a vertex's varyings do not fit float)
 };

@@ -113,7 +113,8 @@ struct TileJob {
     int tile_size;
     const Framebuffer* target;
     DepthFunc depth_func;
-    const BlendState* blend;  // read by ColorMode::blend
+    const BlendState* blend;     // read by ColorMode::blend
+    DepthBounds fragment_depth;  // TargetShape::fragment_depth
 };
 
 }  // namespace tessera::detail

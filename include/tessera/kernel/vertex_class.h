@@ -18,16 +18,17 @@ namespace tessera::detail {
 // Compiled once per lane width (lanes.h): each ISA's copy is a distinct function.
 inline namespace TESSERA_KERNEL_NAMESPACE {
 
-// Bit i set when the position is outside plane i (order: -x, +x, -y, +y, near, far), or for a
-// NaN component on the planes of its axis. The signed distance to a plane, sign * p[axis] +
-// weight * w, is in double: the product of two floats is exact there, so the distance is
-// correctly rounded and its sign is the exact one.
+// Bit i set when the position is outside plane i (order: -x, +x, -y, +y, near, far) and that
+// plane clips (space.planes), or for a NaN component on the planes of its axis. The signed
+// distance to a plane, sign * p[axis] + weight * w, is in double: the product of two floats is
+// exact there, so the distance is correctly rounded and its sign is the exact one.
 [[gnu::always_inline]] inline unsigned outcode(const vec4& p, const ClipSpace& space) {
     const double x = p.x, y = p.y, z = p.z, w = p.w;
     const double gx = double(space.guard_x) * w, gy = double(space.guard_y) * w;
-    return unsigned(!(x + gx >= 0.0)) | unsigned(!(gx - x >= 0.0)) << 1 |
-           unsigned(!(y + gy >= 0.0)) << 2 | unsigned(!(gy - y >= 0.0)) << 3 |
-           unsigned(!(z + w >= 0.0)) << 4 | unsigned(!(w - z >= 0.0)) << 5;
+    return (unsigned(!(x + gx >= 0.0)) | unsigned(!(gx - x >= 0.0)) << 1 |
+            unsigned(!(y + gy >= 0.0)) << 2 | unsigned(!(gy - y >= 0.0)) << 3 |
+            unsigned(!(z + w >= 0.0)) << 4 | unsigned(!(w - z >= 0.0)) << 5) &
+           space.planes;
 }
 
 // Fixed point from double, defined for any input; real post-clip values are far inside the
@@ -59,7 +60,7 @@ inline int32_t snap_to_fixed(double fixed) {
     v.x = snap_to_fixed(ndc[0] * viewport.scale_x + viewport.offset_x);
     v.y = snap_to_fixed(viewport.offset_y - ndc[1] * viewport.scale_y);
     // With the default range [0, 1], exactly z_ndc * 0.5 + 0.5.
-    v.z = float(viewport.near + viewport.depth_scale * (ndc[2] * 0.5 + 0.5));
+    v.z = window_depth(viewport.near + viewport.depth_scale * (ndc[2] * 0.5 + 0.5));
     v.q = 1.0f / clip.w;  // in float: inf rather than an out-of-range conversion
     return v;
 }
