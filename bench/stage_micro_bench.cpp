@@ -171,7 +171,8 @@ class StageRig {
                           &target,
                           DepthFunc::less,
                           &no_blending,
-                          DepthBounds{}};
+                          DepthBounds{},
+                          nullptr};
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i)
             shade_tile(&shader_, job, q.masks[q.tiles[i]], worker().shaded);

@@ -15,8 +15,10 @@ namespace tessera {
 // Counter-clockwise (as seen in the picture) triangles are front faces.
 enum class CullMode { none, back, front };
 
-// Passes when `fragment_depth FUNC stored_depth`.
-enum class DepthFunc { never, less, lequal, equal, greater, gequal, notequal, always };
+// OpenGL's comparison functions. The depth test passes when `fragment_depth FUNC stored_depth`,
+// the stencil test when `(reference & read_mask) FUNC (stored & read_mask)`.
+enum class CompareFunc { never, less, lequal, equal, greater, gequal, notequal, always };
+using DepthFunc = CompareFunc;
 
 // OpenGL's blend equations (glBlendEquationSeparate): how the weighted source (the fragment's
 // colour) and destination (the stored colour) combine. min and max ignore the factors.
@@ -127,6 +129,44 @@ struct PolygonOffset {
     float units = 0.0f;
 };
 
+// OpenGL's stencil operations (glStencilOp) on the stored 8-bit value s: keep s, 0, the
+// reference, s + 1 saturating at 255 (increment) or wrapping to 0, s - 1 saturating at 0
+// (decrement) or wrapping to 255, and ~s.
+enum class StencilOp {
+    keep,
+    zero,
+    replace,
+    increment,
+    increment_wrap,
+    decrement,
+    decrement_wrap,
+    invert,
+};
+
+// The stencil test and update of one facing (glStencilFuncSeparate, glStencilOpSeparate,
+// glStencilMaskSeparate). The test passes when (reference & read_mask) func
+// (stored & read_mask). A fragment that fails it takes stencil_fail; one that passes it and
+// fails the depth test depth_fail; one that passes both, pass. The op's result r is stored as
+// (stored & ~write_mask) | (r & write_mask). A fragment its shader discards changes nothing
+// (the shader runs on every fragment whose stencil value an op would change).
+struct StencilFace {
+    CompareFunc func = CompareFunc::always;
+    uint8_t reference = 0;
+    uint8_t read_mask = 0xff;
+    uint8_t write_mask = 0xff;
+    StencilOp stencil_fail = StencilOp::keep;
+    StencilOp depth_fail = StencilOp::keep;
+    StencilOp pass = StencilOp::keep;
+};
+
+// OpenGL's stencil test (GL_STENCIL_TEST), after the scissor test and before the depth test,
+// front and back faces with their own state (counter-clockwise in the picture is front). Only
+// with a stencil image in the Framebuffer: without one every fragment passes, as in OpenGL.
+struct StencilState {
+    bool enabled = false;
+    StencilFace front, back;
+};
+
 struct DrawState {
     CullMode cull = CullMode::back;
     DepthFunc depth_func = DepthFunc::less;
@@ -142,6 +182,7 @@ struct DrawState {
     // drawn at the range's end instead of cut away (shadow volumes, shadow maps of casters
     // behind the light's near plane). Off, depths are clamped to [0, 1] as before.
     bool depth_clamp = false;
+    StencilState stencil;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

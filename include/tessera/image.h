@@ -1,5 +1,5 @@
-// Render targets: an RGBA8 colour image and a float32 depth image, any size from 1x1 to
-// 8192x8192. Row 0 is the top row of the picture; pixels are stored row by row.
+// Render targets: an RGBA8 colour image, a float32 depth image and an 8-bit stencil image, any
+// size from 1x1 to 8192x8192. Row 0 is the top row of the picture; pixels are stored row by row.
 #pragma once
 
 #include <cstdint>
@@ -98,11 +98,42 @@ class DepthImage {
     std::vector<float> depths_;
 };
 
-// What a draw writes to: a colour image, a depth image, or both (neither is an error). When
-// both are given they must have the same size.
+// An 8-bit stencil image (StencilState, draw.h).
+class StencilImage {
+  public:
+    StencilImage() = default;
+    // Moving, assigning and destroying wait for any pipeline's submitted work first.
+    StencilImage(const StencilImage&) = default;
+    StencilImage(StencilImage&& other) noexcept;
+    StencilImage& operator=(const StencilImage& other);
+    StencilImage& operator=(StencilImage&& other) noexcept;
+    ~StencilImage();
+    static Result<StencilImage> create(int width, int height);  // every value 0
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    bool empty() const { return values_.empty(); }
+
+    uint8_t* row(int y) { return values_.data() + size_t(y) * size_t(width_); }
+    const uint8_t* row(int y) const { return values_.data() + size_t(y) * size_t(width_); }
+    uint8_t& at(int x, int y) { return row(y)[x]; }
+    uint8_t at(int x, int y) const { return row(y)[x]; }
+    std::span<uint8_t> values() { return values_; }
+    std::span<const uint8_t> values() const { return values_; }
+
+    void clear(uint8_t value);
+
+  private:
+    int width_ = 0, height_ = 0;
+    std::vector<uint8_t> values_;
+};
+
+// What a draw writes to: any of a colour, a depth and a stencil image (none is an error), all
+// of one size.
 struct Framebuffer {
     ColorImage* color = nullptr;
     DepthImage* depth = nullptr;
+    StencilImage* stencil = nullptr;
 };
 
 }  // namespace tessera

@@ -135,13 +135,15 @@ class Pipeline {
     std::chrono::steady_clock::time_point completed_at() const;
 
     // Fills the target's colour image with `colour` (converted as the fragment stage's writes
-    // are) and its depth image with `depth`, whichever of the two it has, split over the
-    // workers, after any recorded or flushed commands (done first; their stats wait for
-    // finish()). Errors (nothing written): no image or an empty one (invalid_argument), two of
-    // different sizes (mismatch), or an earlier command's.
-    Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
+    // are), its depth image with `depth` and its stencil image with `stencil`, whichever it
+    // has, split over the workers, after any recorded or flushed commands (done first; their
+    // stats wait for finish()). Errors (nothing written): no image or an empty one
+    // (invalid_argument), two of different sizes (mismatch), or an earlier command's.
+    Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f,
+                 uint8_t stencil = 0);
     // The same clear recorded as a command, in order with the draws (see submit).
-    Status submit_clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f);
+    Status submit_clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f,
+                        uint8_t stencil = 0);
 
     // The instruction set of the library's kernels and of every shader declared with
     // TESSERA_DECLARE_SHADER_KERNELS (isa_kernels.h): the best the CPU has, at most

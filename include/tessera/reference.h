@@ -15,32 +15,73 @@
 #include "tessera/draw.h"
 #include "tessera/image.h"
 #include "tessera/kernel/primitive_setup.h"
+#include "tessera/kernel/stencil.h"
 #include "tessera/kernel/validate_draw.h"
 #include "tessera/shader.h"
 #include "tessera/status.h"
 
 namespace tessera {
 
-inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
+// `a FUNC b`, for depths (floats: a NaN compares unordered) and stencil values alike.
+template <class T>
+bool compare_passes(CompareFunc f, T a, T b) {
     switch (f) {
-        case DepthFunc::never:
+        case CompareFunc::never:
             return false;
-        case DepthFunc::less:
-            return fragment < stored;
-        case DepthFunc::lequal:
-            return fragment <= stored;
-        case DepthFunc::equal:
-            return fragment == stored;
-        case DepthFunc::greater:
-            return fragment > stored;
-        case DepthFunc::gequal:
-            return fragment >= stored;
-        case DepthFunc::notequal:
-            return fragment != stored;
-        case DepthFunc::always:
+        case CompareFunc::less:
+            return a < b;
+        case CompareFunc::lequal:
+            return a <= b;
+        case CompareFunc::equal:
+            return a == b;
+        case CompareFunc::greater:
+            return a > b;
+        case CompareFunc::gequal:
+            return a >= b;
+        case CompareFunc::notequal:
+            return a != b;
+        case CompareFunc::always:
             return true;
     }
     return false;
+}
+
+inline bool depth_test_passes(DepthFunc f, float fragment, float stored) {
+    return compare_passes(f, fragment, stored);
+}
+
+// The stencil test of one facing: (reference & read_mask) func (stored & read_mask).
+inline bool stencil_test_passes(const StencilFace& face, uint8_t stored) {
+    return compare_passes(face.func, face.reference & face.read_mask, stored & face.read_mask);
+}
+
+// What `op` makes of the stored value, before the write mask (glStencilOp's table).
+inline uint8_t stencil_op_result(StencilOp op, uint8_t reference, uint8_t stored) {
+    switch (op) {
+        case StencilOp::keep:
+            return stored;
+        case StencilOp::zero:
+            return 0;
+        case StencilOp::replace:
+            return reference;
+        case StencilOp::increment:
+            return stored == 255 ? 255 : uint8_t(stored + 1);
+        case StencilOp::increment_wrap:
+            return uint8_t(stored + 1);
+        case StencilOp::decrement:
+            return stored == 0 ? 0 : uint8_t(stored - 1);
+        case StencilOp::decrement_wrap:
+            return uint8_t(stored - 1);
+        case StencilOp::invert:
+            return uint8_t(~stored);
+    }
+    return stored;
+}
+
+// The stored value after `op`, through the face's write mask.
+inline uint8_t stencil_update(const StencilFace& face, StencilOp op, uint8_t stored) {
+    const uint8_t r = stencil_op_result(op, face.reference, stored);
+    return uint8_t((stored & ~face.write_mask) | (r & face.write_mask));
 }
 
 namespace detail {
@@ -155,6 +196,8 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
     }
 
     const bool use_depth = target.depth != nullptr;
+    const bool use_stencil = state.stencil.enabled && target.stencil != nullptr;
+    const StencilFace& stencil = t.front_facing ? state.stencil.front : state.stencil.back;
     for (int py = t.min_y; py <= t.max_y; ++py) {
         for (int px = t.min_x; px <= t.max_x; ++px) {
             const int64_t X = int64_t(px) * kSubPixelScale + kPixelCentre;
@@ -167,8 +210,18 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
             double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
             const double lo = bounds.min, hi = bounds.max;
             const float depth = float(z < lo ? lo : z > hi ? hi : z);
-            if (use_depth && !depth_test_passes(state.depth_func, depth, target.depth->at(px, py)))
-                continue;
+            // Stencil test, then depth test. A fragment that fails either is shaded only when
+            // its stencil op would change the stored value: a discard then leaves it alone.
+            uint8_t* const stored_stencil = use_stencil ? &target.stencil->at(px, py) : nullptr;
+            const bool stencil_passes =
+                !use_stencil || stencil_test_passes(stencil, *stored_stencil);
+            const bool passes =
+                stencil_passes && (!use_depth || depth_test_passes(state.depth_func, depth,
+                                                                   target.depth->at(px, py)));
+            const StencilOp op = !stencil_passes ? stencil.stencil_fail
+                                 : !passes       ? stencil.depth_fail
+                                                 : stencil.pass;
+            if (!passes && !(use_stencil && stencil_op_writes(op, stencil.write_mask))) continue;
 
             const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
             FragmentInput<1, K> in;
@@ -190,6 +243,8 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVert
                 ++stats.fragments_discarded;
                 continue;
             }
+            if (use_stencil) *stored_stencil = stencil_update(stencil, op, *stored_stencil);
+            if (!passes) continue;
             if (use_depth && state.depth_write) target.depth->at(px, py) = depth;
             if (target.color && state.color_write) {
                 const Vec4<Float<1>>& c = out.color;

@@ -9,24 +9,36 @@ namespace tessera::detail {
 
 Status validate_target(const Framebuffer& target, const char* what, int& width, int& height) {
     const std::string w = what;
-    if (!target.color && !target.depth)
-        return {ErrorCode::invalid_argument,
-                w + ": the framebuffer has neither a colour nor a depth target"};
-    if (target.color && target.color->empty())
-        return {ErrorCode::invalid_argument, w + ": the colour target is an empty image"};
-    if (target.depth && target.depth->empty())
-        return {ErrorCode::invalid_argument, w + ": the depth target is an empty image"};
-    if (target.color && target.depth &&
-        (target.color->width() != target.depth->width() ||
-         target.color->height() != target.depth->height())) {
-        return {ErrorCode::mismatch,
-                w + ": colour target is " + std::to_string(target.color->width()) + "x" +
-                    std::to_string(target.color->height()) + " but depth target is " +
-                    std::to_string(target.depth->width()) + "x" +
-                    std::to_string(target.depth->height())};
+    struct Image {
+        const char* name;
+        bool present, empty;
+        int width, height;
+    };
+    auto image = [](const char* name, const auto* i) {
+        return Image{name, i != nullptr, i && i->empty(), i ? i->width() : 0, i ? i->height() : 0};
+    };
+    const Image images[] = {image("colour", target.color), image("depth", target.depth),
+                            image("stencil", target.stencil)};
+    const Image* first = nullptr;
+    for (const Image& i : images) {
+        if (!i.present) continue;
+        if (i.empty)
+            return {ErrorCode::invalid_argument,
+                    w + ": the " + i.name + " target is an empty image"};
+        if (!first) {
+            first = &i;
+        } else if (i.width != first->width || i.height != first->height) {
+            return {ErrorCode::mismatch,
+                    w + ": " + first->name + " target is " + std::to_string(first->width) + "x" +
+                        std::to_string(first->height) + " but " + i.name + " target is " +
+                        std::to_string(i.width) + "x" + std::to_string(i.height)};
+        }
     }
-    width = target.color ? target.color->width() : target.depth->width();
-    height = target.color ? target.color->height() : target.depth->height();
+    if (!first)
+        return {ErrorCode::invalid_argument,
+                w + ": the framebuffer has no colour, depth or stencil target"};
+    width = first->width;
+    height = first->height;
     return Status::success();
 }
 
@@ -92,6 +104,29 @@ Status validate_state(const DrawState& state) {
             return {ErrorCode::invalid_argument, std::string("draw: DrawState::blend.") + name +
                                                      " is " + std::to_string(int(op)) +
                                                      ", not a BlendOp (add .. max)"};
+    const auto is_compare = [](CompareFunc f) {
+        return int(f) >= int(CompareFunc::never) && int(f) <= int(CompareFunc::always);
+    };
+    const auto is_stencil_op = [](StencilOp op) {
+        return int(op) >= int(StencilOp::keep) && int(op) <= int(StencilOp::invert);
+    };
+    for (const auto& [facing, face] :
+         {std::pair{"front", &state.stencil.front}, std::pair{"back", &state.stencil.back}}) {
+        const std::string field = std::string("draw: DrawState::stencil.") + facing + ".";
+        if (!is_compare(face->func))
+            return {ErrorCode::invalid_argument, field + "func is " +
+                                                     std::to_string(int(face->func)) +
+                                                     ", not a CompareFunc (never .. always)"};
+        const std::pair<const char*, StencilOp> stencil_ops[] = {
+            {"stencil_fail", face->stencil_fail},
+            {"depth_fail", face->depth_fail},
+            {"pass", face->pass}};
+        for (const auto& [name, op] : stencil_ops)
+            if (!is_stencil_op(op))
+                return {ErrorCode::invalid_argument, field + name + " is " +
+                                                         std::to_string(int(op)) +
+                                                         ", not a StencilOp (keep .. invert)"};
+    }
     return Status::success();
 }
 

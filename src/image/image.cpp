@@ -142,4 +142,39 @@ TextureView DepthImage::as_texture() const {
     return view;
 }
 
+Result<StencilImage> StencilImage::create(int width, int height) {
+    StencilImage image;
+    if (Status s = allocate(image.values_, width, height, "stencil image", uint8_t(0)); !s.ok())
+        return s;
+    image.width_ = width;
+    image.height_ = height;
+    return image;
+}
+
+StencilImage::StencilImage(StencilImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    values_ = std::move(other.values_);
+    other.values_.clear();
+}
+StencilImage& StencilImage::operator=(const StencilImage& other) {
+    detail::wait_for_work_in_flight();
+    width_ = other.width_;
+    height_ = other.height_;
+    values_ = other.values_;
+    return *this;
+}
+StencilImage& StencilImage::operator=(StencilImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    values_ = std::move(other.values_);
+    other.values_.clear();
+    return *this;
+}
+StencilImage::~StencilImage() { detail::wait_for_work_in_flight(); }
+
+void StencilImage::clear(uint8_t value) { std::fill(values_.begin(), values_.end(), value); }
+
 }  // namespace tessera

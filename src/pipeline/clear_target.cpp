@@ -1,5 +1,5 @@
-// Clearing a target: its colour and depth images filled in strips of rows that the workers take
-// from a shared counter (a 1080p frame's two images are 16 MB of stores, a tenth of the demo's
+// Clearing a target: its colour, depth and stencil images filled in strips of rows that the workers
+// take from a shared counter (a 1080p frame's two images are 16 MB of stores, a tenth of the demo's
 // frame at 2 threads when one thread writes them).
 #include <algorithm>
 #include <atomic>
@@ -29,6 +29,8 @@ void clear_target(PipelineContext& context, const RecordedClear& clear) {
                 fill_pixels(target.color->pixels().data() + first, count, clear.colour);
             if (target.depth)
                 std::fill_n(target.depth->depths().begin() + first, count, clear.depth);
+            if (target.stencil)
+                std::fill_n(target.stencil->values().begin() + first, count, clear.stencil);
         }
     });
 }

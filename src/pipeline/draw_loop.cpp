@@ -124,7 +124,8 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
     const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target,
-                      state.depth_func,        &state.blend,           shape.fragment_depth};
+                      state.depth_func,        &state.blend,           shape.fragment_depth,
+                      &state.stencil};
     shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
@@ -162,7 +163,9 @@ ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const
                             : is_source_alpha_blend(state.blend) ? ColorMode::blend_by_source_alpha
                                                                  : ColorMode::blend;
     const bool depth_write = has_depth && state.depth_write;
-    const DepthMode depth = !has_depth || (state.depth_func == DepthFunc::always && !depth_write)
+    const bool stencil = state.stencil.enabled && target.stencil != nullptr;
+    const DepthMode depth = stencil ? DepthMode::stencil
+                            : !has_depth || (state.depth_func == DepthFunc::always && !depth_write)
                                 ? DepthMode::none
                             : state.depth_func == DepthFunc::less ? DepthMode::less
                                                                   : DepthMode::any;
@@ -227,7 +230,8 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
         queue.next.store(0);
         const TileJob job{
             slot.chunk_faces.data(), context.grid.tile_size, work.target,
-            work.state.depth_func,   &work.state.blend,      work.shape.fragment_depth};
+            work.state.depth_func,   &work.state.blend,      work.shape.fragment_depth,
+            &work.state.stencil};
         context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
@@ -410,7 +414,7 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
 }
 
 bool same_target(const Framebuffer& a, const Framebuffer& b) {
-    return a.color == b.color && a.depth == b.depth;
+    return a.color == b.color && a.depth == b.depth && a.stencil == b.stencil;
 }
 
 }  // namespace

@@ -176,16 +176,17 @@ Status Pipeline::submit_with(const detail::ShaderKernels& kernels, const void* s
 namespace {
 
 Result<detail::RecordedClear> checked_clear(const Framebuffer& target, const vec4& colour,
-                                            float depth) {
+                                            float depth, uint8_t stencil) {
     int width = 0, height = 0;
     if (Status s = detail::check_clear_target(target, width, height); !s.ok()) return s;
-    return detail::RecordedClear{target, to_rgba8(colour), depth, width, height};
+    return detail::RecordedClear{target, to_rgba8(colour), depth, stencil, width, height};
 }
 
 }  // namespace
 
-Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float depth) {
-    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth);
+Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float depth,
+                       uint8_t stencil) {
+    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth, stencil);
     if (!clear.ok()) return clear.status();
     detail::PipelineContext& c = *context_;
     detail::Submission& submission = *c.submission;
@@ -197,8 +198,9 @@ Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float dept
     return Status::success();
 }
 
-Status Pipeline::submit_clear(const Framebuffer& target, const vec4& colour, float depth) {
-    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth);
+Status Pipeline::submit_clear(const Framebuffer& target, const vec4& colour, float depth,
+                              uint8_t stencil) {
+    Result<detail::RecordedClear> clear = checked_clear(target, colour, depth, stencil);
     if (!clear.ok()) return clear.status();
     context_->submission->record(*clear);
     return Status::success();

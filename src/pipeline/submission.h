@@ -20,11 +20,12 @@
 namespace tessera::detail {
 
 // Pipeline::submit_clear's: the target's colour image filled with `colour`, its depth image
-// with `depth` (whichever it has).
+// with `depth`, its stencil image with `stencil` (whichever it has).
 struct RecordedClear {
     Framebuffer target;
     Rgba8 colour;
     float depth;
+    uint8_t stencil;
     int width, height;
 };
 

@@ -225,6 +225,7 @@ TEST(Background, ResourcesThatPendingWorkUsesWaitForItBeforeTheyGo) {
         Targets moved(1, 1);
         moved.color = std::move(source.color);
         moved.depth = std::move(source.depth);
+        moved.stencil = std::move(source.stencil);
         EXPECT_EQ(p->pending_draws(), 0u);
         EXPECT_TRUE(images_match(expected, moved, kExact));
         EXPECT_TRUE(source.color.empty() && source.color.width() == 0);

@@ -219,6 +219,17 @@ inline ::testing::AssertionResult images_match(const Targets& expected, const Ta
     const int w = expected.color.width(), h = expected.color.height();
     if (actual.color.width() != w || actual.color.height() != h)
         return ::testing::AssertionFailure() << "target sizes differ";
+    // Stencil values are exact in both pipelines.
+    if (expected.stencil.width() != w || expected.stencil.height() != h ||
+        actual.stencil.width() != w || actual.stencil.height() != h)
+        return ::testing::AssertionFailure() << "stencil target sizes differ";
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (expected.stencil.at(x, y) != actual.stencil.at(x, y))
+                return ::testing::AssertionFailure()
+                       << "stencil differs at (" << x << ", " << y << "): " << expected_name << " "
+                       << int(expected.stencil.at(x, y)) << ", " << actual_name << " "
+                       << int(actual.stencil.at(x, y));
     uint64_t colour_bad = 0, depth_bad = 0, coverage_bad = 0;
     int worst_colour = 0;
     double worst_depth = 0;

@@ -111,13 +111,15 @@ inline bool oracle_covers(Fixed2 p0, Fixed2 p1, Fixed2 p2, int px, int py) {
 struct Targets {
     ColorImage color;
     DepthImage depth;
+    StencilImage stencil;  // all 0
     Targets(int w, int h) {
         color = std::move(ColorImage::create(w, h).value());
         depth = std::move(DepthImage::create(w, h).value());
+        stencil = std::move(StencilImage::create(w, h).value());
         color.clear(Rgba8{0, 0, 0, 0});
         depth.clear(1.0f);
     }
-    Framebuffer framebuffer() { return {&color, &depth}; }
+    Framebuffer framebuffer() { return {&color, &depth, &stencil}; }
 };
 
 }  // namespace tessera::test

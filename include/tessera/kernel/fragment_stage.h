@@ -3,10 +3,11 @@
 // one perspective divide per lane, the user's shader on a full lane, and masked writes. The
 // few pixels of small faces are interpolated at once and queued (fragment_queue.h), several
 // faces' pixels to one register, so that the shader runs on full lanes there too.
-// The depth mode, the depth write and the colour mode (none, write, blend by source alpha,
-// blend) are template parameters, any depth function but the default four lane masks
-// (DepthTest) and any blend factors constants made once a tile (Blender, blend.h): the loop
-// carries no branch on any of them.
+// The depth mode (none, less, any, with the stencil test), the depth write and the colour mode
+// (none, write, blend by source alpha, blend) are template parameters, any depth function but
+// the default four lane masks (DepthTest), any blend factors and stencil state constants made
+// once a tile (Blender, blend.h; StencilLanes, stencil.h): the loop carries no branch on any
+// of them.
 #pragma once
 
 #include <bit>
@@ -20,6 +21,7 @@
 #include "tessera/kernel/face_shading.h"
 #include "tessera/kernel/fragment_queue.h"
 #include "tessera/kernel/stage_io.h"
+#include "tessera/kernel/stencil.h"
 #include "tessera/shader.h"
 #include "tessera/simd/pixel_group.h"
 
@@ -97,6 +99,7 @@ class TileShader {
           target_(*job.target),
           depth_test_(job.depth_func),
           blender_(*job.blend),
+          stencil_(job.stencil),
           depth_min_(job.fragment_depth.min),
           depth_max_(job.fragment_depth.max),
           tile_mask_(job.tile_size - 1),
@@ -135,7 +138,8 @@ class TileShader {
 
     // The first and last rows of the mask's pixels (a small face's pixels span a row or two).
     void prefetch_depth(const CoverageMask& m) const {
-        if (Depth == DepthMode::none || m.kind == MaskKind::tile) return;
+        if (Depth == DepthMode::none || Depth == DepthMode::stencil || m.kind == MaskKind::tile)
+            return;
         const int first = m.block_y + std::countr_zero(m.bits) / kBlockSize;
         const int last = m.block_y + (63 - std::countl_zero(m.bits)) / kBlockSize;
         __builtin_prefetch(depth_at(m.block_x, first));
@@ -144,7 +148,8 @@ class TileShader {
 
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      ShadeCounters& counters) {
-        if constexpr (N > 1) {
+        // Not with the stencil test: the queue does not carry its updates.
+        if constexpr (N > 1 && Depth != DepthMode::stencil) {
             // A face's few pixels (a small face) wait in the queue for other faces' pixels.
             if (std::popcount(bits) <= N) {
                 queue_face(face, bx, by, bits, counters);
@@ -157,13 +162,20 @@ class TileShader {
         for (int gy = 0; gy < kBlockSize; gy += G::height) {
             for (int gx = 0; gx < kBlockSize; gx += G::width) {
                 const uint64_t group = (bits >> (gy * kBlockSize + gx)) & kGroupBits;
-                if (group) shade_group(face, bx, by, gx, gy, z_block, uint32_t(group), counters);
+                if (!group) continue;
+                if constexpr (Depth == DepthMode::stencil)
+                    shade_group_with_stencil(face, bx, by, gx, gy, z_block, uint32_t(group),
+                                             counters);
+                else
+                    shade_group(face, bx, by, gx, gy, z_block, uint32_t(group), counters);
             }
         }
     }
 
     // Row pointers of the targets at pixel (x, y), null for a target that is not used.
     float* depth_at(int x, int y) const {
+        if constexpr (Depth == DepthMode::stencil)  // the stencil kernels run without one too
+            return target_.depth ? target_.depth->row(y) + x : nullptr;
         if constexpr (Depth != DepthMode::none) return target_.depth->row(y) + x;
         return nullptr;
     }
@@ -240,12 +252,56 @@ class TileShader {
         FragmentOutput<N> out;
         const Mask<N> write = run_shader(in, out, counters);
         if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
+        write_color(color, write, out.color);
+    }
+
+    void write_color(int32_t* color, Mask<N> write, const Vec4<F>& c) const {
         if constexpr (Color == ColorMode::write)
-            simd::store_group<N>(color, color_stride(), write, pack_rgba8(out.color));
+            simd::store_group<N>(color, color_stride(), write, pack_rgba8(c));
         if constexpr (kBlends) {
             const Int<N> stored = simd::load_group<N>(color, color_stride(), write);
-            simd::store_group<N>(color, color_stride(), write, blend(out.color, stored));
+            simd::store_group<N>(color, color_stride(), write, blend(c, stored));
         }
+    }
+
+    // shade_group with the stencil test before the depth test (StencilState, draw.h). Lanes
+    // that fail either test still run the shader when their stencil op would change the stored
+    // value, so that a discard keeps it, as the reference does.
+    void shade_group_with_stencil(const FaceShading<K>& face, int bx, int by, int gx, int gy,
+                                  float z_block, uint32_t group_bits, ShadeCounters& counters) {
+        const int x = bx + gx, y = by + gy;
+        const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;
+        const F z = lane_depth(face, bx, by, lx, ly, z_block);
+        const Mask<N> covered = Mask<N>::from_bits(group_bits);
+        const StencilFaceLanes<N>& st = face.front_facing ? stencil_.front : stencil_.back;
+        uint8_t* const stencil = target_.stencil->row(y) + x;
+        const ptrdiff_t stencil_stride = target_.stencil->width();
+        const Int<N> stored = load_stencil<N>(stencil, stencil_stride, covered);
+        const Mask<N> stencil_passed = covered & st.passes(stored);
+        Mask<N> passed = stencil_passed;
+        float* const depth = depth_at(x, y);
+        if (depth) {
+            const F stored_depth = simd::load_group<N>(depth, depth_stride(), stencil_passed);
+            passed = passed & depth_test_.template passes<DepthMode::any>(z, stored_depth);
+        }
+        const Mask<N> run = passed | (and_not(stencil_passed, covered) & st.fail_writes) |
+                            (and_not(passed, stencil_passed) & st.depth_fail_writes);
+        if (none(run)) return;
+
+        FragmentInput<N, K> in;
+        in.position = {F(float(bx) + 0.5f) + lx, F(float(by) + 0.5f) + ly};
+        in.depth = z;
+        interpolate(face, in.position.x, in.position.y, in.w, in.varyings);
+        in.gradients = &face.gradients;
+        in.front_facing = face.front_facing;
+        in.active = run;
+
+        FragmentOutput<N> out;
+        const Mask<N> kept = run_shader(in, out, counters);
+        store_stencil<N>(stencil, stencil_stride, kept, st.update(stored, stencil_passed, passed));
+        const Mask<N> write = kept & passed;
+        if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
+        write_color(color_at(x, y), write, out.color);
     }
 
     // The pixels `bits` (at most N) of a face in the block at (bx, by): early depth test and
@@ -371,6 +427,14 @@ class TileShader {
         explicit NoBlender(const BlendState&) {}
     };
     [[no_unique_address]] std::conditional_t<kBlends, Blender<N>, NoBlender> blender_;
+    struct NoStencil {
+        explicit NoStencil(const StencilState*) {}
+    };
+    struct Stencil : StencilLanes<N> {
+        explicit Stencil(const StencilState* s) : StencilLanes<N>(*s) {}
+    };
+    [[no_unique_address]] std::conditional_t<Depth == DepthMode::stencil, Stencil, NoStencil>
+        stencil_;
     LaneOffsets<N> lanes_;
     const F depth_min_, depth_max_;
     const int tile_mask_;

@@ -28,7 +28,7 @@ struct ShaderKernels {
     // no draw asks for (no depth target, or `always` without writes).
     using ColorKernels = std::array<TileKernel, 4>;    // by ColorMode
     using DepthKernels = std::array<ColorKernels, 2>;  // by depth write
-    std::array<DepthKernels, 3> shade_tile;            // by DepthMode
+    std::array<DepthKernels, 4> shade_tile;            // by DepthMode
 
     TileKernel tile_kernel(DepthMode depth, bool depth_write, ColorMode color) const {
         return shade_tile[int(depth)][depth_write ? 1 : 0][int(color)];
@@ -56,7 +56,9 @@ inline constexpr ShaderKernels kShaderKernels = {
      ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::less, false>(),
                                  tile_kernels<S, DepthMode::less, true>()},
      ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::any, false>(),
-                                 tile_kernels<S, DepthMode::any, true>()}},
+                                 tile_kernels<S, DepthMode::any, true>()},
+     ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::stencil, false>(),
+                                 tile_kernels<S, DepthMode::stencil, true>()}},
 };
 
 }  // namespace TESSERA_KERNEL_NAMESPACE

@@ -99,8 +99,9 @@ struct ShadeCounters {
 };
 
 // How a fragment loop tests depth: not at all (no depth target, or always without writes), with
-// the default function less, or with any function through DepthTest.
-enum class DepthMode { none, less, any };
+// the default function less, with any function through DepthTest, or with the stencil test and
+// update before any depth function (or none, without a depth target).
+enum class DepthMode { none, less, any, stencil };
 
 // How a fragment loop writes colour: not at all (no colour target, or colour writes off), the
 // fragment's colour, or blended over the stored one (BlendState): with factors of the source
@@ -113,8 +114,9 @@ struct TileJob {
     int tile_size;
     const Framebuffer* target;
     DepthFunc depth_func;
-    const BlendState* blend;     // read by ColorMode::blend
-    DepthBounds fragment_depth;  // TargetShape::fragment_depth
+    const BlendState* blend;      // read by ColorMode::blend
+    DepthBounds fragment_depth;   // TargetShape::fragment_depth
+    const StencilState* stencil;  // read by DepthMode::stencil
 };
 
 }  // namespace tessera::detail
