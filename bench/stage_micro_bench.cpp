@@ -172,7 +172,8 @@ class StageRig {
                           DepthFunc::less,
                           &no_blending,
                           DepthBounds{},
-                          nullptr};
+                          nullptr,
+                          true};
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i)
             shade_tile(&shader_, job, q.masks[q.tiles[i]], worker().shaded);

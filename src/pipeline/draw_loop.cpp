@@ -123,9 +123,14 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
-    const TileJob job{slot.chunk_faces.data(), context.grid.tile_size, target,
-                      state.depth_func,        &state.blend,           shape.fragment_depth,
-                      &state.stencil};
+    const TileJob job{slot.chunk_faces.data(),
+                      context.grid.tile_size,
+                      target,
+                      state.depth_func,
+                      &state.blend,
+                      shape.fragment_depth,
+                      &state.stencil,
+                      target->depth && state.depth_write};
     shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
@@ -228,10 +233,14 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
 
         start = std::chrono::steady_clock::now();
         queue.next.store(0);
-        const TileJob job{
-            slot.chunk_faces.data(), context.grid.tile_size, work.target,
-            work.state.depth_func,   &work.state.blend,      work.shape.fragment_depth,
-            &work.state.stencil};
+        const TileJob job{slot.chunk_faces.data(),
+                          context.grid.tile_size,
+                          work.target,
+                          work.state.depth_func,
+                          &work.state.blend,
+                          work.shape.fragment_depth,
+                          &work.state.stencil,
+                          work.target->depth && work.state.depth_write};
         context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {

@@ -84,6 +84,7 @@ struct LaneOffsets {
 template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color>
 class TileShader {
     static_assert(Depth != DepthMode::none || !DepthWrite);
+    static_assert(Depth != DepthMode::stencil || !DepthWrite);  // from TileJob::depth_write
 
   public:
     static constexpr int N = simd::kWidth;
@@ -300,7 +301,7 @@ class TileShader {
         const Mask<N> kept = run_shader(in, out, counters);
         store_stencil<N>(stencil, stencil_stride, kept, st.update(stored, stencil_passed, passed));
         const Mask<N> write = kept & passed;
-        if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
+        if (depth && job_.depth_write) simd::store_group<N>(depth, depth_stride(), write, z);
         write_color(color_at(x, y), write, out.color);
     }
 

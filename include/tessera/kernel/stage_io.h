@@ -117,6 +117,7 @@ struct TileJob {
     const BlendState* blend;      // read by ColorMode::blend
     DepthBounds fragment_depth;   // TargetShape::fragment_depth
     const StencilState* stencil;  // read by DepthMode::stencil
+    bool depth_write;             // read by DepthMode::stencil (the others have it compiled in)
 };
 
 }  // namespace tessera::detail
