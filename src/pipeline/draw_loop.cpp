@@ -12,6 +12,7 @@
 #include "bin/binner.h"
 #include "pipeline/memory_plan.h"
 #include "raster/rasterizer.h"
+#include "tessera/kernel/blend.h"
 
 namespace tessera::detail {
 
@@ -146,27 +147,12 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     }
 }
 
-namespace {
-
-// Blending that stores the source unchanged (one, zero, add: the default factors) runs as a
-// plain write: the same bytes, without reading the target.
-bool writes_blended(const BlendState& b) {
-    const auto passes_source = [](BlendFactor src, BlendFactor dst, BlendOp op) {
-        return src == BlendFactor::one && dst == BlendFactor::zero && op == BlendOp::add;
-    };
-    return b.enabled && !(passes_source(b.src_color, b.dst_color, b.color_op) &&
-                          passes_source(b.src_alpha, b.dst_alpha, b.alpha_op));
-}
-
-}  // namespace
-
 ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const DrawState& state,
                                              const Framebuffer& target) {
     const bool has_depth = target.depth != nullptr;
-    const ColorMode color = target.color == nullptr || !state.color_write ? ColorMode::none
-                            : !writes_blended(state.blend)                ? ColorMode::write
-                            : is_source_alpha_blend(state.blend) ? ColorMode::blend_by_source_alpha
-                                                                 : ColorMode::blend;
+    const ColorMode color = target.color == nullptr || !state.color_write
+                                ? ColorMode::none
+                                : blend_color_mode(state.blend);
     const bool depth_write = has_depth && state.depth_write;
     const bool stencil = state.stencil.enabled && target.stencil != nullptr;
     const DepthMode depth = stencil ? DepthMode::stencil

@@ -11,19 +11,30 @@
 #include <array>
 
 #include "tessera/draw.h"
+#include "tessera/kernel/stage_io.h"
 #include "tessera/simd/lanes.h"
 
 namespace tessera::detail {
 
-// Whether blending `b` is one Blender::blend<true> does: factors of the source alpha only.
-inline bool is_source_alpha_blend(const BlendState& b) {
+// How a draw that writes colour applies blend state `b`: as a plain write when blending stores
+// the source unchanged (disabled, or one, zero, add for colour and alpha: the same bytes without
+// reading the target); through Blender::blend<true> when every factor is one of the source
+// alpha (zero, one, src_alpha, one_minus_src_alpha) and both ops add; else the general blend.
+inline ColorMode blend_color_mode(const BlendState& b) {
+    const auto passes_source = [](BlendFactor src, BlendFactor dst, BlendOp op) {
+        return src == BlendFactor::one && dst == BlendFactor::zero && op == BlendOp::add;
+    };
+    if (!b.enabled || (passes_source(b.src_color, b.dst_color, b.color_op) &&
+                       passes_source(b.src_alpha, b.dst_alpha, b.alpha_op)))
+        return ColorMode::write;
     const auto by_source_alpha = [](BlendFactor f) {
         return f == BlendFactor::zero || f == BlendFactor::one || f == BlendFactor::src_alpha ||
                f == BlendFactor::one_minus_src_alpha;
     };
-    return by_source_alpha(b.src_color) && by_source_alpha(b.dst_color) &&
-           by_source_alpha(b.src_alpha) && by_source_alpha(b.dst_alpha) &&
-           b.color_op == BlendOp::add && b.alpha_op == BlendOp::add;
+    const bool source_alpha = by_source_alpha(b.src_color) && by_source_alpha(b.dst_color) &&
+                              by_source_alpha(b.src_alpha) && by_source_alpha(b.dst_alpha) &&
+                              b.color_op == BlendOp::add && b.alpha_op == BlendOp::add;
+    return source_alpha ? ColorMode::blend_by_source_alpha : ColorMode::blend;
 }
 
 // Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
@@ -56,7 +67,7 @@ class Blender {
 
     // The packed RGBA8 colours to store for fragment colours `colour` over `stored`. With
     // kBySourceAlpha, every factor is zero, one, src_alpha or one_minus_src_alpha and both ops
-    // add (is_source_alpha_blend): a quarter of the general blend's work, the same values.
+    // add (blend_color_mode): a quarter of the general blend's work, the same values.
     template <bool kBySourceAlpha>
     Int<N> blend(const Vec4<F>& colour, Int<N> stored) const {
         if constexpr (kBySourceAlpha) {

@@ -105,7 +105,8 @@ enum class DepthMode { none, less, any, stencil };
 
 // How a fragment loop writes colour: not at all (no colour target, or colour writes off), the
 // fragment's colour, or blended over the stored one (BlendState): with factors of the source
-// alpha alone and add (the usual transparency, additive light: is_source_alpha_blend), or any.
+// alpha alone and add (the usual transparency, additive light), or any: blend_color_mode (blend.h)
+// chooses.
 enum class ColorMode { none, write, blend_by_source_alpha, blend };
 
 // What the fragment stage needs to shade the tiles of one batch.
