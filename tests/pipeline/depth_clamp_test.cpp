@@ -18,15 +18,14 @@ namespace {
 
 constexpr int kW = 96, kH = 64;
 
-struct Corner {
-    float x, y, z_ndc;  // window position, normalized device depth (any value)
-};
+// Corners with z the normalized device depth (any value).
+using Corner = WindowCorner;
 
 Mesh face(const Corner (&c)[3], uint32_t id) {
     Mesh m;
     std::mt19937 rng(id);
     auto at = [](const Corner& k) {
-        return vec4(2.0f * k.x / float(kW) - 1.0f, 1.0f - 2.0f * k.y / float(kH), k.z_ndc, 1.0f);
+        return vec4(2.0f * k.x / float(kW) - 1.0f, 1.0f - 2.0f * k.y / float(kH), k.z, 1.0f);
     };
     m.add_triangle(at(c[0]), at(c[1]), at(c[2]), id, rng);
     return m;
@@ -34,11 +33,8 @@ Mesh face(const Corner (&c)[3], uint32_t id) {
 
 // z_ndc of the plane through the corners at the centre of pixel (x, y), in double.
 double plane_ndc(const Corner (&c)[3], int x, int y) {
-    const double ax = c[1].x - c[0].x, ay = c[1].y - c[0].y, az = c[1].z_ndc - c[0].z_ndc;
-    const double bx = c[2].x - c[0].x, by = c[2].y - c[0].y, bz = c[2].z_ndc - c[0].z_ndc;
-    const double det = ax * by - ay * bx;
-    const double gx = (az * by - ay * bz) / det, gy = (ax * bz - az * bx) / det;
-    return c[0].z_ndc + gx * (x + 0.5 - c[0].x) + gy * (y + 0.5 - c[0].y);
+    const PlaneSlopes g = plane_slopes(c);
+    return c[0].z + g.dx * (x + 0.5 - c[0].x) + g.dy * (y + 0.5 - c[0].y);
 }
 
 // Reaches from in front of the near plane (z_ndc -3) to beyond the far one (2.5).

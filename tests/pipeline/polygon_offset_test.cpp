@@ -21,9 +21,7 @@ vec4 at(float x, float y, float z) {
     return {2.0f * x / float(kW) - 1.0f, 1.0f - 2.0f * y / float(kH), 2.0f * z - 1.0f, 1.0f};
 }
 
-struct Corner {
-    float x, y, z;  // window space
-};
+using Corner = WindowCorner;  // z: window depth
 
 Mesh face(const Corner (&c)[3], uint32_t id) {
     Mesh m;
@@ -35,15 +33,11 @@ Mesh face(const Corner (&c)[3], uint32_t id) {
 
 // glPolygonOffset's o for the face with these corners, in double.
 double expected_offset(const Corner (&c)[3], float factor, float units) {
-    // The plane z = z0 + gx (x - x0) + gy (y - y0) through the three corners.
-    const double ax = c[1].x - c[0].x, ay = c[1].y - c[0].y, az = c[1].z - c[0].z;
-    const double bx = c[2].x - c[0].x, by = c[2].y - c[0].y, bz = c[2].z - c[0].z;
-    const double det = ax * by - ay * bx;
-    const double gx = (az * by - ay * bz) / det, gy = (ax * bz - az * bx) / det;
+    const PlaneSlopes g = plane_slopes(c);
     const double largest = std::max({c[0].z, c[1].z, c[2].z});
     int e = 0;
     std::frexp(largest, &e);
-    return std::max(std::fabs(gx), std::fabs(gy)) * factor + std::ldexp(1.0, e - 24) * units;
+    return std::max(std::fabs(g.dx), std::fabs(g.dy)) * factor + std::ldexp(1.0, e - 24) * units;
 }
 
 TEST(PolygonOffset, MovesEveryDepthByTheSlopeAndUnits) {

@@ -160,6 +160,22 @@ inline float log_uniform(std::mt19937& rng, float lo, float hi) {
     return std::exp(t(rng));
 }
 
+// A face's corner in window space (pixels) with some depth value z.
+struct WindowCorner {
+    float x, y, z;
+};
+
+// dz/dx and dz/dy, per pixel, of the plane through three corners, in double.
+struct PlaneSlopes {
+    double dx, dy;
+};
+inline PlaneSlopes plane_slopes(const WindowCorner (&c)[3]) {
+    const double ax = c[1].x - c[0].x, ay = c[1].y - c[0].y, az = c[1].z - c[0].z;
+    const double bx = c[2].x - c[0].x, by = c[2].y - c[0].y, bz = c[2].z - c[0].z;
+    const double det = ax * by - ay * bx;
+    return {(az * by - ay * bz) / det, (ax * bz - az * bx) / det};
+}
+
 // Triangles given in clip space with w = 1: sizes from a fraction of a pixel to twice the
 // target, centres around and beyond the target, random winding, depths that poke through the
 // near and far planes. With `flat_layers`, each triangle has one depth of its own, all distinct

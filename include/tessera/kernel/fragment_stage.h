@@ -242,18 +242,26 @@ class TileShader {
             if (none(pass)) return;
         }
 
+        const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z, pass);
+        FragmentOutput<N> out;
+        const Mask<N> write = run_shader(in, out, counters);
+        if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
+        write_color(color, write, out.color);
+    }
+
+    // The shader's input for the lanes `active` of a pixel group at (lx, ly) in the block at
+    // (bx, by), of depth z. Always inlined: a call would return the varyings through memory.
+    [[gnu::always_inline]] static FragmentInput<N, K> group_input(const FaceShading<K>& face,
+                                                                  int bx, int by, F lx, F ly, F z,
+                                                                  Mask<N> active) {
         FragmentInput<N, K> in;
         in.position = {F(float(bx) + 0.5f) + lx, F(float(by) + 0.5f) + ly};
         in.depth = z;
         interpolate(face, in.position.x, in.position.y, in.w, in.varyings);
         in.gradients = &face.gradients;
         in.front_facing = face.front_facing;
-        in.active = pass;
-
-        FragmentOutput<N> out;
-        const Mask<N> write = run_shader(in, out, counters);
-        if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
-        write_color(color, write, out.color);
+        in.active = active;
+        return in;
     }
 
     void write_color(int32_t* color, Mask<N> write, const Vec4<F>& c) const {
@@ -289,14 +297,7 @@ class TileShader {
                             (and_not(passed, stencil_passed) & st.depth_fail_writes);
         if (none(run)) return;
 
-        FragmentInput<N, K> in;
-        in.position = {F(float(bx) + 0.5f) + lx, F(float(by) + 0.5f) + ly};
-        in.depth = z;
-        interpolate(face, in.position.x, in.position.y, in.w, in.varyings);
-        in.gradients = &face.gradients;
-        in.front_facing = face.front_facing;
-        in.active = run;
-
+        const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z, run);
         FragmentOutput<N> out;
         const Mask<N> kept = run_shader(in, out, counters);
         store_stencil<N>(stencil, stencil_stride, kept, st.update(stored, stencil_passed, passed));
