@@ -59,7 +59,9 @@ TEST(DepthClamp, DrawsTheWholeFaceWithItsDepthsClampedToTheRange) {
         SceneShader s;
         c.draw(s, whole.vertices, whole.indices, clamp_state(0.0f, 1.0f));
     });
-    for (const auto& [n, f] : {std::pair{0.0f, 1.0f}, {0.25f, 0.75f}, {0.8f, 0.2f}}) {
+    for (const std::pair<float, float>& range :
+         {std::pair{0.0f, 1.0f}, {0.25f, 0.75f}, {0.8f, 0.2f}}) {
+        const float n = range.first, f = range.second;  // lambdas cannot capture bindings
         const std::string what = "range " + std::to_string(n) + " to " + std::to_string(f);
         auto scene = [&](auto& c) {
             SceneShader s;
