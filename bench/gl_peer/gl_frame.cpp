@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <limits>
 
 #include "render/draw_batches.h"
 
@@ -17,8 +18,8 @@
 namespace tessera::gl_peer {
 namespace {
 
-static_assert(sizeof(render::RenderVertex) == 11 * sizeof(float),
-              "RenderVertex is uploaded as 11 packed floats");
+static_assert(sizeof(render::RenderVertex) == 12 * sizeof(float),
+              "RenderVertex is uploaded as 12 packed floats");
 
 Status gl_failure(const std::string& what) {
     const GLenum e = glGetError();
@@ -92,7 +93,6 @@ GlFrame::~GlFrame() {
     }
     if (!textures_.empty()) glDeleteTextures(GLsizei(textures_.size()), textures_.data());
     if (!samplers_.empty()) glDeleteSamplers(GLsizei(samplers_.size()), samplers_.data());
-    if (shadow_program_.id) glDeleteProgram(shadow_program_.id);
     for (const auto& [name, p] : programs_) glDeleteProgram(p.id);
     if (main_fbo_) glDeleteFramebuffers(1, &main_fbo_);
     if (color_rb_) glDeleteRenderbuffers(1, &color_rb_);
@@ -162,17 +162,46 @@ Result<GlFrame::Program> GlFrame::main_program(const Batch& b, bool shadowed) {
             kind = ProgramKind::depth;
             break;
     }
-    const bool uses_texture = kind == ProgramKind::lit || kind == ProgramKind::unlit;
+    const bool alpha = b.alpha_mode != scene::AlphaMode::opaque;
+    const bool uses_texture = kind == ProgramKind::lit || kind == ProgramKind::unlit || alpha;
     ProgramVariant variant{kind, uses_texture && textured(b.material),
-                           shadowed && kind == ProgramKind::lit};
+                           shadowed && kind == ProgramKind::lit, alpha};
+    return cached_program(variant);
+}
+
+Result<GlFrame::Program> GlFrame::cached_program(const ProgramVariant& v) {
+    ProgramVariant variant = v;
     variant.y_down = options_.y_down;
     const std::string name = variant_name(variant);
     if (const auto found = programs_.find(name); found != programs_.end()) return found->second;
     Result<GLuint> id = program_for(variant);
     if (!id.ok()) return id.status();
-    const Program program{*id, glGetUniformLocation(*id, "u_base_factor"), variant.textured};
+    const Program program{*id, glGetUniformLocation(*id, "u_base_factor"),
+                          glGetUniformLocation(*id, "u_alpha_cutoff"),
+                          glGetUniformLocation(*id, "u_alpha_floor"), variant.textured};
     programs_.emplace(name, program);
     return program;
+}
+
+void GlFrame::bind_material(const Program& p, int material) const {
+    const scene::Material no_material;
+    const scene::Material& m = material >= 0 ? materials_[size_t(material)] : no_material;
+    if (p.base_factor >= 0) {
+        const vec4& f = m.base_color_factor;
+        glUniform4f(p.base_factor, f.x, f.y, f.z, f.w);
+    }
+    // As SceneRenderer's BaseColor: MASK discards below the cutoff and stores 1; BLEND discards
+    // nothing and its alpha is the blend's.
+    const bool mask = m.alpha_mode == scene::AlphaMode::mask;
+    if (p.alpha_cutoff >= 0)
+        glUniform1f(p.alpha_cutoff,
+                    mask ? m.alpha_cutoff : -std::numeric_limits<float>::infinity());
+    if (p.alpha_floor >= 0) glUniform1f(p.alpha_floor, mask ? 1.0f : 0.0f);
+    if (p.textured) {
+        glActiveTexture(GL_TEXTURE0 + kBaseColorUnit);
+        glBindTexture(GL_TEXTURE_2D, textures_[size_t(m.base_color_image)]);
+        glBindSampler(kBaseColorUnit, samplers_[size_t(material)]);
+    }
 }
 
 Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& settings,
@@ -209,6 +238,7 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
                                                           : GL_TRIANGLES;
         b.material = db.material;
         b.double_sided = db.double_sided;
+        b.alpha_mode = db.alpha_mode;
         glGenVertexArrays(1, &b.vao);
         glGenBuffers(1, &b.vertex_buffer);
         glGenBuffers(1, &b.index_buffer);
@@ -229,7 +259,7 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         attribute(kPositionLocation, 3, offsetof(render::RenderVertex, position));
         attribute(kNormalLocation, 3, offsetof(render::RenderVertex, normal));
         attribute(kUvLocation, 2, offsetof(render::RenderVertex, uv));
-        attribute(kColorLocation, 3, offsetof(render::RenderVertex, color));
+        attribute(kColorLocation, 4, offsetof(render::RenderVertex, color));
     }
     glBindVertexArray(0);
 
@@ -282,11 +312,13 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         Result<Program> p = main_program(b, shadowed);
         if (!p.ok()) return p.status();
         b.program = *p;
-    }
-    if (shadowed) {
-        Result<GLuint> p = program_for({ProgramKind::shadow_depth, false, false});
+        // Points, lines and blended materials cast no shadow; MASK materials cut theirs out.
+        if (!shadowed || b.mode != GL_TRIANGLES || b.alpha_mode == scene::AlphaMode::blend)
+            continue;
+        const bool mask = b.alpha_mode == scene::AlphaMode::mask;
+        p = cached_program({ProgramKind::shadow_depth, mask && textured(b.material), false, mask});
         if (!p.ok()) return p.status();
-        shadow_program_.id = *p;
+        b.shadow_program = *p;
     }
 
     // The main target: RGBA8 colour, 32-bit float depth, no multisampling.
@@ -354,9 +386,11 @@ void GlFrame::render() {
         glViewport(0, 0, shadow_size_, shadow_size_);
         glDisable(GL_CULL_FACE);
         glClear(GL_DEPTH_BUFFER_BIT);
-        glUseProgram(shadow_program_.id);
+        GLuint current = 0;
         for (const Batch& b : batches_) {
-            if (b.mode != GL_TRIANGLES) continue;  // points and lines cast no shadow
+            if (b.shadow_program.id == 0) continue;
+            if (b.shadow_program.id != current) glUseProgram(current = b.shadow_program.id);
+            bind_material(b.shadow_program, b.material);
             glBindVertexArray(b.vao);
             glDrawElements(GL_TRIANGLES, b.index_count, GL_UNSIGNED_INT, nullptr);
         }
@@ -370,33 +404,30 @@ void GlFrame::render() {
         glActiveTexture(GL_TEXTURE0 + kShadowMapUnit);
         glBindTexture(GL_TEXTURE_2D, shadow_texture_);
     }
-    glActiveTexture(GL_TEXTURE0 + kBaseColorUnit);
     GLuint current = 0;
     for (const Batch& b : batches_) {
         if (settings_.cull_back_faces && !b.double_sided)
             glEnable(GL_CULL_FACE);
         else
             glDisable(GL_CULL_FACE);
+        // BLEND: src.rgb * a + dst.rgb * (1 - a), the stored alpha kept, no depth writes.
+        if (b.alpha_mode == scene::AlphaMode::blend) {
+            glEnable(GL_BLEND);
+            glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ZERO, GL_ONE);
+            glDepthMask(GL_FALSE);
+        } else {
+            glDisable(GL_BLEND);
+            glDepthMask(GL_TRUE);
+        }
         const Program& p = b.program;
-        const bool tex = p.textured;
         if (p.id != current) glUseProgram(current = p.id);
-        if (p.base_factor >= 0) {
-            vec3 factor{1.0f, 1.0f, 1.0f};
-            if (b.material >= 0) {
-                const vec4& f = materials_[size_t(b.material)].base_color_factor;
-                factor = vec3(f.x, f.y, f.z);
-            }
-            glUniform3f(p.base_factor, factor.x, factor.y, factor.z);
-        }
-        if (tex) {
-            glBindTexture(GL_TEXTURE_2D,
-                          textures_[size_t(materials_[size_t(b.material)].base_color_image)]);
-            glBindSampler(kBaseColorUnit, samplers_[size_t(b.material)]);
-        }
+        bind_material(p, b.material);
         glBindVertexArray(b.vao);
         glDrawElements(b.mode, b.index_count, GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
 }
 
 Result<ColorImage> GlFrame::read_color() const {

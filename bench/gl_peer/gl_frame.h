@@ -51,7 +51,7 @@ class GlFrame {
   private:
     struct Program {
         GLuint id = 0;
-        GLint base_factor = -1;
+        GLint base_factor = -1, alpha_cutoff = -1, alpha_floor = -1;
         bool textured = false;  // samples the base colour texture
     };
     struct Batch {
@@ -60,13 +60,19 @@ class GlFrame {
         GLenum mode = GL_TRIANGLES;  // GL_LINES and GL_POINTS for lines and points
         int material = -1;
         bool double_sided = false;
-        Program program;  // of the main pass
+        scene::AlphaMode alpha_mode = scene::AlphaMode::opaque;
+        Program program;         // of the main pass
+        Program shadow_program;  // of the shadow pass (id 0: casts no shadow)
     };
 
     Result<GLuint> program_for(const ProgramVariant& v);
     // The main pass's program for `b` (compiled on first use): points and lines are unlit in
     // lit shading, as in SceneRenderer.
     Result<Program> main_program(const Batch& b, bool shadowed);
+    // A program of `variant`, compiled on first use.
+    Result<Program> cached_program(const ProgramVariant& variant);
+    // The material's base colour uniforms and texture, for a program that reads them.
+    void bind_material(const Program& p, int material) const;
     bool textured(int material) const;
 
     render::RenderSettings settings_;
@@ -79,7 +85,6 @@ class GlFrame {
     std::vector<GLuint> textures_;             // one per scene image
     std::vector<GLuint> samplers_;             // one per material (filter + its wrap modes)
     std::map<std::string, Program> programs_;  // by variant name
-    Program shadow_program_;
     GLuint main_fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
     GLuint shadow_fbo_ = 0, shadow_texture_ = 0;
     int shadow_size_ = 0;

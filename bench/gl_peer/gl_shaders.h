@@ -1,5 +1,6 @@
 // The render contract's shaders (tools/render/scene_shaders.h) in GLSL 330 core: the depth-only
-// pass from the light and one program per shading mode, textured and shadowed variants chosen
+// pass from the light and one program per shading mode, textured, alpha and shadowed variants
+// chosen
 // by #defines so that, as in Tessera, the fragment code carries no branch on them.
 #pragma once
 
@@ -11,8 +12,10 @@ enum class ProgramKind { shadow_depth, lit, unlit, normal, depth };
 
 struct ProgramVariant {
     ProgramKind kind = ProgramKind::lit;
-    bool textured = false;  // lit, unlit: base colour texture bound
+    bool textured = false;  // base colour texture bound (lit, unlit, and every alpha variant)
     bool shadowed = false;  // lit: shadow map bound
+    bool alpha = false;     // MASK or BLEND: a = factor.a * texture.a * COLOR_0.a discarded below
+                            // u_alpha_cutoff, stored as max(a, u_alpha_floor)
     bool y_down = false;    // clip y negated: GL row 0 is the image's (and shadow map's) top
 };
 

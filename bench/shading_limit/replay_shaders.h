@@ -4,11 +4,4 @@
 #include "lane_replay.h"
 #include "render/scene_shaders.h"
 
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::UnlitShader<false>)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::UnlitShader<true>)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::NormalShader)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::DepthShader)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::LitShader<false, false>)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::LitShader<false, true>)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::LitShader<true, false>)
-TESSERA_DECLARE_REPLAY_KERNELS(tessera::render::LitShader<true, true>)
+TESSERA_SCENE_MAIN_SHADERS(TESSERA_DECLARE_REPLAY_KERNELS)

@@ -534,6 +534,83 @@ TEST(GltfLoad, MaterialsSamplersAndDoubleSided) {
         for (int x = 0; x < 2; ++x) EXPECT_EQ(scene.images[0].pixels.at(x, y), want.at(x, y));
 }
 
+// alphaMode and alphaCutoff as glTF defines them; KHR_texture_transform's offset, rotation and
+// scale, each with its default when missing; an unknown mode or a texCoord override warns.
+TEST(GltfLoad, AlphaModesAndTextureTransforms) {
+    const fs::path dir = scratch_dir();
+    const std::vector<uint8_t> png = test_png(2, 2);
+    write_text(dir / "alpha.gltf", material_file(R"(
+      "extensionsUsed": ["KHR_texture_transform"],
+      "images": [{"uri": ")" + data_uri(png, "image/png") +
+                                                     R"("}],
+      "textures": [{"source": 0}],
+      "materials": [
+        {"alphaMode": "MASK", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+         "extensions": {"KHR_texture_transform": {"offset": [0.5, -0.25], "rotation": 1.5,
+                                                  "scale": [2, 3]}}}}},
+        {"alphaMode": "MASK", "alphaCutoff": 0.125, "pbrMetallicRoughness": {"baseColorTexture":
+         {"index": 0, "extensions": {"KHR_texture_transform": {"rotation": 0.25}}}}},
+        {"alphaMode": "BLEND", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+         "extensions": {"KHR_texture_transform": {"scale": [4, 5], "texCoord": 1}}}}},
+        {"alphaMode": "OPAQUE"},
+        {"alphaMode": "SOMETIMES"}])",
+                                                 5));
+    const Scene scene = load_ok(dir / "alpha.gltf");
+    ASSERT_EQ(scene.materials.size(), 5u);
+    const Material &m0 = scene.materials[0], &m1 = scene.materials[1], &m2 = scene.materials[2];
+    EXPECT_EQ(m0.alpha_mode, AlphaMode::mask);
+    EXPECT_EQ(m0.alpha_cutoff, 0.5f);
+    ASSERT_TRUE(m0.uv_transform);
+    expect_vec2s({m0.uv_transform->offset, m0.uv_transform->scale}, {{0.5f, -0.25f}, {2, 3}});
+    EXPECT_EQ(m0.uv_transform->rotation, 1.5f);
+    EXPECT_EQ(m1.alpha_cutoff, 0.125f);
+    ASSERT_TRUE(m1.uv_transform);
+    expect_vec2s({m1.uv_transform->offset, m1.uv_transform->scale}, {{0, 0}, {1, 1}});
+    EXPECT_EQ(m1.uv_transform->rotation, 0.25f);
+    EXPECT_EQ(m2.alpha_mode, AlphaMode::blend);
+    ASSERT_TRUE(m2.uv_transform);
+    expect_vec2s({m2.uv_transform->scale}, {{4, 5}});
+    EXPECT_TRUE(any_warning_contains(scene, "texCoord other than 0"));
+    EXPECT_EQ(scene.materials[3].alpha_mode, AlphaMode::opaque);
+    EXPECT_FALSE(scene.materials[3].uv_transform);
+    EXPECT_EQ(scene.materials[4].alpha_mode, AlphaMode::opaque);
+    EXPECT_TRUE(any_warning_contains(scene, "SOMETIMES"));
+    EXPECT_FALSE(any_warning_contains(scene, "extension KHR_texture_transform"));
+}
+
+// u' = cos(r) s.x u + sin(r) s.y v + o.x, v' = -sin(r) s.x u + cos(r) s.y v + o.y, in double.
+TEST(GltfLoad, TextureTransformFollowsTheExtensionsFormula) {
+    const TextureTransform t{{0.25f, -0.5f}, 0.7f, {2.0f, 0.5f}};
+    for (const vec2 uv : {vec2(0, 0), vec2(1, 0), vec2(0, 1), vec2(0.3f, -2.5f)}) {
+        const double c = std::cos(0.7), s = std::sin(0.7);
+        const vec2 got = t.apply(uv);
+        EXPECT_NEAR(got.x, c * 2.0 * uv.x + s * 0.5 * uv.y + 0.25, 1e-6) << uv.x << "," << uv.y;
+        EXPECT_NEAR(got.y, -s * 2.0 * uv.x + c * 0.5 * uv.y - 0.5, 1e-6) << uv.x << "," << uv.y;
+    }
+}
+
+// Malformed transforms are errors naming the material.
+TEST(GltfLoad, MalformedTextureTransformsAreErrors) {
+    const fs::path dir = scratch_dir();
+    const std::vector<uint8_t> png = test_png(2, 2);
+    for (const std::string ext : {R"("offset": [1])", R"("scale": "big")", R"("rotation": [1, 2])",
+                                  R"("offset": [1, "x"])"}) {
+        write_text(dir / "bad.gltf", material_file(R"(
+          "images": [{"uri": ")" + data_uri(png, "image/png") +
+                                                       R"("}],
+          "textures": [{"source": 0}],
+          "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+             "extensions": {"KHR_texture_transform": {)" +
+                                                       ext + "}}}}}]",
+                                                   1));
+        const Result<Scene> scene = load_gltf((dir / "bad.gltf").string());
+        ASSERT_FALSE(scene.ok()) << ext;
+        EXPECT_NE(scene.status().message().find("material 0 KHR_texture_transform"),
+                  std::string::npos)
+            << scene.status().message();
+    }
+}
+
 TEST(GltfLoad, ExternalJpegTextureAndUnusedBrokenImages) {
     const fs::path dir = scratch_dir();
     std::vector<uint8_t> rgb(4 * 4 * 3, 0);

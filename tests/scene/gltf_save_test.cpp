@@ -73,10 +73,14 @@ Scene make_test_scene() {
     red.wrap_u = Wrap::clamp_to_edge;
     red.wrap_v = Wrap::mirrored_repeat;
     red.double_sided = true;
+    red.alpha_mode = AlphaMode::mask;
+    red.alpha_cutoff = 0.3f;
+    red.uv_transform = TextureTransform{{0.1f, -0.0f}, 1e-30f, {1.0f / 3.0f, -2.5f}};
     scene.materials.push_back(red);
     Material textured;
     textured.base_color_image = 1;
     textured.wrap_v = Wrap::clamp_to_edge;
+    textured.alpha_mode = AlphaMode::blend;
     scene.materials.push_back(textured);
     Material plain;
     plain.name = "plain";
@@ -147,6 +151,15 @@ void expect_same_scene(const Scene& got, const Scene& want) {
         EXPECT_EQ(g.wrap_u, w.wrap_u);
         EXPECT_EQ(g.wrap_v, w.wrap_v);
         EXPECT_EQ(g.double_sided, w.double_sided);
+        EXPECT_EQ(g.alpha_mode, w.alpha_mode);
+        EXPECT_TRUE(same_bits(g.alpha_cutoff, w.alpha_cutoff));
+        ASSERT_EQ(g.uv_transform.has_value(), w.uv_transform.has_value());
+        if (w.uv_transform) {
+            const TextureTransform &gt = *g.uv_transform, &wt = *w.uv_transform;
+            expect_same_vectors(std::vector<vec2>{gt.offset, gt.scale},
+                                std::vector<vec2>{wt.offset, wt.scale}, "texture transform");
+            EXPECT_TRUE(same_bits(gt.rotation, wt.rotation));
+        }
     }
     ASSERT_EQ(got.meshes.size(), want.meshes.size());
     for (size_t m = 0; m < want.meshes.size(); ++m) {

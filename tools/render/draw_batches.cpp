@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace tessera::render {
 namespace {
@@ -17,14 +18,21 @@ vec3 transform_direction(const mat4& m, const vec3& d) {
     return {r.x, r.y, r.z};
 }
 
-vec3 rgb_or_white(const std::vector<vec4>& colors, uint32_t i) {
-    if (colors.empty()) return {1.0f, 1.0f, 1.0f};
-    return {colors[i].x, colors[i].y, colors[i].z};
+vec4 rgba_or_white(const std::vector<vec4>& colors, uint32_t i) {
+    return colors.empty() ? vec4(1.0f, 1.0f, 1.0f, 1.0f) : colors[i];
 }
 
-vec2 uv_or_zero(const std::vector<vec2>& uvs, uint32_t i) {
-    return uvs.empty() ? vec2(0.0f, 0.0f) : uvs[i];
-}
+// A vertex's UV as the base colour texture reads it: (0, 0) when there are none, then the
+// material's texture transform.
+struct UvSource {
+    const std::vector<vec2>& uvs;
+    const std::optional<scene::TextureTransform>& transform;
+
+    vec2 operator()(uint32_t i) const {
+        const vec2 uv = uvs.empty() ? vec2(0.0f, 0.0f) : uvs[i];
+        return transform ? transform->apply(uv) : uv;
+    }
+};
 
 // The fragment shader normalises normals, squaring them in float: one whose largest component is
 // beyond 2^+-60 would overflow or underflow there. Such a normal (of a world matrix scaled by
@@ -87,7 +95,10 @@ mat4 normal_matrix_of(const mat4& world) {
 }
 
 // Appends one primitive of one instance to `batch`.
-void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& batch) {
+void append_primitive(const scene::Primitive& p, const mat4& world,
+                      const std::optional<scene::TextureTransform>& uv_transform,
+                      DrawBatch& batch) {
+    const UvSource uv_of{p.uvs, uv_transform};
     const bool triangles = p.topology == scene::Topology::triangles;
     const bool mirrored = triangles && determinant(world) < 0.0f;
     const uint32_t base = uint32_t(batch.vertices.size());
@@ -99,8 +110,8 @@ void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& b
             const vec3 normal = p.normals.empty()
                                     ? vec3(0.0f, 0.0f, 1.0f)
                                     : transform_direction(normal_matrix, p.normals[i]);
-            batch.vertices.push_back({transform_point(world, p.positions[i]), normal,
-                                      uv_or_zero(p.uvs, v), rgb_or_white(p.colors, v)});
+            batch.vertices.push_back({transform_point(world, p.positions[i]), normal, uv_of(v),
+                                      rgba_or_white(p.colors, v)});
         }
         for (uint32_t i : p.indices) batch.indices.push_back(base + i);
         return;
@@ -115,8 +126,7 @@ void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& b
             const vec3 n = face_normal(w);
             const uint32_t first = uint32_t(batch.vertices.size());
             for (int k = 0; k < 3; ++k) {
-                batch.vertices.push_back(
-                    {w[k], n, uv_or_zero(p.uvs, idx[k]), rgb_or_white(p.colors, idx[k])});
+                batch.vertices.push_back({w[k], n, uv_of(idx[k]), rgba_or_white(p.colors, idx[k])});
                 batch.indices.push_back(first + uint32_t(k));
             }
         }
@@ -126,8 +136,8 @@ void append_primitive(const scene::Primitive& p, const mat4& world, DrawBatch& b
     for (size_t i = 0; i < p.positions.size(); ++i) {
         const uint32_t v = uint32_t(i);
         batch.vertices.push_back({transform_point(world, p.positions[i]),
-                                  transform_direction(normal_matrix, p.normals[i]),
-                                  uv_or_zero(p.uvs, v), rgb_or_white(p.colors, v)});
+                                  transform_direction(normal_matrix, p.normals[i]), uv_of(v),
+                                  rgba_or_white(p.colors, v)});
     }
     for (size_t t = 0; t + 2 < p.indices.size(); t += 3) {
         batch.indices.push_back(base + p.indices[t]);
@@ -185,23 +195,38 @@ void scale_to_render_space(std::vector<DrawBatch>& batches, float scale) {
 
 FlatScene flatten_scene(const scene::Scene& scene) {
     FlatScene flat;
+    std::vector<DrawBatch> blended;
     // One batch per material and topology, in the order of first use: a draw call costs the
     // fast pipeline a few barriers, so a scene of many small instances should not become many
     // small draws. [3 * (material + 1) + topology]: material -1 first.
     std::vector<int> batch_of(3 * (scene.materials.size() + 1), -1);
+    const scene::Material no_material;
     for (const scene::Instance& inst : scene.instances) {
         for (const scene::Primitive& p : scene.meshes[size_t(inst.mesh)].primitives) {
             if (p.indices.empty()) continue;
-            int& slot = batch_of[3 * size_t(p.material + 1) + size_t(p.topology)];
-            if (slot < 0) {
-                slot = int(flat.batches.size());
-                flat.batches.emplace_back();
-                flat.batches.back().topology = p.topology;
-                flat.batches.back().material = p.material;
-                flat.batches.back().double_sided =
-                    p.material >= 0 && scene.materials[size_t(p.material)].double_sided;
+            const scene::Material& m =
+                p.material >= 0 ? scene.materials[size_t(p.material)] : no_material;
+            const auto matches = [&](const DrawBatch& b) {
+                return b.material == p.material && b.topology == p.topology;
+            };
+            DrawBatch* batch = nullptr;
+            if (m.alpha_mode == scene::AlphaMode::blend) {
+                // Blended over what comes before: a batch only for a run in scene order.
+                if (blended.empty() || !matches(blended.back())) blended.emplace_back();
+                batch = &blended.back();
+            } else {
+                int& slot = batch_of[3 * size_t(p.material + 1) + size_t(p.topology)];
+                if (slot < 0) {
+                    slot = int(flat.batches.size());
+                    flat.batches.emplace_back();
+                }
+                batch = &flat.batches[size_t(slot)];
             }
-            append_primitive(p, inst.world, flat.batches[size_t(slot)]);
+            batch->topology = p.topology;
+            batch->material = p.material;
+            batch->double_sided = m.double_sided;
+            batch->alpha_mode = m.alpha_mode;
+            append_primitive(p, inst.world, m.uv_transform, *batch);
             const uint64_t elements = p.indices.size() / indices_per_element(p.topology);
             switch (p.topology) {
                 case scene::Topology::triangles:
@@ -216,6 +241,7 @@ FlatScene flatten_scene(const scene::Scene& scene) {
             }
         }
     }
+    for (DrawBatch& b : blended) flat.batches.push_back(std::move(b));
     flat.bounds = bounds_of(flat.batches);
     scale_to_render_space(flat.batches, flat.bounds.render_scale);
     return flat;

@@ -14,8 +14,8 @@ namespace tessera::render {
 struct RenderVertex {
     vec3 position;  // render space: world space times SceneBounds::render_scale (usually 1)
     vec3 normal;    // world space, not normalised (the fragment shader normalises)
-    vec2 uv;
-    vec3 color;  // COLOR_0.rgb
+    vec2 uv;        // TEXCOORD_0, through the material's texture transform
+    vec4 color;     // COLOR_0 (alpha 1 for a VEC3 one or none)
 };
 
 struct DrawBatch {
@@ -24,6 +24,7 @@ struct DrawBatch {
     scene::Topology topology = scene::Topology::triangles;
     int material = -1;  // index into Scene::materials; -1: the default material
     bool double_sided = false;
+    scene::AlphaMode alpha_mode = scene::AlphaMode::opaque;
 };
 
 // The pipeline's primitive for a batch's topology.
@@ -40,7 +41,9 @@ inline Primitive primitive_of(scene::Topology topology) {
 }
 
 struct FlatScene {
-    // One per (material, topology), in the order of first use.
+    // Opaque and masked materials: one per (material, topology), in the order of first use.
+    // Then blended ones, in scene order: one per run of primitives of one material and
+    // topology.
     std::vector<DrawBatch> batches;
     SceneBounds bounds;  // of the triangles' vertices only, as the contract says
     uint64_t triangle_count = 0, line_count = 0, point_count = 0;
@@ -50,10 +53,12 @@ struct FlatScene {
 // a mirroring world matrix (negative determinant) reverses its triangles' winding; a primitive
 // without normals gets flat normals of its world-space triangles (three vertices a triangle).
 // Lines and points without normals get (0, 0, 1), the contract's default for them.
-// All primitives of one material and topology share one batch, in scene order (instances, then
-// primitives):
-// only fragments at exactly equal depth from different materials can depend on this order, and
-// every renderer that draws a FlatScene (the GL peer too) draws the same order.
+// All opaque and masked primitives of one material and topology share one batch, in scene order
+// (instances, then primitives): only fragments at exactly equal depth from different materials
+// can depend on this order, and every renderer that draws a FlatScene (the GL peer too) draws the
+// same order. Blended primitives come after all of them in scene order, as the contract asks
+// (each one blends over what is drawn before it), consecutive ones of one material and topology
+// in one batch. UVs go through the material's texture transform.
 FlatScene flatten_scene(const scene::Scene& scene);
 
 // What flatten_scene will allocate for `scene`, from its sizes alone (room for the vectors'

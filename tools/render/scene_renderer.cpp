@@ -82,6 +82,12 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
             if (!t->ok()) return t->status();
             r.textures_.push_back(std::move(t->value()));
         }
+        Result<ColorImage> white = ColorImage::create(1, 1);
+        if (!white.ok()) return white.status();
+        white->at(0, 0) = {255, 255, 255, 255};
+        Result<Texture> white_texture = Texture::from_image(*white, false);
+        if (!white_texture.ok()) return white_texture.status();
+        r.white_ = std::move(white_texture.value());
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, "not enough memory to prepare the scene for drawing"};
     }
@@ -190,10 +196,21 @@ BaseColor SceneRenderer::base_color(int material) const {
     base.sampler.filter = settings_.filter;
     if (material < 0) return base;
     const scene::Material& m = materials_[size_t(material)];
-    base.factor = vec3(m.base_color_factor.x, m.base_color_factor.y, m.base_color_factor.z);
+    base.factor = m.base_color_factor;
     base.sampler.wrap_u = m.wrap_u;
     base.sampler.wrap_v = m.wrap_v;
     if (m.base_color_image >= 0) base.texture = textures_[size_t(m.base_color_image)].view();
+    if (m.alpha_mode == scene::AlphaMode::opaque) return base;
+    if (m.alpha_mode == scene::AlphaMode::mask) {
+        base.alpha_cutoff = m.alpha_cutoff;
+        base.alpha_floor = 1.0f;
+    }
+    if (base.texture.empty()) {
+        // Its one texel, exactly 1 with nearest filtering, leaves the factor and colour as they
+        // are.
+        base.texture = white_.view();
+        base.sampler.filter = Filter::nearest;
+    }
     return base;
 }
 
@@ -209,10 +226,18 @@ Result<DrawStats> SceneRenderer::record_shadow_pass(Pipeline* pipeline) {
     DrawState state;
     state.cull = CullMode::none;
     state.color_write = false;
-    const DepthOnlyShader shader{light_view_projection_};
     for (const DrawBatch& batch : flat_.batches) {
-        if (batch.topology != scene::Topology::triangles) continue;  // points and lines cast none
-        Result<DrawStats> s = draw(pipeline, shader, batch, state, shadow_target);
+        // Points, lines and blended materials cast none.
+        if (batch.topology != scene::Topology::triangles ||
+            batch.alpha_mode == scene::AlphaMode::blend)
+            continue;
+        Result<DrawStats> s =
+            batch.alpha_mode == scene::AlphaMode::mask
+                ? draw(pipeline,
+                       DepthOnlyShader<true>{light_view_projection_, base_color(batch.material)},
+                       batch, state, shadow_target)
+                : draw(pipeline, DepthOnlyShader<false>{light_view_projection_, {}}, batch, state,
+                       shadow_target);
         if (!s.ok()) return s.status();
         stats += *s;
     }

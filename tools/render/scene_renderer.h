@@ -102,17 +102,20 @@ class SceneRenderer {
     Result<DrawStats> record_shadow_pass(Pipeline* pipeline);
     Result<DrawStats> record_main_pass(Pipeline* pipeline);
     Status record_frame(Pipeline& pipeline);  // both passes, for finish_frame
-    template <bool kTextured, bool kShadowed>
-    LitShader<kTextured, kShadowed> lit_shader(const DrawBatch& batch) const;
+    template <BaseSource kSource, bool kShadowed>
+    LitShader<kSource, kShadowed> lit_shader(const DrawBatch& batch) const;
     // Calls draw(shader, state, target) with the main pass's shader for `batch`.
     template <class DrawFn>
     Result<DrawStats> with_main_shader(const DrawBatch& batch, DrawFn&& draw);
+    // The material's base colour: factor, texture and sampler, and the alpha mode's cutoff
+    // (a MASK or BLEND material without a texture gets white_).
     BaseColor base_color(int material) const;
     Status allocate_shadow_map();
 
     RenderSettings settings_;
     FlatScene flat_;
-    std::vector<Texture> textures_;                              // one per scene image, with mips
+    std::vector<Texture> textures_;  // one per scene image, with mips
+    Texture white_;                  // 1x1, for alpha materials without a texture
     std::vector<std::shared_ptr<const void>> recorded_shaders_;  // until finish_pass
     size_t shadow_draws_recorded_ =
         0;  // of a submitted frame: its first stats are the shadow pass's
@@ -123,9 +126,9 @@ class SceneRenderer {
     DepthImage depth_, shadow_;
 };
 
-template <bool kTextured, bool kShadowed>
-LitShader<kTextured, kShadowed> SceneRenderer::lit_shader(const DrawBatch& batch) const {
-    LitShader<kTextured, kShadowed> shader;
+template <BaseSource kSource, bool kShadowed>
+LitShader<kSource, kShadowed> SceneRenderer::lit_shader(const DrawBatch& batch) const {
+    LitShader<kSource, kShadowed> shader;
     shader.view_projection = camera_.projection * camera_.view;
     shader.light_view_projection = light_view_projection_;
     shader.eye = camera_.render_eye();
@@ -135,34 +138,68 @@ LitShader<kTextured, kShadowed> SceneRenderer::lit_shader(const DrawBatch& batch
     return shader;
 }
 
+// The state the contract gives a BLEND material's draws: src.rgb * a + dst.rgb * (1 - a) over
+// what is there, the stored alpha kept (1), depth tested but not written.
+inline DrawState blended(DrawState state) {
+    state.depth_write = false;
+    state.blend = BlendState::alpha();
+    state.blend.src_alpha = BlendFactor::zero;
+    state.blend.dst_alpha = BlendFactor::one;
+    return state;
+}
+
 template <class DrawFn>
 Result<DrawStats> SceneRenderer::with_main_shader(const DrawBatch& batch, DrawFn&& draw) {
     DrawState state;
     state.primitive = primitive_of(batch.topology);
     state.cull = settings_.cull_back_faces && !batch.double_sided ? CullMode::back : CullMode::none;
+    if (batch.alpha_mode == scene::AlphaMode::blend) state = blended(state);
     const Framebuffer target{&color_, &depth_};
     const mat4 view_projection = camera_.projection * camera_.view;
     const BaseColor base = base_color(batch.material);
-    const bool textured = !base.texture.empty();
+    const bool alpha = batch.alpha_mode != scene::AlphaMode::opaque;
+    const BaseSource source = alpha                  ? BaseSource::texture_and_alpha
+                              : base.texture.empty() ? BaseSource::factor
+                                                     : BaseSource::texture;
     // Points and lines are not lit: lit shading shows their base colour, as unlit does.
     const Shading shading =
         settings_.shading == Shading::lit && state.primitive != Primitive::triangles
             ? Shading::unlit
             : settings_.shading;
+    const auto lit = [&]<bool kShadowed>() {
+        switch (source) {
+            case BaseSource::factor:
+                return draw(lit_shader<BaseSource::factor, kShadowed>(batch), state, target);
+            case BaseSource::texture:
+                return draw(lit_shader<BaseSource::texture, kShadowed>(batch), state, target);
+            case BaseSource::texture_and_alpha:
+                break;
+        }
+        return draw(lit_shader<BaseSource::texture_and_alpha, kShadowed>(batch), state, target);
+    };
     switch (shading) {
         case Shading::lit:
-            if (shadow_.empty())
-                return textured ? draw(lit_shader<true, false>(batch), state, target)
-                                : draw(lit_shader<false, false>(batch), state, target);
-            return textured ? draw(lit_shader<true, true>(batch), state, target)
-                            : draw(lit_shader<false, true>(batch), state, target);
+            return shadow_.empty() ? lit.template operator()<false>()
+                                   : lit.template operator()<true>();
         case Shading::unlit:
-            if (textured) return draw(UnlitShader<true>{view_projection, base}, state, target);
-            return draw(UnlitShader<false>{view_projection, base}, state, target);
+            switch (source) {
+                case BaseSource::factor:
+                    return draw(UnlitShader<BaseSource::factor>{view_projection, base}, state,
+                                target);
+                case BaseSource::texture:
+                    return draw(UnlitShader<BaseSource::texture>{view_projection, base}, state,
+                                target);
+                case BaseSource::texture_and_alpha:
+                    break;
+            }
+            return draw(UnlitShader<BaseSource::texture_and_alpha>{view_projection, base}, state,
+                        target);
         case Shading::normal:
-            return draw(NormalShader{view_projection}, state, target);
+            if (alpha) return draw(NormalShader<true>{view_projection, base}, state, target);
+            return draw(NormalShader<false>{view_projection, base}, state, target);
         case Shading::depth:
-            return draw(DepthShader{view_projection}, state, target);
+            if (alpha) return draw(DepthShader<true>{view_projection, base}, state, target);
+            return draw(DepthShader<false>{view_projection, base}, state, target);
     }
     return Status{ErrorCode::invalid_argument, "unknown shading mode"};
 }

@@ -164,7 +164,8 @@ class SceneBuilder {
         if (model_.defaultScene >= 0 && model_.scenes.empty())
             warn("\"scene\" is set but there are no scenes; the root nodes are drawn");
         for (const std::string& extension : model_.extensionsUsed)
-            warn("the extension " + extension + " is not supported and is ignored");
+            if (extension != "KHR_texture_transform")
+                warn("the extension " + extension + " is not supported and is ignored");
         // Drawn as they are stored: the bind pose, the base shape.
         if (!model_.skins.empty())
             warn(std::to_string(model_.skins.size()) +
@@ -397,8 +398,10 @@ class SceneBuilder {
             if (!f.ok()) return f.status();
             out.base_color_factor[c] = *f;
         }
+        if (Status s = convert_alpha_mode(m, where, out); !s.ok()) return s;
         const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
         if (info.index < 0) return out;
+        if (Status s = convert_texture_transform(info, where, out); !s.ok()) return s;
         if (size_t(info.index) >= model_.textures.size())
             return error(where + ": baseColorTexture refers to texture " +
                          std::to_string(info.index) + ", which does not exist (the file has " +
@@ -431,6 +434,59 @@ class SceneBuilder {
             out.wrap_v = *v;
         }
         return out;
+    }
+
+    Status convert_alpha_mode(const tinygltf::Material& m, const std::string& where,
+                              Material& out) {
+        if (m.alphaMode == "MASK") {
+            out.alpha_mode = AlphaMode::mask;
+        } else if (m.alphaMode == "BLEND") {
+            out.alpha_mode = AlphaMode::blend;
+        } else if (m.alphaMode != "OPAQUE") {
+            warn(where + ": alphaMode '" + m.alphaMode +
+                 "' is not OPAQUE, MASK or BLEND; drawn as OPAQUE");
+        }
+        Result<float> cutoff = to_float(m.alphaCutoff, where + " alphaCutoff");
+        if (!cutoff.ok()) return cutoff.status();
+        out.alpha_cutoff = *cutoff;
+        return Status::success();
+    }
+
+    // KHR_texture_transform on the base colour texture: offset, rotation and scale, each
+    // optional; its texCoord override is not followed (TEXCOORD_0 is the only set drawn).
+    Status convert_texture_transform(const tinygltf::TextureInfo& info, const std::string& where,
+                                     Material& out) {
+        const auto found = info.extensions.find("KHR_texture_transform");
+        if (found == info.extensions.end()) return Status::success();
+        const tinygltf::Value& ext = found->second;
+        const std::string name = where + " KHR_texture_transform";
+        if (!ext.IsObject()) return error(name + " must be an object");
+        TextureTransform t;
+        const auto number = [&](const tinygltf::Value& v, const std::string& what,
+                                float& to) -> Status {
+            if (!v.IsNumber()) return error(name + ": " + what + " must be a number");
+            Result<float> f = to_float(v.GetNumberAsDouble(), name + " " + what);
+            if (!f.ok()) return f.status();
+            to = *f;
+            return Status::success();
+        };
+        const auto pair = [&](const char* key, vec2& to) -> Status {
+            if (!ext.Has(key)) return Status::success();
+            const tinygltf::Value& v = ext.Get(key);
+            if (!v.IsArray() || v.ArrayLen() != 2)
+                return error(name + ": " + key + " must be an array of 2 numbers");
+            if (Status s = number(v.Get(0), key, to.x); !s.ok()) return s;
+            return number(v.Get(1), key, to.y);
+        };
+        if (Status s = pair("offset", t.offset); !s.ok()) return s;
+        if (Status s = pair("scale", t.scale); !s.ok()) return s;
+        if (ext.Has("rotation"))
+            if (Status s = number(ext.Get("rotation"), "rotation", t.rotation); !s.ok()) return s;
+        if (ext.Has("texCoord") &&
+            !(ext.Get("texCoord").IsNumber() && ext.Get("texCoord").GetNumberAsDouble() == 0.0))
+            warn(name + ": texCoord other than 0 is ignored; TEXCOORD_0 is used");
+        out.uv_transform = t;
+        return Status::success();
     }
 
     Status convert_images() {

@@ -224,6 +224,14 @@ class GlbWriter {
         json_.key("version").value("2.0");
         json_.key("generator").value("tessera");
         json_.end_object();
+        bool transforms = false;
+        for (const Material& m : scene_.materials)
+            transforms = transforms || (m.base_color_image >= 0 && m.uv_transform);
+        if (transforms) {
+            json_.key("extensionsUsed").begin_array();
+            json_.value("KHR_texture_transform");
+            json_.end_array();
+        }
         if (Status s = write_images_and_materials(); !s.ok()) return s;
         write_meshes();
         write_nodes();
@@ -325,6 +333,17 @@ class GlbWriter {
             if (m.base_color_image >= 0) {
                 json_.key("baseColorTexture").begin_object();
                 json_.key("index").value(texture++);
+                if (const std::optional<TextureTransform>& t = m.uv_transform) {
+                    json_.key("extensions").begin_object();
+                    json_.key("KHR_texture_transform").begin_object();
+                    json_.key("offset");
+                    write_floats(json_, &t->offset.x, 2);
+                    json_.key("rotation").value(t->rotation);
+                    json_.key("scale");
+                    write_floats(json_, &t->scale.x, 2);
+                    json_.end_object();
+                    json_.end_object();
+                }
                 json_.end_object();
             }
             // Non-metallic and fully rough, so that PBR viewers show the base colour.
@@ -332,6 +351,9 @@ class GlbWriter {
             json_.key("roughnessFactor").value(1.0f);
             json_.end_object();
             if (m.double_sided) json_.key("doubleSided").value(true);
+            if (m.alpha_mode == AlphaMode::mask) json_.key("alphaMode").value("MASK");
+            if (m.alpha_mode == AlphaMode::blend) json_.key("alphaMode").value("BLEND");
+            if (m.alpha_cutoff != 0.5f) json_.key("alphaCutoff").value(m.alpha_cutoff);
             json_.end_object();
         }
         json_.end_array();

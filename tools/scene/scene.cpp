@@ -57,6 +57,12 @@ Status validate_primitive(const Scene& scene, const Primitive& p, const std::str
 
 }  // namespace
 
+vec2 TextureTransform::apply(const vec2& uv) const {
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    return {c * scale.x * uv.x + s * scale.y * uv.y + offset.x,
+            -s * scale.x * uv.x + c * scale.y * uv.y + offset.y};
+}
+
 Status validate(const Scene& scene) {
     for (size_t i = 0; i < scene.materials.size(); ++i) {
         const Material& m = scene.materials[i];
@@ -68,6 +74,13 @@ Status validate(const Scene& scene) {
                            " does not exist");
         if (m.base_color_image >= 0 && scene.images[size_t(m.base_color_image)].pixels.empty())
             return invalid(where + ": its base colour image has no pixels");
+        if (!std::isfinite(m.alpha_cutoff)) return invalid(where + ": alphaCutoff is not finite");
+        if (m.alpha_mode != AlphaMode::opaque && m.alpha_mode != AlphaMode::mask &&
+            m.alpha_mode != AlphaMode::blend)
+            return invalid(where + ": unknown alpha mode");
+        if (const std::optional<TextureTransform>& t = m.uv_transform;
+            t && (!finite(t->offset) || !std::isfinite(t->rotation) || !finite(t->scale)))
+            return invalid(where + ": its texture transform holds NaN or infinity");
     }
     for (size_t i = 0; i < scene.meshes.size(); ++i)
         for (size_t j = 0; j < scene.meshes[i].primitives.size(); ++j)

@@ -23,12 +23,32 @@ struct SceneImage {
     std::string name;
 };
 
+// glTF's alphaMode: what the alpha a = baseColorFactor.a * texture.a * COLOR_0.a does.
+enum class AlphaMode {
+    opaque,  // ignored
+    mask,    // fragments with a < alpha_cutoff are discarded (in the shadow pass too)
+    blend,   // drawn after the rest, in scene order, over what is there, without depth writes
+};
+
+// KHR_texture_transform on the base colour texture, applied to each vertex's UV:
+// u' = cos(r) s.x u + sin(r) s.y v + o.x, v' = -sin(r) s.x u + cos(r) s.y v + o.y.
+struct TextureTransform {
+    vec2 offset{0.0f, 0.0f};
+    float rotation = 0.0f;  // radians
+    vec2 scale{1.0f, 1.0f};
+
+    vec2 apply(const vec2& uv) const;
+};
+
 struct Material {
     std::string name;
     vec4 base_color_factor{1.0f, 1.0f, 1.0f, 1.0f};
     int base_color_image = -1;  // index into Scene::images; -1: none (white)
     Wrap wrap_u = Wrap::repeat, wrap_v = Wrap::repeat;
     bool double_sided = false;  // never culled
+    AlphaMode alpha_mode = AlphaMode::opaque;
+    float alpha_cutoff = 0.5f;  // for AlphaMode::mask
+    std::optional<TextureTransform> uv_transform;
 };
 
 // What a primitive's indices make: glTF's strips, fans and loops are expanded to lists when
@@ -49,7 +69,7 @@ struct Primitive {
     std::vector<vec3> normals;      // empty: flat normals of the world-space triangle; (0,0,1)
                                     // for lines and points
     std::vector<vec2> uvs;          // TEXCOORD_0; empty: (0,0)
-    std::vector<vec4> colors;       // COLOR_0 (alpha kept for saving, unused); empty: white
+    std::vector<vec4> colors;       // COLOR_0 (alpha 1 for a VEC3 one); empty: white
     std::vector<uint32_t> indices;  // indices_per_element(topology) each, all < positions.size()
     int material = -1;              // index into Scene::materials; -1: the default material
 };
