@@ -175,7 +175,7 @@ struct LitShader {
     // for every fragment of a draw, worked out once when the draw is set up, not once per call.
     vec3 to_light;
     BaseColor base;
-    TextureView shadow_map;
+    TextureView shadow_map;  // a DepthImage's: r32f, rows of width floats
 
     VertexOutput<varying_count> vertex(const Vertex& v) const {
         VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
@@ -226,18 +226,26 @@ struct LitShader {
         // The map's row 0 is the light's +y side: v counts rows from the bottom.
         const I column = truncate_to_int(floor(u * F(float(size))));
         const I row = I(size - 1) - truncate_to_int(floor(v * F(float(size))));
+        // The three columns and rows around p's texel, clamped into the map for reading (the
+        // gathers stay inside it) and marked where they leave it (those texels count as lit).
         const I last(size - 1);
+        const float* texels = static_cast<const float*>(shadow_map.levels[0].texels);
+        I columns[3], row_starts[3];
+        Mask<N> column_off[3], row_off[3];
+        for (int k = 0; k < 3; ++k) {
+            const I x = column + I(k - 1), y = row + I(k - 1);
+            column_off[k] = (x < I(0)) | (x > last);
+            row_off[k] = (y < I(0)) | (y > last);
+            columns[k] = min(max(x, I(0)), last);
+            row_starts[k] = min(max(y, I(0)), last) * I(size);
+        }
         F lit(0.0f);
-        for (int j = -1; j <= 1; ++j) {
-            const I y = row + I(j);
-            const Mask<N> row_off = (y < I(0)) | (y > last);
-            for (int i = -1; i <= 1; ++i) {
-                const I x = column + I(i);
-                const F stored = fetch<N>(shadow_map, 0, x, y).x;  // x, y clamped to the map
-                const Mask<N> reached = row_off | (x < I(0)) | (x > last) | (biased <= stored);
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) {
+                const F stored = gather(texels, row_starts[j] + columns[i]);
+                const Mask<N> reached = row_off[j] | column_off[i] | (biased <= stored);
                 lit = lit + select(reached, F(1.0f), F(0.0f));
             }
-        }
         const Mask<N> outside = (u < F(0.0f)) | (u >= F(1.0f)) | (v < F(0.0f)) | (v >= F(1.0f));
         return select(outside, F(1.0f), lit / F(9.0f));
     }
