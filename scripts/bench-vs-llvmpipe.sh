@@ -74,6 +74,8 @@ mkdir -p "$scenes"
     "$scene_tool" fill --layers 64 --size 3840x2160 "$scenes/fill.glb" >&2
 [ -f "$scenes/lines.glb" ] ||
     "$scene_tool" lines --lines 10000 --size 1920x1080 "$scenes/lines.glb" >&2
+[ -f "$scenes/alpha.glb" ] ||
+    "$scene_tool" alpha --lines 10000 --size 1920x1080 "$scenes/alpha.glb" >&2
 
 if [ "$quick" -eq 1 ]; then f_demo=5 f_small=3 f_fill=2; else f_demo=10 f_small=5 f_fill=3; fi
 args=(--scene "demo=$scenes/demo.glb,1920x1080,$f_demo")
@@ -86,6 +88,7 @@ fi
 args+=(--scene "small-triangles=$scenes/small-triangles.glb,1920x1080,$f_small")
 args+=(--scene "fill-64=$scenes/fill.glb,3840x2160,$f_fill")
 args+=(--scene "lines-10k=$scenes/lines.glb,1920x1080,$f_demo")
+args+=(--scene "alpha-and-lines=$scenes/alpha.glb,1920x1080,$f_demo")
 
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 mesa=$(dpkg-query -W -f='${Version}' libgl1-mesa-dri 2>/dev/null || echo unknown)

@@ -17,6 +17,10 @@
 //                                   10000, coloured by position), a point above each of its
 //                                   vertices, before a lit backdrop of two triangles (the line
 //                                   and point setup dominates)
+//   alpha --lines N                 contract v2's alpha modes and lines together: rows of
+//                                   cut-out (MASK) cards with a round leaf texture on a lit
+//                                   floor, six translucent (BLEND) panes across the view, and
+//                                   the wireframe sphere of `lines` above them (default 10000)
 //
 // After writing, it projects every triangle with the camera tessera-render will use
 // (render::flatten_scene + render::choose_view_camera, the render contract's rules) and prints
@@ -59,6 +63,7 @@ struct Args {
                  "       tessera-bench-scene triangles [--triangles N] OUT.glb\n"
                  "       tessera-bench-scene textured [--triangles N] [--texture-size T] OUT.glb\n"
                  "       tessera-bench-scene lines [--lines N] OUT.glb\n"
+                 "       tessera-bench-scene alpha [--lines N] OUT.glb\n"
                  "options: --size WxH (the target the statistics are computed for, and whose\n"
                  "         aspect ratio the scene is laid out for; default 1920x1080)\n"
                  "defaults: --triangles 1000000, --layers 64, --lines 10000\n",
@@ -99,7 +104,7 @@ Args parse(int argc, char** argv) {
     }
     if (a.kind.empty() || a.out.empty()) usage("a scene kind and an output file are required");
     if (a.kind != "small-triangles" && a.kind != "fill" && a.kind != "triangles" &&
-        a.kind != "textured" && a.kind != "lines")
+        a.kind != "textured" && a.kind != "lines" && a.kind != "alpha")
         usage(("unknown scene kind " + a.kind).c_str());
     if (a.triangles < 2 || a.triangles > 50'000'000) usage("--triangles must be 2 to 50000000");
     if (a.layers < 1 || a.layers > 4096) usage("--layers must be 1 to 4096");
@@ -294,6 +299,83 @@ scene::Scene wireframe_sphere(long long lines, float aspect) {
     return s;
 }
 
+// A quad of two triangles over [x0, x1] x [y0, y1] in the plane z = `z` (facing +Z), UVs 0..1
+// with v = 0 on top.
+scene::Primitive card(float x0, float x1, float y0, float y1, float z, int material) {
+    scene::Primitive p;
+    p.positions = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
+    p.normals.assign(4, vec3(0.0f, 0.0f, 1.0f));
+    p.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    p.indices = {0, 1, 2, 0, 2, 3};
+    p.material = material;
+    return p;
+}
+
+// Contract v2's alpha modes with lines: a floor (y = -1.2), 12 x 6 MASK cards standing on it
+// with a round leaf texture (alpha 0 outside the leaf, cut at 0.5), six BLEND panes of
+// different tints and alphas across the view, and the wireframe sphere of `lines` lines above.
+scene::Scene alpha_scene(long long lines, float aspect) {
+    scene::Scene s = wireframe_sphere(lines, aspect);
+    // The wireframe sphere's backdrop stays as the far wall; the sphere floats higher.
+    for (scene::Primitive& p : s.meshes[0].primitives)
+        for (vec3& v : p.positions) v = v * 0.45f + vec3(0.0f, 0.55f, 0.0f);
+    scene::SceneImage leaf;
+    leaf.name = "leaf";
+    constexpr int kLeaf = 64;
+    leaf.pixels = ColorImage::create(kLeaf, kLeaf).value();
+    for (int y = 0; y < kLeaf; ++y)
+        for (int x = 0; x < kLeaf; ++x) {
+            const float u = (float(x) + 0.5f) / kLeaf - 0.5f, v = (float(y) + 0.5f) / kLeaf - 0.5f;
+            const float r = std::sqrt(u * u * 2.2f + v * v);  // an ellipse, narrower than tall
+            const float vein = std::fabs(u) < 0.02f ? 0.7f : 1.0f;
+            leaf.pixels.at(x, y) = {uint8_t(60 * vein), uint8_t((150 + 80 * (0.5f - r)) * vein),
+                                    uint8_t(50 * vein), uint8_t(r < 0.48f ? 255 : 0)};
+        }
+    s.images.push_back(std::move(leaf));
+    const int leaf_material = int(s.materials.size());
+    scene::Material m = material("leaf", {1.0f, 1.0f, 1.0f, 1.0f});
+    m.base_color_image = int(s.images.size()) - 1;
+    m.alpha_mode = scene::AlphaMode::mask;
+    m.double_sided = true;
+    s.materials.push_back(m);
+    const int floor_material = int(s.materials.size());
+    s.materials.push_back(material("floor", {0.55f, 0.5f, 0.45f, 1.0f}));
+    const int first_pane = int(s.materials.size());
+    const vec4 tints[6] = {{0.9f, 0.2f, 0.2f, 0.35f}, {0.2f, 0.8f, 0.3f, 0.25f},
+                           {0.2f, 0.4f, 0.9f, 0.45f}, {0.9f, 0.8f, 0.2f, 0.3f},
+                           {0.7f, 0.3f, 0.8f, 0.4f},  {0.3f, 0.8f, 0.8f, 0.2f}};
+    for (const vec4& tint : tints) {
+        scene::Material pane = material("pane", tint);
+        pane.alpha_mode = scene::AlphaMode::blend;
+        pane.double_sided = true;
+        s.materials.push_back(pane);
+    }
+
+    scene::Mesh cards{"leaf cards", {}};
+    for (int row = 0; row < 6; ++row)
+        for (int col = 0; col < 12; ++col) {
+            const float x = -2.2f + 0.4f * float(col) + 0.2f * float(row % 2);
+            const float z = 0.9f - 0.45f * float(row);
+            cards.primitives.push_back(card(x - 0.22f, x + 0.22f, -1.2f, -0.45f, z, leaf_material));
+        }
+    scene::Primitive floor = card(-3.0f, 3.0f, -1.6f, 1.6f, 0.0f, floor_material);
+    // Into the plane y = -1.2, still counter-clockwise seen from above.
+    for (vec3& v : floor.positions) v = vec3(v.x, -1.2f, -v.y - 0.5f);
+    floor.normals.assign(4, vec3(0.0f, 1.0f, 0.0f));
+    cards.primitives.push_back(std::move(floor));
+    scene::Mesh panes{"panes", {}};
+    for (int i = 0; i < 6; ++i) {
+        const float x = -1.9f + 0.65f * float(i);
+        panes.primitives.push_back(card(x - 0.45f, x + 0.45f, -1.0f + 0.1f * float(i % 3), 0.9f,
+                                        1.1f - 0.3f * float(i), first_pane + i));
+    }
+    s.meshes.push_back(std::move(cards));
+    s.meshes.push_back(std::move(panes));
+    s.instances.push_back({int(s.meshes.size()) - 2, mat4::identity(), "leaf cards and floor"});
+    s.instances.push_back({int(s.meshes.size()) - 1, mat4::identity(), "panes"});
+    return s;
+}
+
 // Smooth value noise in [0, 1): a lattice of hashed values every `cell` texels, blended with
 // smoothstep weights, over `octaves` halving cells. Wraps at `size` (a multiple of `cell`).
 float value_noise(int x, int y, int size, int cell, int octaves, uint32_t seed) {
@@ -477,6 +559,8 @@ int main(int argc, char** argv) {
         s = fill_layers(a.layers, aspect);
     else if (a.kind == "lines")
         s = wireframe_sphere(a.lines, aspect);
+    else if (a.kind == "alpha")
+        s = alpha_scene(a.lines, aspect);
     else if (a.kind == "textured")
         s = textured_sphere(a.triangles_given ? a.triangles : 500'000, a.texture_size);
     else
