@@ -246,6 +246,19 @@ def gltf_seeds():
                     {"mesh": 0, "translation": [3, 0, 0]}]
     doc["meshes"].append({"primitives": [{"attributes": {"POSITION": 0}, "mode": 1}]})
     put("fuzz_gltf", "hierarchy.gltf", dump(doc))
+    # Contract v2's alpha modes and KHR_texture_transform: the quad cut out (MASK) with its
+    # texture transformed, and again blended (BLEND) in front of it.
+    doc = textured_quad_doc(data_uri(textured_quad_bin()),
+                            {"uri": data_uri(tex, "image/png"), "name": "grad"})
+    doc["extensionsUsed"] = ["KHR_texture_transform"]
+    doc["materials"][0]["alphaMode"] = "MASK"
+    doc["materials"][0]["alphaCutoff"] = 0.3
+    doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {
+        "KHR_texture_transform": {"offset": [0.25, -0.5], "rotation": 0.7, "scale": [2, 0.5]}}
+    doc["materials"].append({"alphaMode": "BLEND",
+                             "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 1, 0.5]}})
+    doc["meshes"][0]["primitives"].append(dict(doc["meshes"][0]["primitives"][0], material=1))
+    put("fuzz_gltf", "alpha_modes_texture_transform.gltf", dump(doc))
 
 
 # ----------------------------------------------------------------------------------------------
