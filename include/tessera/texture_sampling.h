@@ -131,7 +131,7 @@ struct AxisTaps {
 };
 
 template <int N>
-inline AxisTaps<N> bilinear_axis(Float<N> coord, Wrap mode, int size) {
+[[gnu::always_inline]] inline AxisTaps<N> bilinear_axis(Float<N> coord, Wrap mode, int size) {
     using I = Int<N>;
     const Float<N> s = clamp_coord(coord * Float<N>(float(size)) - Float<N>(0.5f));
     const Float<N> fs = floor(s);
@@ -210,7 +210,7 @@ inline Vec4<Float<N>> nearest_raw(const TextureLevel& level, const Sampler& s,
 }
 
 template <int N, TextureFormat kFormat>
-inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level, const Sampler& s,
+[[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level, const Sampler& s,
                                    const Vec2<Float<N>>& uv) {
     using I = Int<N>;
     const AxisTaps<N> tx = bilinear_axis(uv.x, s.wrap_u, level.width);
@@ -277,7 +277,7 @@ inline Vec4<Float<N>> trilinear_raw(const TextureView& t, int level_count, const
 }
 
 template <int N, TextureFormat kFormat>
-inline Vec4<Float<N>> sample_format(const TextureView& t, int level_count, const Sampler& s,
+[[gnu::always_inline]] inline Vec4<Float<N>> sample_format(const TextureView& t, int level_count, const Sampler& s,
                                     const Vec2<Float<N>>& uv, Float<N> lod) {
     switch (s.filter) {
         case Filter::nearest:
