@@ -24,20 +24,14 @@ struct Frame {
 };
 
 Frame render(const scene::Scene& s, const RenderSettings& settings, bool fast = true) {
-    auto r = render::SceneRenderer::create(s, settings);
-    EXPECT_TRUE(r.ok()) << r.status().message();
-    if (!r.ok()) return {};
-    auto pipeline = Pipeline::create({2, 64, 0});
-    EXPECT_TRUE(pipeline.ok());
-    auto stats = r->render(fast ? &pipeline.value() : nullptr);
-    EXPECT_TRUE(stats.ok()) << stats.status().message();
+    const std::optional<render::SceneRenderer> r = draw_frame(s, settings, fast);
+    if (!r) return {};
     Frame f{r->color(), {}};
-    if (!r->shadow_map().empty()) {
-        f.shadow_map =
-            DepthImage::create(r->shadow_map().width(), r->shadow_map().height()).value();
-        for (int y = 0; y < f.shadow_map.height(); ++y)
-            for (int x = 0; x < f.shadow_map.width(); ++x)
-                f.shadow_map.at(x, y) = r->shadow_map().at(x, y);
+    const DepthImage& map = r->shadow_map();
+    if (!map.empty()) {
+        f.shadow_map = DepthImage::create(map.width(), map.height()).value();
+        for (int y = 0; y < map.height(); ++y)
+            for (int x = 0; x < map.width(); ++x) f.shadow_map.at(x, y) = map.at(x, y);
     }
     return f;
 }

@@ -49,17 +49,6 @@ RenderSettings settings(Shading shading) {
     return s;
 }
 
-ColorImage render(const scene::Scene& s, const RenderSettings& settings) {
-    auto r = render::SceneRenderer::create(s, settings);
-    EXPECT_TRUE(r.ok()) << r.status().message();
-    if (!r.ok()) return {};
-    auto pipeline = Pipeline::create({2, 64, 0});
-    EXPECT_TRUE(pipeline.ok());
-    auto stats = r->render(&pipeline.value());
-    EXPECT_TRUE(stats.ok()) << stats.status().message();
-    return r->color();
-}
-
 int differences(const ColorImage& a, const ColorImage& b) {
     if (a.width() != b.width() || a.height() != b.height()) return -1;
     int n = 0;
@@ -80,7 +69,7 @@ void expect_drawn(const ColorImage& image) {
 
 TEST(ExtremeScale, PowerOfTwoScalesDrawTheUnitScenesPicture) {
     for (Shading shading : {Shading::lit, Shading::normal, Shading::depth}) {
-        const ColorImage unit = render(card_and_floor(1.0f, false), settings(shading));
+        const ColorImage unit = draw_picture(card_and_floor(1.0f, false), settings(shading));
         expect_drawn(unit);
         for (float scale : {0x1p-100f, 0x1p-45f, 0x1p45f, 0x1p100f})
             for (bool in_positions : {false, true}) {
@@ -88,22 +77,23 @@ TEST(ExtremeScale, PowerOfTwoScalesDrawTheUnitScenesPicture) {
                              << "scale " << scale
                              << (in_positions ? " in positions" : " in the world matrix")
                              << ", shading " << int(shading));
-                EXPECT_EQ(differences(
-                              render(card_and_floor(scale, in_positions), settings(shading)), unit),
-                          0);
+                EXPECT_EQ(
+                    differences(
+                        draw_picture(card_and_floor(scale, in_positions), settings(shading)), unit),
+                    0);
             }
     }
 }
 
 TEST(ExtremeScale, ScenesOf1e30And1eMinus30DrawThePictureThatExists) {
-    const ColorImage unit = render(card_and_floor(1.0f, false), settings(Shading::lit));
+    const ColorImage unit = draw_picture(card_and_floor(1.0f, false), settings(Shading::lit));
     for (float scale : {1e30f, 1e-30f, 1e36f})
         for (bool in_positions : {false, true}) {
             SCOPED_TRACE(testing::Message()
                          << "scale " << scale
                          << (in_positions ? " in positions" : " in the world matrix"));
             const int d = differences(
-                render(card_and_floor(scale, in_positions), settings(Shading::lit)), unit);
+                draw_picture(card_and_floor(scale, in_positions), settings(Shading::lit)), unit);
             EXPECT_GE(d, 0);
             EXPECT_LE(d, 96 * 72 / 100) << "more than 1% of the pixels differ";
         }
@@ -116,7 +106,7 @@ TEST(ExtremeScale, ADenormalSceneIsDrawn) {
     EXPECT_EQ(render::render_scale_for_radius(1e-44), 0x1p127f);
     const render::FlatScene flat = render::flatten_scene(s);
     EXPECT_TRUE(std::isfinite(flat.bounds.render_scale));
-    expect_drawn(render(s, settings(Shading::unlit)));
+    expect_drawn(draw_picture(s, settings(Shading::unlit)));
 }
 
 // Explicit camera options are world units: scaled with the scene, the picture stays.
@@ -126,14 +116,14 @@ TEST(ExtremeScale, ExplicitCameraOptionsScaleWithTheScene) {
     s.camera.target = vec3(0.0f, 0.0f, 0.2f);
     s.camera.near_z = 1.0f;
     s.camera.far_z = 8.0f;
-    const ColorImage unit = render(card_and_floor(1.0f, false), s);
+    const ColorImage unit = draw_picture(card_and_floor(1.0f, false), s);
     expect_drawn(unit);
     constexpr float k = 0x1p100f;
     s.camera.eye = *s.camera.eye * k;
     s.camera.target = *s.camera.target * k;
     s.camera.near_z = *s.camera.near_z * k;
     s.camera.far_z = *s.camera.far_z * k;
-    EXPECT_EQ(differences(render(card_and_floor(k, true), s), unit), 0);
+    EXPECT_EQ(differences(draw_picture(card_and_floor(k, true), s), unit), 0);
 }
 
 // A resize keeps the render-space projection.
@@ -147,7 +137,7 @@ TEST(ExtremeScale, ResizeKeepsTheScale) {
     RenderSettings small = settings(Shading::lit);
     small.width = 64;
     small.height = 40;
-    const ColorImage unit = render(card_and_floor(1.0f, false), small);
+    const ColorImage unit = draw_picture(card_and_floor(1.0f, false), small);
     expect_drawn(unit);
     EXPECT_EQ(differences(r->color(), unit), 0);
 }

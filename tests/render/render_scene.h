@@ -1,6 +1,11 @@
 // Small scenes for the renderer tests, built by hand.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <utility>
+
 #include "render/scene_renderer.h"
 #include "scene/scene.h"
 
@@ -54,6 +59,31 @@ inline render::RenderSettings front_view(render::Shading shading, int size = 64)
     s.camera.target = vec3(0.0f, 0.0f, 0.0f);
     s.shadow_map_size = 0;
     return s;
+}
+
+// One frame of `s` drawn by the fast pipeline (2 threads, batches of 64) or, with fast = false,
+// the reference one: the renderer, which holds the picture and the shadow map; none (and a test
+// failure) when making or drawing it fails.
+inline std::optional<render::SceneRenderer> draw_frame(const scene::Scene& s,
+                                                       const render::RenderSettings& settings,
+                                                       bool fast = true) {
+    Result<render::SceneRenderer> r = render::SceneRenderer::create(s, settings);
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    if (!r.ok()) return std::nullopt;
+    Result<Pipeline> pipeline = Pipeline::create({2, 64, 0});
+    EXPECT_TRUE(pipeline.ok()) << pipeline.status().message();
+    if (!pipeline.ok()) return std::nullopt;
+    Result<render::FrameStats> stats = r->render(fast ? &pipeline.value() : nullptr);
+    EXPECT_TRUE(stats.ok()) << stats.status().message();
+    if (!stats.ok()) return std::nullopt;
+    return std::move(r.value());
+}
+
+// The picture of draw_frame (empty when it failed).
+inline ColorImage draw_picture(const scene::Scene& s, const render::RenderSettings& settings,
+                               bool fast = true) {
+    const std::optional<render::SceneRenderer> r = draw_frame(s, settings, fast);
+    return r ? r->color() : ColorImage{};
 }
 
 inline uint8_t to_byte(double c) { return uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }

@@ -22,17 +22,6 @@ double window_coordinate(double v) {
     return (v * cot / 5.0 * 0.5 + 0.5) * kSize;
 }
 
-ColorImage render(const scene::Scene& s, const RenderSettings& settings, bool fast = true) {
-    auto r = render::SceneRenderer::create(s, settings);
-    EXPECT_TRUE(r.ok()) << r.status().message();
-    if (!r.ok()) return {};
-    auto pipeline = Pipeline::create({2, 64, 0});
-    EXPECT_TRUE(pipeline.ok());
-    auto stats = r->render(fast ? &pipeline.value() : nullptr);
-    EXPECT_TRUE(stats.ok()) << stats.status().message();
-    return r->color();
-}
-
 Rgba8 background() { return {to_byte(0.1), to_byte(0.1), to_byte(0.12), 255}; }
 
 // Covered pixels of the square [-1, 1]^2 at z = 0 and their colour; the rest is background.
@@ -50,30 +39,31 @@ int count_mismatches(const ColorImage& image, Rgba8 inside) {
 TEST(SceneRenderer, UnlitSquareCoversItsProjection) {
     const vec3 rgb(0.25f, 0.5f, 0.75f);
     const scene::Scene s = scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain(rgb)});
-    const ColorImage image = render(s, front_view(Shading::unlit, kSize));
+    const ColorImage image = draw_picture(s, front_view(Shading::unlit, kSize));
     EXPECT_EQ(count_mismatches(image, {to_byte(0.25), to_byte(0.5), to_byte(0.75), 255}), 0);
     // The reference pipeline draws the same picture.
-    const ColorImage reference = render(s, front_view(Shading::unlit, kSize), false);
+    const ColorImage reference = draw_picture(s, front_view(Shading::unlit, kSize), false);
     EXPECT_EQ(count_mismatches(reference, {to_byte(0.25), to_byte(0.5), to_byte(0.75), 255}), 0);
 }
 
 TEST(SceneRenderer, BackFacesAreCulledUnlessDoubleSidedOrCullingIsOff) {
     const Rgba8 red{255, 0, 0, 255};
     const scene::Scene back = scene_of({rectangle(-1, 1, -1, 1, 0, 0, true)}, {plain({1, 0, 0})});
-    EXPECT_EQ(count_mismatches(render(back, front_view(Shading::unlit, kSize)), background()), 0);
+    EXPECT_EQ(count_mismatches(draw_picture(back, front_view(Shading::unlit, kSize)), background()),
+              0);
 
     RenderSettings no_cull = front_view(Shading::unlit, kSize);
     no_cull.cull_back_faces = false;
-    EXPECT_EQ(count_mismatches(render(back, no_cull), red), 0);
+    EXPECT_EQ(count_mismatches(draw_picture(back, no_cull), red), 0);
 
     const scene::Scene two_sided =
         scene_of({rectangle(-1, 1, -1, 1, 0, 0, true)}, {plain({1, 0, 0}, true)});
-    EXPECT_EQ(count_mismatches(render(two_sided, front_view(Shading::unlit, kSize)), red), 0);
+    EXPECT_EQ(count_mismatches(draw_picture(two_sided, front_view(Shading::unlit, kSize)), red), 0);
 
     // A mirrored instance of a front face stays a front face (its winding is reversed).
     const scene::Scene mirrored =
         scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain({1, 0, 0})}, mat4::scale({-1, 1, 1}));
-    EXPECT_EQ(count_mismatches(render(mirrored, front_view(Shading::unlit, kSize)), red), 0);
+    EXPECT_EQ(count_mismatches(draw_picture(mirrored, front_view(Shading::unlit, kSize)), red), 0);
 }
 
 TEST(SceneRenderer, TextureVertexColourAndFactorMultiply) {
@@ -85,14 +75,14 @@ TEST(SceneRenderer, TextureVertexColourAndFactorMultiply) {
     s.images.push_back(std::move(image));
     s.materials[0].base_color_image = 0;
     const uint8_t blue = to_byte(double(102 / 255.0f));
-    EXPECT_EQ(count_mismatches(render(s, front_view(Shading::unlit, kSize)),
+    EXPECT_EQ(count_mismatches(draw_picture(s, front_view(Shading::unlit, kSize)),
                                {to_byte(0.5), to_byte(0.5), blue, 255}),
               0);
 }
 
 TEST(SceneRenderer, NormalShadingShowsTheWorldNormal) {
     const scene::Scene s = scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain({1, 1, 1})});
-    EXPECT_EQ(count_mismatches(render(s, front_view(Shading::normal, kSize)),
+    EXPECT_EQ(count_mismatches(draw_picture(s, front_view(Shading::normal, kSize)),
                                {to_byte(0.5), to_byte(0.5), to_byte(1.0), 255}),
               0);
 }
@@ -105,7 +95,7 @@ TEST(SceneRenderer, DepthShadingShowsWindowDepth) {
     const double n = 1.0, f = 10.0, d = 5.0;
     const double z_ndc = (f + n) / (f - n) - 2.0 * f * n / ((f - n) * d);
     const uint8_t z = to_byte(z_ndc * 0.5 + 0.5);
-    EXPECT_EQ(count_mismatches(render(s, settings), {z, z, z, 255}), 0);
+    EXPECT_EQ(count_mismatches(draw_picture(s, settings), {z, z, z, 255}), 0);
 }
 
 // Lit, with the light straight along -z: N.L = 1 and, at the centre, N.H = 1.
@@ -113,7 +103,7 @@ TEST(SceneRenderer, LitShadingFollowsTheContractFormula) {
     RenderSettings settings = front_view(Shading::lit, kSize);
     settings.light_dir = vec3(0.0f, 0.0f, -2.0f);
     const scene::Scene s = scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain({0.5f, 0.25f, 0})});
-    const ColorImage image = render(s, settings);
+    const ColorImage image = draw_picture(s, settings);
     // At the pixel whose centre is nearest the axis, P is off-axis by half a pixel.
     const int c = kSize / 2;
     const double pixel = 2.0 / (window_coordinate(1.0) - window_coordinate(-1.0));
@@ -129,7 +119,7 @@ TEST(SceneRenderer, LitShadingFollowsTheContractFormula) {
 
     // Light from behind the surface: only the ambient term.
     settings.light_dir = vec3(0.0f, 0.0f, 1.0f);
-    const Rgba8 dark = render(s, settings).at(c, c);
+    const Rgba8 dark = draw_picture(s, settings).at(c, c);
     EXPECT_EQ(dark.r, to_byte(0.5 * 0.2));
     EXPECT_EQ(dark.g, to_byte(0.25 * 0.2));
     EXPECT_EQ(dark.b, 0);
@@ -147,8 +137,8 @@ TEST(SceneRenderer, ShadowMapDarkensWhatTheCardHides) {
     const scene::Scene s = scene_of(
         {rectangle(-2, 2, -2, 2, 0, 0), rectangle(-card, card, card_y0, card_y0 + 2 * card, 1, 1)},
         {plain({1, 1, 1}), plain({0, 0, 1})});
-    const ColorImage image = render(s, settings);
-    const ColorImage reference = render(s, settings, false);
+    const ColorImage image = draw_picture(s, settings);
+    const ColorImage reference = draw_picture(s, settings, false);
 
     const double cot = 1.0 / std::tan(22.5 * kPi / 180.0);
     int shadowed = 0, lit = 0, wrong = 0, differs_from_reference = 0;

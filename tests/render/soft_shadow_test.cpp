@@ -17,17 +17,6 @@ using render::Shading;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kImage = 96;
 
-ColorImage render(const scene::Scene& s, const RenderSettings& settings, bool fast) {
-    auto r = render::SceneRenderer::create(s, settings);
-    EXPECT_TRUE(r.ok()) << r.status().message();
-    if (!r.ok()) return {};
-    auto pipeline = Pipeline::create({2, 64, 0});
-    EXPECT_TRUE(pipeline.ok());
-    auto stats = r->render(fast ? &pipeline.value() : nullptr);
-    EXPECT_TRUE(stats.ok()) << stats.status().message();
-    return r->color();
-}
-
 // Where the eye ray through pixel (x, y) of front_view meets the plane z = `z`.
 void ray_at(int x, int y, double z, double& px, double& py) {
     const double cot = 1.0 / std::tan(22.5 * kPi / 180.0);
@@ -75,8 +64,8 @@ TEST(SoftShadows, TheFilterCountsTheLitTexelsAroundEachPoint) {
         ASSERT_GT(std::fabs(std::fabs(c) - 1.0), 1e-3);
     }
 
-    const ColorImage image = render(s, settings, true);
-    const ColorImage reference = render(s, settings, false);
+    const ColorImage image = draw_picture(s, settings, true);
+    const ColorImage reference = draw_picture(s, settings, false);
     const double l[3] = {0.0, 0.0, 1.0};
     int checked = 0, penumbra = 0, wrong = 0, differs_from_reference = 0;
     for (int y = 0; y < kImage; ++y)
@@ -128,7 +117,7 @@ TEST(SoftShadows, AGrazingLightLeavesNoAcne) {
     settings.light_dir = vec3(-1.0f, 0.0f, -0.105f);
     const double norm = std::sqrt(1.0 + 0.105 * 0.105);
     const double l[3] = {1.0 / norm, 0.0, 0.105 / norm};
-    const ColorImage image = render(s, settings, true);
+    const ColorImage image = draw_picture(s, settings, true);
     int checked = 0, wrong = 0;
     for (int y = 0; y < kImage; ++y)
         for (int x = 0; x < kImage; ++x) {

@@ -71,6 +71,16 @@ void put_base_varyings(const RenderVertex& v, std::array<float, K>& out, size_t 
     for (int i = 0; i < base_varying_count<kSource>; ++i) out[at + size_t(i)] = values[i];
 }
 
+// The clip position and, with kAlpha, the varyings BaseColor::alpha_at reads at 0 and 2: uv
+// and COLOR_0.a.
+template <bool kAlpha>
+VertexOutput<kAlpha ? 3 : 0> position_and_alpha(const mat4& view_projection,
+                                                const RenderVertex& v) {
+    VertexOutput<kAlpha ? 3 : 0> o{view_projection * vec4(v.position, 1.0f)};
+    if constexpr (kAlpha) o.varyings = {v.uv.x, v.uv.y, v.color.w};
+    return o;
+}
+
 // The shadow pass: depth only; with kAlphaTested (MASK materials) the fragments the main pass
 // discards are discarded here too, from uv and COLOR_0.a.
 template <bool kAlphaTested>
@@ -81,9 +91,7 @@ struct DepthOnlyShader {
     BaseColor base;
 
     VertexOutput<varying_count> vertex(const Vertex& v) const {
-        VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
-        if constexpr (kAlphaTested) o.varyings = {v.uv.x, v.uv.y, v.color.w};
-        return o;
+        return position_and_alpha<kAlphaTested>(view_projection, v);
     }
     template <int N>
     void fragment(const FragmentInput<N, varying_count>& in, FragmentOutput<N>& out) const {
@@ -149,9 +157,7 @@ struct DepthShader {
     BaseColor base;
 
     VertexOutput<varying_count> vertex(const Vertex& v) const {
-        VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
-        if constexpr (kAlpha) o.varyings = {v.uv.x, v.uv.y, v.color.w};
-        return o;
+        return position_and_alpha<kAlpha>(view_projection, v);
     }
     template <int N>
     void fragment(const FragmentInput<N, varying_count>& in, FragmentOutput<N>& out) const {
