@@ -72,6 +72,8 @@ mkdir -p "$scenes"
     "$scene_tool" small-triangles --triangles 1000000 --size 1920x1080 "$scenes/small-triangles.glb" >&2
 [ -f "$scenes/fill.glb" ] ||
     "$scene_tool" fill --layers 64 --size 3840x2160 "$scenes/fill.glb" >&2
+[ -f "$scenes/fill-blended.glb" ] ||
+    "$scene_tool" fill --layers 64 --blend --size 3840x2160 "$scenes/fill-blended.glb" >&2
 [ -f "$scenes/lines.glb" ] ||
     "$scene_tool" lines --lines 10000 --size 1920x1080 "$scenes/lines.glb" >&2
 [ -f "$scenes/alpha.glb" ] ||
@@ -87,6 +89,7 @@ else
 fi
 args+=(--scene "small-triangles=$scenes/small-triangles.glb,1920x1080,$f_small")
 args+=(--scene "fill-64=$scenes/fill.glb,3840x2160,$f_fill")
+args+=(--scene "fill-64-blended=$scenes/fill-blended.glb,3840x2160,$f_fill")
 args+=(--scene "lines-10k=$scenes/lines.glb,1920x1080,$f_demo")
 args+=(--scene "alpha-and-lines=$scenes/alpha.glb,1920x1080,$f_demo")
 

@@ -4,9 +4,10 @@
 //   small-triangles --triangles N   a finely tessellated wavy surface filling the view: most
 //                                   triangles cover under 4 pixels (the vertex, setup and
 //                                   binning stages dominate)
-//   fill --layers K                 K screen-filling quads, drawn back to front so that every
+//   fill --layers K [--blend]       K screen-filling quads, drawn back to front so that every
 //                                   layer passes the depth test: overdraw K (the fragment stage
-//                                   dominates)
+//                                   dominates); with --blend a BLEND material of alpha 0.5, so
+//                                   that every layer is blended over the ones behind it
 //   triangles --triangles N         a UV sphere of about N triangles whose screen coverage does
 //                                   not depend on N (the triangle-count scaling curve)
 //   textured --triangles N --texture-size T
@@ -50,6 +51,7 @@ struct Args {
     long long triangles = 1'000'000;
     long long lines = 10'000;
     int layers = 64;
+    bool blend = false;  // fill: the layers' material is BLEND with alpha 0.5
     int width = 1920, height = 1080;
     int texture_size = 4096;
     bool triangles_given = false;
@@ -59,7 +61,7 @@ struct Args {
     std::fprintf(stderr,
                  "tessera-bench-scene: %s\n"
                  "usage: tessera-bench-scene small-triangles [--triangles N] OUT.glb\n"
-                 "       tessera-bench-scene fill [--layers K] OUT.glb\n"
+                 "       tessera-bench-scene fill [--layers K] [--blend] OUT.glb\n"
                  "       tessera-bench-scene triangles [--triangles N] OUT.glb\n"
                  "       tessera-bench-scene textured [--triangles N] [--texture-size T] OUT.glb\n"
                  "       tessera-bench-scene lines [--lines N] OUT.glb\n"
@@ -90,6 +92,8 @@ Args parse(int argc, char** argv) {
             a.texture_size = std::atoi(next());
         } else if (arg == "--layers") {
             a.layers = std::atoi(next());
+        } else if (arg == "--blend") {
+            a.blend = true;
         } else if (arg == "--size") {
             if (std::sscanf(next(), "%dx%d", &a.width, &a.height) != 2) usage("bad --size");
         } else if (!arg.empty() && arg[0] == '-') {
@@ -179,7 +183,7 @@ scene::Scene wavy_surface(long long triangles, float aspect) {
 
 // K quads at distances from the camera of 2 + 0.5 (K - 1) (drawn first) down to 2 (drawn
 // last), each 10% larger than the view there: every layer covers every pixel and passes LESS.
-scene::Scene fill_layers(int layers, float aspect) {
+scene::Scene fill_layers(int layers, bool blend, float aspect) {
     const float distance = 10.0f, step = 0.5f, closest = 2.0f;
     scene::Primitive p;
     for (int k = 0; k < layers; ++k) {
@@ -200,7 +204,8 @@ scene::Scene fill_layers(int layers, float aspect) {
     }
     p.material = 0;
     scene::Scene s;
-    s.materials.push_back(material("layers", {1.0f, 1.0f, 1.0f, 1.0f}));
+    s.materials.push_back(material("layers", {1.0f, 1.0f, 1.0f, blend ? 0.5f : 1.0f}));
+    if (blend) s.materials.back().alpha_mode = scene::AlphaMode::blend;
     s.meshes.push_back({"fill layers", {std::move(p)}});
     s.instances.push_back({0, mat4::identity(), "fill layers"});
     const float farthest = closest + step * float(layers - 1);
@@ -556,7 +561,7 @@ int main(int argc, char** argv) {
     if (a.kind == "small-triangles")
         s = wavy_surface(a.triangles, aspect);
     else if (a.kind == "fill")
-        s = fill_layers(a.layers, aspect);
+        s = fill_layers(a.layers, a.blend, aspect);
     else if (a.kind == "lines")
         s = wireframe_sphere(a.lines, aspect);
     else if (a.kind == "alpha")
