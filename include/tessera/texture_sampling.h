@@ -210,8 +210,9 @@ inline Vec4<Float<N>> nearest_raw(const TextureLevel& level, const Sampler& s,
 }
 
 template <int N, TextureFormat kFormat>
-[[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level, const Sampler& s,
-                                   const Vec2<Float<N>>& uv) {
+[[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level,
+                                                          const Sampler& s,
+                                                          const Vec2<Float<N>>& uv) {
     using I = Int<N>;
     const AxisTaps<N> tx = bilinear_axis(uv.x, s.wrap_u, level.width);
     const AxisTaps<N> ty = bilinear_axis(uv.y, s.wrap_v, level.height);
@@ -277,8 +278,9 @@ inline Vec4<Float<N>> trilinear_raw(const TextureView& t, int level_count, const
 }
 
 template <int N, TextureFormat kFormat>
-[[gnu::always_inline]] inline Vec4<Float<N>> sample_format(const TextureView& t, int level_count, const Sampler& s,
-                                    const Vec2<Float<N>>& uv, Float<N> lod) {
+[[gnu::always_inline]] inline Vec4<Float<N>> sample_format(const TextureView& t, int level_count,
+                                                           const Sampler& s,
+                                                           const Vec2<Float<N>>& uv, Float<N> lod) {
     switch (s.filter) {
         case Filter::nearest:
             return finish<N, kFormat>(nearest_raw<N, kFormat>(t.levels[0], s, uv));
