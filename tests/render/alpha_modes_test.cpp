@@ -36,13 +36,6 @@ Frame render(const scene::Scene& s, const RenderSettings& settings, bool fast = 
     return f;
 }
 
-// Where the eye ray of front_view through pixel (x, y) of a size x size image meets z = `z`.
-vec2 ray_at(int x, int y, double z, int size = kSize) {
-    const double cot = 1.0 / std::tan(22.5 * kPi / 180.0), half = size / 2.0;
-    const double dx = ((x + 0.5) / half - 1.0) / cot, dy = (1.0 - (y + 0.5) / half) / cot;
-    return vec2(float((5.0 - z) * dx), float((5.0 - z) * dy));
-}
-
 Rgba8 background() { return {to_byte(0.1), to_byte(0.1), to_byte(0.12), 255}; }
 
 // The square [-1, 1]^2 at z = 0 with COLOR_0 alpha 0 on its left side and 1 on its right, so
@@ -71,7 +64,7 @@ TEST(AlphaModes, MaskDiscardsBelowTheCutoffInEveryShadingMode) {
                 int kept = 0, wrong = 0;
                 for (int y = 0; y < kSize; ++y)
                     for (int x = 0; x < kSize; ++x) {
-                        const vec2 p = ray_at(x, y, 0.0);
+                        const PlanePoint p = front_view_hit(x, y, 0.0, kSize);
                         const bool inside = std::fabs(p.x) < 1.0f && std::fabs(p.y) < 1.0f;
                         const double a = (p.x + 1.0) / 2.0;
                         if (inside && std::fabs(a - cutoff) < 1e-4) continue;
@@ -120,10 +113,11 @@ TEST(AlphaModes, BlendedDrawsComeLastInSceneOrderWithoutDepthWrites) {
         int checked = 0, wrong = 0;
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) {
-                const vec2 far = ray_at(x, y, -0.5), at_a = ray_at(x, y, 0.0),
-                           at_b = ray_at(x, y, 0.25);
-                const auto clear_of = [](float v, float edge) {
-                    return std::fabs(v - edge) > 0.05f;
+                const PlanePoint far = front_view_hit(x, y, -0.5, kSize),
+                                 at_a = front_view_hit(x, y, 0.0, kSize),
+                                 at_b = front_view_hit(x, y, 0.25, kSize);
+                const auto clear_of = [](double v, double edge) {
+                    return std::fabs(v - edge) > 0.05;
                 };
                 if (!clear_of(std::fabs(far.x), 1) || !clear_of(std::fabs(far.y), 1) ||
                     !clear_of(at_a.x, 0.5f) || !clear_of(at_b.x, -0.5f) ||
@@ -160,7 +154,8 @@ TEST(AlphaModes, MaskCutsOutTheShadowAndBlendCastsNone) {
         const double n_dot_l = std::sqrt(0.5);
         for (int y = 0; y < 96; ++y)
             for (int x = 0; x < 96; ++x) {
-                const vec2 card = ray_at(x, y, 1.0, 96), f = ray_at(x, y, 0.0, 96);
+                const PlanePoint card = front_view_hit(x, y, 1.0, 96),
+                                 f = front_view_hit(x, y, 0.0, 96);
                 if (std::fabs(card.y) < 1 && card.x > -0.05f && card.x < 1) continue;  // kept half
                 if (std::fabs(f.y) > 0.9f) continue;
                 const Rgba8 got = image.at(x, y);
@@ -215,7 +210,7 @@ TEST(TextureTransform, OffsetAndRotationMoveTheTexels) {
         int checked = 0, wrong = 0;
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) {
-                const vec2 p = ray_at(x, y, 0.0);
+                const PlanePoint p = front_view_hit(x, y, 0.0, kSize);
                 if (std::fabs(p.x) > 0.95f || std::fabs(p.y) > 0.95f) continue;
                 // The square's u = (x + 1) / 2 and v = (1 - y) / 2 (v = 0 on its top side).
                 const double u = (p.x + 1.0) / 2.0, v = (1.0 - p.y) / 2.0;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <utility>
 
@@ -84,6 +85,17 @@ inline ColorImage draw_picture(const scene::Scene& s, const render::RenderSettin
                                bool fast = true) {
     const std::optional<render::SceneRenderer> r = draw_frame(s, settings, fast);
     return r ? r->color() : ColorImage{};
+}
+
+// Where the eye ray of front_view through the centre of pixel (x, y) of a size x size image
+// meets the plane z = `z`, in double.
+struct PlanePoint {
+    double x, y;
+};
+inline PlanePoint front_view_hit(int x, int y, double z, int size) {
+    const double cot = 1.0 / std::tan(22.5 * 3.14159265358979323846 / 180.0), half = size / 2.0;
+    const double dx = ((x + 0.5) / half - 1.0) / cot, dy = (1.0 - (y + 0.5) / half) / cot;
+    return {(5.0 - z) * dx, (5.0 - z) * dy};
 }
 
 inline uint8_t to_byte(double c) { return uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }

@@ -14,17 +14,7 @@ using namespace render_test;
 using render::RenderSettings;
 using render::Shading;
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kImage = 96;
-
-// Where the eye ray through pixel (x, y) of front_view meets the plane z = `z`.
-void ray_at(int x, int y, double z, double& px, double& py) {
-    const double cot = 1.0 / std::tan(22.5 * kPi / 180.0);
-    const double half = kImage / 2.0;
-    const double dx = ((x + 0.5) / half - 1.0) / cot, dy = (1.0 - (y + 0.5) / half) / cot;
-    px = (5.0 - z) * dx;
-    py = (5.0 - z) * dy;
-}
 
 // The specular term's N.H for the floor point (px, py, 0) with N = (0, 0, 1), light towards `l`.
 double floor_n_dot_h(double px, double py, const double l[3]) {
@@ -71,10 +61,9 @@ TEST(SoftShadows, TheFilterCountsTheLitTexelsAroundEachPoint) {
     for (int y = 0; y < kImage; ++y)
         for (int x = 0; x < kImage; ++x) {
             differs_from_reference += !(image.at(x, y) == reference.at(x, y));
-            double cx, cy, fx, fy;
-            ray_at(x, y, 1.0, cx, cy);
+            const auto [cx, cy] = front_view_hit(x, y, 1.0, kImage);
             if (cx > card_x0 && cx < card_x1 && cy > card_y0 && cy < card_y1) continue;  // card
-            ray_at(x, y, 0.0, fx, fy);
+            const auto [fx, fy] = front_view_hit(x, y, 0.0, kImage);
             if (std::fabs(fx) > 1.95 || std::fabs(fy) > 1.95) continue;  // near the floor's edge
             const double u = (fx / radius * 0.5 + 0.5) * kMap, v = (fy / radius * 0.5 + 0.5) * kMap;
             // Points within a hundredth of a texel of a texel's side may read either texel.
@@ -121,8 +110,7 @@ TEST(SoftShadows, AGrazingLightLeavesNoAcne) {
     int checked = 0, wrong = 0;
     for (int y = 0; y < kImage; ++y)
         for (int x = 0; x < kImage; ++x) {
-            double fx, fy;
-            ray_at(x, y, 0.0, fx, fy);
+            const auto [fx, fy] = front_view_hit(x, y, 0.0, kImage);
             if (std::fabs(fx) > 1.98 || std::fabs(fy) > 1.98) continue;
             const double spec = 0.25 * std::pow(floor_n_dot_h(fx, fy, l), 32);
             const double expected = 255.0 * (0.5 * (0.2 + 0.8 * l[2]) + spec);
