@@ -46,11 +46,34 @@ struct IsaKernels {
         }                                                                     \
     };
 
-// The kernels of the lane width this unit is compiled for (TESSERA_KERNEL_ENTRY, lanes.h).
-#define TESSERA_DEFINE_SHADER_KERNELS(...)                                  \
-    const ::tessera::detail::ShaderKernels&                                 \
-    tessera::detail::IsaKernels<__VA_ARGS__>::TESSERA_KERNEL_ENTRY() {      \
-        static_assert(::tessera::detail::IsaKernels<__VA_ARGS__>::declared, \
-                      "TESSERA_DECLARE_SHADER_KERNELS must come before");   \
-        return ::tessera::detail::kShaderKernels<__VA_ARGS__>;              \
+// The kernels of the lane width this unit is compiled for (TESSERA_KERNEL_ENTRY, lanes.h), and
+// those of the wider entries whose instruction set the build leaves out (TESSERA_SHADER_ISAS,
+// cmake/TesseraShaders.cmake), which then run these.
+#define TESSERA_DEFINE_SHADER_KERNELS(...)                                 \
+    TESSERA_DEFINE_SHADER_KERNELS_ENTRY(TESSERA_KERNEL_ENTRY, __VA_ARGS__) \
+    TESSERA_ALSO_FOR_LANES4(__VA_ARGS__)                                   \
+    TESSERA_ALSO_FOR_LANES8(__VA_ARGS__)                                   \
+    TESSERA_ALSO_FOR_LANES16(__VA_ARGS__)
+
+#define TESSERA_DEFINE_SHADER_KERNELS_ENTRY(entry, ...)                                         \
+    const ::tessera::detail::ShaderKernels& tessera::detail::IsaKernels<__VA_ARGS__>::entry() { \
+        static_assert(::tessera::detail::IsaKernels<__VA_ARGS__>::declared,                     \
+                      "TESSERA_DECLARE_SHADER_KERNELS must come before");                       \
+        return ::tessera::detail::kShaderKernels<__VA_ARGS__>;                                  \
     }
+
+#ifdef TESSERA_KERNELS_ALSO_FOR_LANES4
+#define TESSERA_ALSO_FOR_LANES4(...) TESSERA_DEFINE_SHADER_KERNELS_ENTRY(lanes4, __VA_ARGS__)
+#else
+#define TESSERA_ALSO_FOR_LANES4(...)
+#endif
+#ifdef TESSERA_KERNELS_ALSO_FOR_LANES8
+#define TESSERA_ALSO_FOR_LANES8(...) TESSERA_DEFINE_SHADER_KERNELS_ENTRY(lanes8, __VA_ARGS__)
+#else
+#define TESSERA_ALSO_FOR_LANES8(...)
+#endif
+#ifdef TESSERA_KERNELS_ALSO_FOR_LANES16
+#define TESSERA_ALSO_FOR_LANES16(...) TESSERA_DEFINE_SHADER_KERNELS_ENTRY(lanes16, __VA_ARGS__)
+#else
+#define TESSERA_ALSO_FOR_LANES16(...)
+#endif

@@ -9,13 +9,18 @@ asan_build=build/asan
 asan_packages=(cmake make clang-14 libclang-rt-14-dev libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev
     libtinyobjloader-dev)
 
+# The tools' shader kernels for two instruction sets, not four (cmake/TesseraShaders.cmake): what
+# the sanitizers check is the same code at every width, and those compiles were a third of this
+# build. The library's own kernels and the tests' shaders keep every width.
+shader_isas=(-DTESSERA_SHADER_ISAS="scalar;avx2")
+
 configure_asan_build() {
     local flags="-O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=address,undefined"
     flags+=" -fno-sanitize-recover=undefined -fsanitize=fuzzer-no-link"
     CC=clang-14 CXX=clang++-14 cmake -S . -B "$asan_build" -DCMAKE_BUILD_TYPE=None \
         -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
         -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-        -DTESSERA_WERROR=ON -DTESSERA_BUILD_FUZZERS=ON "$@" >/dev/null
+        -DTESSERA_WERROR=ON -DTESSERA_BUILD_FUZZERS=ON "${shader_isas[@]}" "$@" >/dev/null
 }
 
 # Any report fails the run; leaks included (scripts/lsan.supp lists system libraries' own).
