@@ -163,13 +163,15 @@ def fmt_ms(v):
 
 
 def parse_scene(spec):
-    """label=PATH,WxH[,FRAMES]; PATH 'demo' is the built-in scene."""
+    """label=PATH,WxH[,FRAMES[,OPTIONS]]; PATH 'demo' is the built-in scene; OPTIONS (such as
+    '--msaa 4') go to both renderers."""
     label, rest = spec.split("=", 1)
     parts = rest.split(",")
     path, size = parts[0], parts[1]
-    frames = int(parts[2]) if len(parts) > 2 else None
+    frames = int(parts[2]) if len(parts) > 2 and parts[2] else None
+    extra = parts[3].split() if len(parts) > 3 else []
     return {"label": label, "path": "" if path == "demo" else path, "size": size,
-            "frames": frames}
+            "frames": frames, "extra": extra}
 
 
 def main():
@@ -178,7 +180,8 @@ def main():
     p.add_argument("--gl", default="", help="tessera-gl-render binary ('' if absent)")
     p.add_argument("--compare", default="", help="tessera-compare-images binary ('' if absent)")
     p.add_argument("--scene", action="append", required=True,
-                   help="label=PATH,WxH[,FRAMES] (PATH 'demo' is the built-in demo)")
+                   help="label=PATH,WxH[,FRAMES[,OPTIONS]] (PATH 'demo' is the built-in demo; "
+                        "OPTIONS are given to both renderers)")
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--frames", type=int, default=10, help="frames per run unless the scene says")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
@@ -208,11 +211,11 @@ def main():
 
         def tessera(r, sc=sc, frames=frames, t_png=t_png):
             return run_renderer(args.tessera, sc["path"], sc["size"], frames, args.threads,
-                                out_png=t_png if r == 0 else None)
+                                extra=sc["extra"], out_png=t_png if r == 0 else None)
 
         def gl(r, sc=sc, frames=frames, g_png=g_png):
             return run_renderer(args.gl, sc["path"], sc["size"], frames, args.threads,
-                                out_png=g_png if r == 0 else None)
+                                extra=sc["extra"], out_png=g_png if r == 0 else None)
 
         configs = [("tessera", tessera)] + ([("llvmpipe", gl)] if have_gl else [])
         if args.contended:

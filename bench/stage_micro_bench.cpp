@@ -145,7 +145,7 @@ class StageRig {
         for (uint32_t i = 0; i < active; ++i) q.queued[q.tiles[i]].store(0);
         q.size.store(0);
         for (size_t i = 0; i < c.faces.size(); ++i)
-            bin_face(c.faces.raster[i], uint32_t(i), context_->grid, c, q, worker());
+            bin_face(c.faces.raster[i], uint32_t(i), context_->grid, 0, c, q, worker());
     }
 
     // Rasterization again of every active tile: coverage masks emptied, bins kept.
@@ -154,9 +154,8 @@ class StageRig {
         worker().coverage.clear();
         const uint32_t active = q.size.load();
         for (uint32_t i = 0; i < active; ++i) q.masks[q.tiles[i]].clear();
-        const PixelRect everything{0, 0, context_->grid.width - 1, context_->grid.height - 1};
         for (uint32_t i = 0; i < active; ++i)
-            rasterize_tile(*context_, q.tiles[i], everything, false, batch(), worker());
+            rasterize_tile(*context_, q.tiles[i], shape_, false, batch(), worker());
     }
 
     // The fragment stage over every active tile (depth LESS with writes, colour writes).

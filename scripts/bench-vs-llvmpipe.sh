@@ -81,6 +81,7 @@ mkdir -p "$scenes"
 
 if [ "$quick" -eq 1 ]; then f_demo=5 f_small=3 f_fill=2; else f_demo=10 f_small=5 f_fill=3; fi
 args=(--scene "demo=$scenes/demo.glb,1920x1080,$f_demo")
+args+=(--scene "demo-msaa4=$scenes/demo.glb,1920x1080,$f_demo,--msaa 4")
 engine=/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb
 if [ -f "$engine" ]; then
     args+=(--scene "2CylinderEngine=$engine,1920x1080,$f_demo")

@@ -97,6 +97,8 @@ GlFrame::~GlFrame() {
     if (main_fbo_) glDeleteFramebuffers(1, &main_fbo_);
     if (color_rb_) glDeleteRenderbuffers(1, &color_rb_);
     if (depth_rb_) glDeleteRenderbuffers(1, &depth_rb_);
+    if (resolve_fbo_) glDeleteFramebuffers(1, &resolve_fbo_);
+    if (resolve_rb_) glDeleteRenderbuffers(1, &resolve_rb_);
     if (shadow_fbo_) glDeleteFramebuffers(1, &shadow_fbo_);
     if (shadow_texture_) glDeleteTextures(1, &shadow_texture_);
 }
@@ -321,20 +323,36 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         b.shadow_program = *p;
     }
 
-    // The main target: RGBA8 colour, 32-bit float depth, no multisampling.
+    // The main target: RGBA8 colour, 32-bit float depth, --msaa samples a pixel (4: resolved
+    // into a one-sample RGBA8 target at the end of each frame).
+    const GLsizei samples = settings.msaa > 1 ? settings.msaa : 0;
     glGenFramebuffers(1, &main_fbo_);
     glGenRenderbuffers(1, &color_rb_);
     glGenRenderbuffers(1, &depth_rb_);
     glBindRenderbuffer(GL_RENDERBUFFER, color_rb_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, settings.width, settings.height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, settings.width,
+                                     settings.height);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_rb_);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, settings.width, settings.height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F,
+                                     settings.width, settings.height);
     glBindRenderbuffer(GL_RENDERBUFFER, 0);
     glBindFramebuffer(GL_FRAMEBUFFER, main_fbo_);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb_);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb_);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         return gl_failure("the RGBA8 + DEPTH_COMPONENT32F framebuffer is not complete");
+    if (samples > 0) {
+        glGenFramebuffers(1, &resolve_fbo_);
+        glGenRenderbuffers(1, &resolve_rb_);
+        glBindRenderbuffer(GL_RENDERBUFFER, resolve_rb_);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, settings.width, settings.height);
+        glBindRenderbuffer(GL_RENDERBUFFER, 0);
+        glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                  resolve_rb_);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            return gl_failure("the resolve framebuffer is not complete");
+    }
 
     // The shadow map: an N x N DEPTH_COMPONENT32F texture read with texelFetch.
     if (shadowed) {
@@ -428,13 +446,20 @@ void GlFrame::render() {
     glBindVertexArray(0);
     glDisable(GL_BLEND);
     glDepthMask(GL_TRUE);
+    if (resolve_fbo_) {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, main_fbo_);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
+        glBlitFramebuffer(0, 0, settings_.width, settings_.height, 0, 0, settings_.width,
+                          settings_.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        glBindFramebuffer(GL_FRAMEBUFFER, main_fbo_);
+    }
 }
 
 Result<ColorImage> GlFrame::read_color() const {
     Result<ColorImage> image = ColorImage::create(settings_.width, settings_.height);
     if (!image.ok()) return image.status();
     std::vector<Rgba8> rows(size_t(settings_.width) * size_t(settings_.height));
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, main_fbo_);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_ ? resolve_fbo_ : main_fbo_);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, settings_.width, settings_.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
     if (glGetError() != GL_NO_ERROR) return gl_failure("glReadPixels failed");

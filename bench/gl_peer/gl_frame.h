@@ -86,6 +86,8 @@ class GlFrame {
     std::vector<GLuint> samplers_;             // one per material (filter + its wrap modes)
     std::map<std::string, Program> programs_;  // by variant name
     GLuint main_fbo_ = 0, color_rb_ = 0, depth_rb_ = 0;
+    // With --msaa 4, main_fbo_ is multisampled and each frame ends resolved into this one.
+    GLuint resolve_fbo_ = 0, resolve_rb_ = 0;
     GLuint shadow_fbo_ = 0, shadow_texture_ = 0;
     int shadow_size_ = 0;
 };

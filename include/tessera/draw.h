@@ -226,6 +226,10 @@ struct DrawState {
     // behind the light's near plane). Off, depths are clamped to [0, 1] as before.
     bool depth_clamp = false;
     StencilState stencil;
+    // OpenGL's sample mask (glSampleMaski) on multisampled targets: bit s enables sample s
+    // (kSamplePositions, image.h); a sample whose bit is 0 is neither tested nor written, as if
+    // uncovered. Targets of one sample ignore it.
+    uint32_t sample_mask = ~0u;
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

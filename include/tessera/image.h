@@ -1,5 +1,13 @@
 // Render targets: an RGBA8 colour image, a float32 depth image and an 8-bit stencil image, any
 // size from 1x1 to 8192x8192. Row 0 is the top row of the picture; pixels are stored row by row.
+//
+// Colour and depth images hold 1 or 4 samples a pixel (MSAA 4x, multisampled targets): sample s
+// of every pixel lies in plane s, a whole image's worth of rows after plane s - 1, so row(y),
+// at() and as_texture() read plane 0 and sample_row(s, y) any plane; pixels() and depths() span
+// every plane. A draw to 4-sample targets tests coverage and depth at the four standard sample
+// positions (Direct3D's and Vulkan's, in pixels from the top-left corner, y down)
+//   (0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)
+// and shades once a pixel (DrawState, draw.h); resolve() averages the samples into a picture.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +20,19 @@
 namespace tessera {
 
 inline constexpr int kMaxImageSize = 8192;
+
+// A multisampled image's samples a pixel: 4, the only count besides 1.
+inline constexpr int kMultisampleCount = 4;
+
+// Sample s's position in a pixel, in 1/256 pixel from its top-left corner (kSamplePositions[s]
+// / 256 are the positions above).
+struct SamplePosition {
+    int x, y;
+};
+inline constexpr SamplePosition kSamplePositions[kMultisampleCount] = {
+    {96, 32}, {224, 96}, {32, 160}, {160, 224}};
+// The farthest a sample lies from its pixel's centre (128, 128) along either axis.
+inline constexpr int kMultisampleReach = 96;
 
 struct Rgba8 {
     uint8_t r = 0, g = 0, b = 0, a = 0;
@@ -26,6 +47,8 @@ struct TextureView;
 
 // Checks 1 <= width, height <= kMaxImageSize; `what` names the image in the message.
 Status check_image_size(int width, int height, const char* what);
+// Checks that `samples` is 1 or kMultisampleCount.
+Status check_sample_count(int samples, const char* what);
 
 class ColorImage {
   public:
@@ -37,11 +60,17 @@ class ColorImage {
     ColorImage& operator=(const ColorImage& other);
     ColorImage& operator=(ColorImage&& other) noexcept;
     ~ColorImage();
-    static Result<ColorImage> create(int width, int height);  // every pixel {0, 0, 0, 0}
+    // Every pixel {0, 0, 0, 0}. Errors: a size outside 1x1 .. kMaxImageSize squared or samples
+    // other than 1 and 4 (invalid_argument), no memory (out_of_memory).
+    static Result<ColorImage> create(int width, int height, int samples = 1);
 
     int width() const { return width_; }
     int height() const { return height_; }
+    int samples() const { return samples_; }
     bool empty() const { return pixels_.empty(); }
+    // Row y of sample plane s.
+    Rgba8* sample_row(int s, int y) { return row(y) + size_t(s) * plane_size(); }
+    const Rgba8* sample_row(int s, int y) const { return row(y) + size_t(s) * plane_size(); }
 
     Rgba8* row(int y) { return pixels_.data() + size_t(y) * size_t(width_); }
     const Rgba8* row(int y) const { return pixels_.data() + size_t(y) * size_t(width_); }
@@ -58,9 +87,18 @@ class ColorImage {
     TextureView as_texture() const;
 
   private:
-    int width_ = 0, height_ = 0;
+    size_t plane_size() const { return size_t(width_) * size_t(height_); }
+
+    int width_ = 0, height_ = 0, samples_ = 1;
     std::vector<Rgba8> pixels_;
 };
+
+// The picture of a multisampled colour image (glBlitFramebuffer's resolve): each channel of
+// each pixel the mean of its samples, rounded half up ((s0 + s1 + s2 + s3 + 2) / 4 in bytes).
+// A 1-sample image is copied. `out` becomes a 1-sample image of the same size (reusing its
+// memory when it already is one). Errors: an empty image (invalid_argument), `out` the same
+// image (invalid_argument), no memory (out_of_memory).
+Status resolve(const ColorImage& image, ColorImage& out);
 
 class DepthImage {
   public:
@@ -74,11 +112,14 @@ class DepthImage {
     ~DepthImage();
     // Every depth 1.0 (the far plane, what a cleared depth buffer holds), so that a new target
     // draws with the default test (less) without a clear first.
-    static Result<DepthImage> create(int width, int height);
+    static Result<DepthImage> create(int width, int height, int samples = 1);
 
     int width() const { return width_; }
     int height() const { return height_; }
+    int samples() const { return samples_; }
     bool empty() const { return depths_.empty(); }
+    float* sample_row(int s, int y) { return row(y) + size_t(s) * plane_size(); }
+    const float* sample_row(int s, int y) const { return row(y) + size_t(s) * plane_size(); }
 
     float* row(int y) { return depths_.data() + size_t(y) * size_t(width_); }
     const float* row(int y) const { return depths_.data() + size_t(y) * size_t(width_); }
@@ -87,14 +128,16 @@ class DepthImage {
     std::span<float> depths() { return depths_; }
     std::span<const float> depths() const { return depths_; }
 
-    void clear(float depth);
+    void clear(float depth);  // every sample
 
     // A one-level R32F texture reading this image's depths (no copy): how shadow maps are
     // sampled by a later draw.
     TextureView as_texture() const;
 
   private:
-    int width_ = 0, height_ = 0;
+    size_t plane_size() const { return size_t(width_) * size_t(height_); }
+
+    int width_ = 0, height_ = 0, samples_ = 1;
     std::vector<float> depths_;
 };
 
@@ -129,7 +172,8 @@ class StencilImage {
 };
 
 // What a draw writes to: any of a colour, a depth and a stencil image (none is an error), all
-// of one size.
+// of one size and one sample count (a stencil image has one sample: it cannot be used with
+// multisampled colour or depth images).
 struct Framebuffer {
     ColorImage* color = nullptr;
     DepthImage* depth = nullptr;

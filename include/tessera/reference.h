@@ -164,11 +164,15 @@ inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) 
 }
 
 // Shades the pixels of `box` whose centres the three `cover` edges cover, interpolating by the
-// barycentrics of t (a triangle: its own edges and box; a line or point: LineSetup).
+// barycentrics of t (a triangle: its own edges and box; a line or point: LineSetup). On a
+// multisampled target (shape.samples), `at_samples` (a triangle) tests the edges at each sample
+// instead; otherwise (a line or point) a pixel whose centre is covered covers all its samples.
 template <Shader S>
 void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunction (&cover)[3],
                          const PixelRect& box, const ClipVertex* const v[3], const DrawState& state,
-                         const DepthBounds& bounds, const Framebuffer& target, DrawStats& stats) {
+                         const TargetShape& shape, bool at_samples, const Framebuffer& target,
+                         DrawStats& stats) {
+    const DepthBounds& bounds = shape.fragment_depth;
     constexpr int K = S::varying_count;
     const double inv_area = 1.0 / double(t.area);
 
@@ -200,18 +204,83 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
     const bool use_depth = target.depth != nullptr;
     const bool use_stencil = state.stencil.enabled && target.stencil != nullptr;
     const StencilFace& stencil = t.front_facing ? state.stencil.front : state.stencil.back;
+    const auto covered = [&](int64_t X, int64_t Y) {
+        return cover[0].covers(X, Y) && cover[1].covers(X, Y) && cover[2].covers(X, Y);
+    };
+    // The depth at fixed-point (X, Y), clamped to the draw's bounds.
+    const auto depth_at = [&](int64_t X, int64_t Y) {
+        double l[3];
+        for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
+        const double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
+        const double lo = bounds.min, hi = bounds.max;
+        return float(z < lo ? lo : z > hi ? hi : z);
+    };
+    // The shader at the centre (X, Y) of pixel (px, py); false when it discards.
+    const auto shade = [&](int px, int py, int64_t X, int64_t Y, float depth, vec4& colour) {
+        double l[3];
+        for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
+        const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
+        FragmentInput<1, K> in;
+        in.position = {float(px) + 0.5f, float(py) + 0.5f};
+        in.depth = depth;
+        in.w = float(1.0 / q);
+        for (int j = 0; j < K; ++j) {
+            double p = 0;
+            for (int i = 0; i < 3; ++i) p += l[i] * t.v[i].q * v[i]->varyings[j];
+            in.varyings[j] = float(p / q);
+        }
+        in.gradients = &gradients;
+        in.front_facing = t.front_facing;
+        FragmentOutput<1> out;
+        shader.template fragment<1>(in, out);
+        ++stats.fragments_shaded;
+        if (out.discarded.v) {
+            ++stats.fragments_discarded;
+            return false;
+        }
+        colour = vec4(out.color.x.v, out.color.y.v, out.color.z.v, out.color.w.v);
+        return true;
+    };
+    const auto write_colour = [&](Rgba8& stored, const vec4& colour) {
+        if (state.color_write)
+            stored =
+                state.blend.enabled ? blend_rgba8(state.blend, colour, stored) : to_rgba8(colour);
+    };
     for (int py = box.min_y; py <= box.max_y; ++py) {
         for (int px = box.min_x; px <= box.max_x; ++px) {
             const int64_t X = int64_t(px) * kSubPixelScale + kPixelCentre;
             const int64_t Y = int64_t(py) * kSubPixelScale + kPixelCentre;
-            if (!cover[0].covers(X, Y) || !cover[1].covers(X, Y) || !cover[2].covers(X, Y))
+            if (shape.samples > 1) {
+                // Each sample covered (and kept by the sample mask) is depth tested at its own
+                // position against its own stored depth; the pixel is shaded once, at its
+                // centre, if one passes, and the passing ones are written.
+                bool passes[kMultisampleCount] = {};
+                float depths[kMultisampleCount] = {};
+                bool any = false;
+                for (int s = 0; s < shape.samples; ++s) {
+                    const int64_t sx = int64_t(px) * kSubPixelScale + kSamplePositions[s].x;
+                    const int64_t sy = int64_t(py) * kSubPixelScale + kSamplePositions[s].y;
+                    if (!((shape.sample_mask >> s) & 1u)) continue;
+                    if (!(at_samples ? covered(sx, sy) : covered(X, Y))) continue;
+                    // Lines and points: one depth, the centre's (the render contract's rule).
+                    depths[s] = at_samples ? depth_at(sx, sy) : depth_at(X, Y);
+                    passes[s] =
+                        !use_depth || depth_test_passes(state.depth_func, depths[s],
+                                                        target.depth->sample_row(s, py)[px]);
+                    any = any || passes[s];
+                }
+                vec4 colour;
+                if (!any || !shade(px, py, X, Y, depth_at(X, Y), colour)) continue;
+                for (int s = 0; s < shape.samples; ++s) {
+                    if (!passes[s]) continue;
+                    if (use_depth && state.depth_write)
+                        target.depth->sample_row(s, py)[px] = depths[s];
+                    if (target.color) write_colour(target.color->sample_row(s, py)[px], colour);
+                }
                 continue;
-            double l[3];
-            for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
-
-            double z = l[0] * t.v[0].z + l[1] * t.v[1].z + l[2] * t.v[2].z;
-            const double lo = bounds.min, hi = bounds.max;
-            const float depth = float(z < lo ? lo : z > hi ? hi : z);
+            }
+            if (!covered(X, Y)) continue;
+            const float depth = depth_at(X, Y);
             // Stencil test, then depth test. A fragment that fails either is shaded only when
             // its stencil op would change the stored value: a discard then leaves it alone.
             uint8_t* const stored_stencil = use_stencil ? &target.stencil->at(px, py) : nullptr;
@@ -224,47 +293,22 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
                                  : !passes       ? stencil.depth_fail
                                                  : stencil.pass;
             if (!passes && !(use_stencil && stencil_op_writes(op, stencil.write_mask))) continue;
-
-            const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
-            FragmentInput<1, K> in;
-            in.position = {float(px) + 0.5f, float(py) + 0.5f};
-            in.depth = depth;
-            in.w = float(1.0 / q);
-            for (int j = 0; j < K; ++j) {
-                double p = 0;
-                for (int i = 0; i < 3; ++i) p += l[i] * t.v[i].q * v[i]->varyings[j];
-                in.varyings[j] = float(p / q);
-            }
-            in.gradients = &gradients;
-            in.front_facing = t.front_facing;
-
-            FragmentOutput<1> out;
-            shader.template fragment<1>(in, out);
-            ++stats.fragments_shaded;
-            if (out.discarded.v) {
-                ++stats.fragments_discarded;
-                continue;
-            }
+            vec4 colour;
+            if (!shade(px, py, X, Y, depth, colour)) continue;
             if (use_stencil) *stored_stencil = stencil_update(stencil, op, *stored_stencil);
             if (!passes) continue;
             if (use_depth && state.depth_write) target.depth->at(px, py) = depth;
-            if (target.color && state.color_write) {
-                const Vec4<Float<1>>& c = out.color;
-                const vec4 colour(c.x.v, c.y.v, c.z.v, c.w.v);
-                Rgba8& stored = target.color->at(px, py);
-                stored = state.blend.enabled ? blend_rgba8(state.blend, colour, stored)
-                                             : to_rgba8(colour);
-            }
+            if (target.color) write_colour(target.color->at(px, py), colour);
         }
     }
 }
 
 template <Shader S>
 void reference_rasterize(const S& shader, const TriangleSetup& t, const ClipVertex* const v[3],
-                         const DrawState& state, const DepthBounds& bounds,
+                         const DrawState& state, const TargetShape& shape,
                          const Framebuffer& target, DrawStats& stats) {
     reference_rasterize(shader, t, t.edge, PixelRect{t.min_x, t.min_y, t.max_x, t.max_y}, v, state,
-                        bounds, target, stats);
+                        shape, true, target, stats);
 }
 
 template <Shader S>
@@ -300,7 +344,7 @@ void reference_lines_or_points(const S& shader, std::span<const typename S::Vert
         }
         if (drawn)
             reference_rasterize(shader, line.setup.shading, line.setup.edge, line.setup.pixels,
-                                line.v, state, shape.fragment_depth, target, stats);
+                                line.v, state, shape, false, target, stats);
     }
 }
 
@@ -328,7 +372,7 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
         !s.ok())
         return s;
 
-    const TargetShape shape = TargetShape::for_draw(width, height, state);
+    const TargetShape shape = TargetShape::for_draw(width, height, state, target_samples(target));
     DrawStats stats;
     stats.triangles_in = primitive_count(state.primitive, indices.size()) * instances.count;
     if (state.primitive != Primitive::triangles) {
@@ -349,8 +393,8 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
             const int count =
                 setup_primitive(corner, K, state.cull, shape, polygon, stats, triangles);
             for (int k = 0; k < count; ++k)
-                reference_rasterize(shader, triangles[k].setup, triangles[k].v, state,
-                                    shape.fragment_depth, target, stats);
+                reference_rasterize(shader, triangles[k].setup, triangles[k].v, state, shape,
+                                    target, stats);
         }
     }
     return stats;

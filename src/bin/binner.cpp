@@ -8,8 +8,8 @@
 
 namespace tessera::detail {
 
-void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, BinnedChunk& chunk,
-              TileQueue& queue, WorkerState& worker) {
+void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, int sample_reach,
+              BinnedChunk& chunk, TileQueue& queue, WorkerState& worker) {
     const int shift = grid.tile_shift, size = grid.tile_size;
     const int tx0 = face.min_x >> shift, tx1 = face.max_x >> shift;
     const int ty0 = face.min_y >> shift, ty1 = face.max_y >> shift;
@@ -24,9 +24,11 @@ void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, Binn
             bool accepted = px1 - px0 + 1 == size && py1 - py0 + 1 == size && face.min_x <= px0 &&
                             face.max_x >= px1 && face.min_y <= py0 && face.max_y >= py1;
             bool rejected = false;
+            // With samples, bounds over the tile's samples: accepted means every sample.
             for (const EdgeFunction& e : face.edge) {
-                if (edge_max(e, px0, py0, px1, py1) < 0) rejected = true;
-                if (accepted && edge_min(e, px0, py0, px1, py1) < 0) accepted = false;
+                const int64_t spread = sample_spread(e, sample_reach);
+                if (edge_max(e, px0, py0, px1, py1) + spread < 0) rejected = true;
+                if (accepted && edge_min(e, px0, py0, px1, py1) - spread < 0) accepted = false;
             }
             if (rejected) continue;
 

@@ -12,13 +12,16 @@ Status validate_target(const Framebuffer& target, const char* what, int& width, 
     struct Image {
         const char* name;
         bool present, empty;
-        int width, height;
+        int width, height, samples;
     };
-    auto image = [](const char* name, const auto* i) {
-        return Image{name, i != nullptr, i && i->empty(), i ? i->width() : 0, i ? i->height() : 0};
+    auto image = [](const char* name, const auto* i, int samples) {
+        return Image{name,   i != nullptr, i && i->empty(), i ? i->width() : 0, i ? i->height() : 0,
+                     samples};
     };
-    const Image images[] = {image("colour", target.color), image("depth", target.depth),
-                            image("stencil", target.stencil)};
+    const Image images[] = {
+        image("colour", target.color, target.color ? target.color->samples() : 1),
+        image("depth", target.depth, target.depth ? target.depth->samples() : 1),
+        image("stencil", target.stencil, 1)};
     const Image* first = nullptr;
     for (const Image& i : images) {
         if (!i.present) continue;
@@ -32,6 +35,15 @@ Status validate_target(const Framebuffer& target, const char* what, int& width, 
                     w + ": " + first->name + " target is " + std::to_string(first->width) + "x" +
                         std::to_string(first->height) + " but " + i.name + " target is " +
                         std::to_string(i.width) + "x" + std::to_string(i.height)};
+        } else if (i.samples != first->samples) {
+            if (&i == &images[2])  // the stencil image, after a multisampled one
+                return {ErrorCode::invalid_argument,
+                        w + ": a stencil image cannot be used with multisampled targets (stencil "
+                            "has one sample a pixel; multisampled stencil is not supported)"};
+            return {ErrorCode::mismatch, w + ": " + first->name + " target has " +
+                                             std::to_string(first->samples) +
+                                             " samples a pixel but " + i.name + " target has " +
+                                             std::to_string(i.samples)};
         }
     }
     if (!first)

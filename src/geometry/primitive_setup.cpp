@@ -7,6 +7,7 @@
 
 #include "geometry/clip.h"
 #include "geometry/triangle_setup.h"
+#include "tessera/image.h"
 #include "tessera/kernel/vertex_class.h"
 
 namespace tessera::detail {
@@ -25,7 +26,7 @@ float unit_depth(float d) { return std::clamp(d, 0.0f, 1.0f); }
 
 }  // namespace
 
-TargetShape TargetShape::for_draw(int width, int height, const DrawState& state) {
+TargetShape TargetShape::for_draw(int width, int height, const DrawState& state, int samples) {
     const Viewport& v = state.viewport;
     const bool whole = v.width == 0 && v.height == 0;
     const ViewportTransform vp = ViewportTransform::make(
@@ -43,9 +44,15 @@ TargetShape TargetShape::for_draw(int width, int height, const DrawState& state)
         const float near = unit_depth(v.min_depth), far = unit_depth(v.max_depth);
         fragment_depth = {std::min(near, far), std::max(near, far)};
     }
-    return {width,         height, ClipSpace::for_target(vp.width, vp.height, planes),
-            drawable,      vp,     state.polygon_offset,
-            fragment_depth};
+    TargetShape shape{width,         height, ClipSpace::for_target(vp.width, vp.height, planes),
+                      drawable,      vp,     state.polygon_offset,
+                      fragment_depth};
+    if (samples > 1) {
+        shape.samples = samples;
+        shape.sample_reach = kMultisampleReach;
+        shape.sample_mask = state.sample_mask & ((1u << samples) - 1u);
+    }
+    return shape;
 }
 
 namespace {
@@ -74,7 +81,7 @@ void offset_depth(const PolygonOffset& offset, TriangleSetup& t) {
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
     if (setup_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
-                       cull, target.drawable, setup) != SetupResult::ok) {
+                       cull, target.drawable, setup, target.sample_reach) != SetupResult::ok) {
         ++stats.triangles_culled;
         return false;
     }
@@ -155,8 +162,8 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
     int emitted = 0;
     for (int i = 1; i + 1 < count; ++i) {
         SetUpTriangle& t = out[emitted];
-        if (setup_triangle(window[0], window[i], window[i + 1], cull, target.drawable, t.setup) !=
-            SetupResult::ok)
+        if (setup_triangle(window[0], window[i], window[i + 1], cull, target.drawable, t.setup,
+                           target.sample_reach) != SetupResult::ok)
             continue;
         offset_depth(target.polygon_offset, t.setup);
         const int fan[3] = {0, i, i + 1};

@@ -50,7 +50,8 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
 }
 
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
-                           CullMode cull, const PixelRect& drawable, TriangleSetup& out) {
+                           CullMode cull, const PixelRect& drawable, TriangleSetup& out,
+                           int sample_reach) {
     const int64_t area = make_edge(b, c).at(a.x, a.y);
     if (area == 0) return SetupResult::degenerate;
     if ((cull == CullMode::back && area < 0) || (cull == CullMode::front && area > 0))
@@ -58,8 +59,11 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
 
     orient_triangle(a, b, c, area, out);
 
-    const int64_t x0 = std::min({a.x, b.x, c.x}), x1 = std::max({a.x, b.x, c.x});
-    const int64_t y0 = std::min({a.y, b.y, c.y}), y1 = std::max({a.y, b.y, c.y});
+    // Pixels with a sample in the corners' bounds: their centres within sample_reach of them.
+    const int64_t x0 = std::min({a.x, b.x, c.x}) - sample_reach;
+    const int64_t x1 = std::max({a.x, b.x, c.x}) + sample_reach;
+    const int64_t y0 = std::min({a.y, b.y, c.y}) - sample_reach;
+    const int64_t y1 = std::max({a.y, b.y, c.y}) + sample_reach;
     out.min_x = std::max(first_pixel_at_or_after(x0), drawable.min_x);
     out.max_x = std::min(last_pixel_at_or_before(x1), drawable.max_x);
     out.min_y = std::max(first_pixel_at_or_after(y0), drawable.min_y);

@@ -21,9 +21,12 @@ enum class SetupResult {
 void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                      int64_t signed_area, TriangleSetup& out);
 
-// The box is clamped to `drawable` (empty: no pixel centre of it inside the box).
+// The box is clamped to `drawable` (empty: no pixel centre of it inside the box). With a
+// sample reach (TargetShape::sample_reach), the box is of the pixels with a sample inside the
+// corners' bounds.
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
-                           CullMode cull, const PixelRect& drawable, TriangleSetup& out);
+                           CullMode cull, const PixelRect& drawable, TriangleSetup& out,
+                           int sample_reach = 0);
 // On a whole width x height target.
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, int width, int height, TriangleSetup& out);

@@ -21,16 +21,19 @@ uint8_t to_unorm8(float c) {
 }
 
 template <class Pixel>
-Status allocate(std::vector<Pixel>& storage, int width, int height, const char* what,
+Status allocate(std::vector<Pixel>& storage, int width, int height, int samples, const char* what,
                 Pixel initial = Pixel{}) {
     if (Status s = check_image_size(width, height, what); !s.ok()) return s;
+    if (Status s = check_sample_count(samples, what); !s.ok()) return s;
+    const size_t count = size_t(width) * size_t(height) * size_t(samples);
     try {
-        storage.assign(size_t(width) * size_t(height), initial);
+        storage.assign(count, initial);
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory,
                 std::string("cannot allocate ") + what + " of " + std::to_string(width) + "x" +
-                    std::to_string(height) + " (" +
-                    std::to_string(size_t(width) * size_t(height) * sizeof(Pixel)) + " bytes)"};
+                    std::to_string(height) +
+                    (samples > 1 ? " x " + std::to_string(samples) + " samples" : "") + " (" +
+                    std::to_string(count * sizeof(Pixel)) + " bytes)"};
     }
     return Status::success();
 }
@@ -53,18 +56,60 @@ Status check_image_size(int width, int height, const char* what) {
     return Status::success();
 }
 
-Result<ColorImage> ColorImage::create(int width, int height) {
+Status check_sample_count(int samples, const char* what) {
+    if (samples == 1 || samples == kMultisampleCount) return Status::success();
+    return {ErrorCode::invalid_argument, std::string(what) + " of " + std::to_string(samples) +
+                                             " samples a pixel: only 1 and " +
+                                             std::to_string(kMultisampleCount) + " are supported"};
+}
+
+Result<ColorImage> ColorImage::create(int width, int height, int samples) {
     ColorImage image;
-    if (Status s = allocate(image.pixels_, width, height, "colour image"); !s.ok()) return s;
+    if (Status s = allocate(image.pixels_, width, height, samples, "colour image"); !s.ok())
+        return s;
     image.width_ = width;
     image.height_ = height;
+    image.samples_ = samples;
     return image;
+}
+
+Status resolve(const ColorImage& image, ColorImage& out) {
+    if (image.empty()) return {ErrorCode::invalid_argument, "resolve: the image is empty"};
+    if (&image == &out)
+        return {ErrorCode::invalid_argument, "resolve: the output is the image itself"};
+    if (out.empty() || out.samples() != 1 || out.width() != image.width() ||
+        out.height() != image.height()) {
+        Result<ColorImage> made = ColorImage::create(image.width(), image.height());
+        if (!made.ok()) return made.status();
+        out = std::move(made).value();
+    }
+    const int n = image.samples();
+    for (int y = 0; y < image.height(); ++y) {
+        Rgba8* const to = out.row(y);
+        if (n == 1) {
+            std::copy_n(image.row(y), image.width(), to);
+            continue;
+        }
+        const Rgba8* plane[kMultisampleCount];
+        for (int s = 0; s < n; ++s) plane[s] = image.sample_row(s, y);
+        for (int x = 0; x < image.width(); ++x) {
+            unsigned sum[4] = {2, 2, 2, 2};  // + 2: rounded half up
+            for (int s = 0; s < n; ++s) {
+                const Rgba8 c = plane[s][x];
+                sum[0] += c.r, sum[1] += c.g, sum[2] += c.b, sum[3] += c.a;
+            }
+            to[x] = {uint8_t(sum[0] / 4), uint8_t(sum[1] / 4), uint8_t(sum[2] / 4),
+                     uint8_t(sum[3] / 4)};
+        }
+    }
+    return Status::success();
 }
 
 ColorImage::ColorImage(ColorImage&& other) noexcept {
     detail::wait_for_work_in_flight();
     width_ = std::exchange(other.width_, 0);
     height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
     pixels_ = std::move(other.pixels_);
     other.pixels_.clear();
 }
@@ -72,6 +117,7 @@ ColorImage& ColorImage::operator=(const ColorImage& other) {
     detail::wait_for_work_in_flight();
     width_ = other.width_;
     height_ = other.height_;
+    samples_ = other.samples_;
     pixels_ = other.pixels_;
     return *this;
 }
@@ -79,6 +125,7 @@ ColorImage& ColorImage::operator=(ColorImage&& other) noexcept {
     detail::wait_for_work_in_flight();
     width_ = std::exchange(other.width_, 0);
     height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
     pixels_ = std::move(other.pixels_);
     other.pixels_.clear();
     return *this;
@@ -98,12 +145,14 @@ TextureView ColorImage::as_texture() const {
     return view;
 }
 
-Result<DepthImage> DepthImage::create(int width, int height) {
+Result<DepthImage> DepthImage::create(int width, int height, int samples) {
     DepthImage image;
     // 1.0, the far plane, as a cleared depth buffer: a new target draws with the default test.
-    if (Status s = allocate(image.depths_, width, height, "depth image", 1.0f); !s.ok()) return s;
+    if (Status s = allocate(image.depths_, width, height, samples, "depth image", 1.0f); !s.ok())
+        return s;
     image.width_ = width;
     image.height_ = height;
+    image.samples_ = samples;
     return image;
 }
 
@@ -111,6 +160,7 @@ DepthImage::DepthImage(DepthImage&& other) noexcept {
     detail::wait_for_work_in_flight();
     width_ = std::exchange(other.width_, 0);
     height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
     depths_ = std::move(other.depths_);
     other.depths_.clear();
 }
@@ -118,6 +168,7 @@ DepthImage& DepthImage::operator=(const DepthImage& other) {
     detail::wait_for_work_in_flight();
     width_ = other.width_;
     height_ = other.height_;
+    samples_ = other.samples_;
     depths_ = other.depths_;
     return *this;
 }
@@ -125,6 +176,7 @@ DepthImage& DepthImage::operator=(DepthImage&& other) noexcept {
     detail::wait_for_work_in_flight();
     width_ = std::exchange(other.width_, 0);
     height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
     depths_ = std::move(other.depths_);
     other.depths_.clear();
     return *this;
@@ -144,7 +196,7 @@ TextureView DepthImage::as_texture() const {
 
 Result<StencilImage> StencilImage::create(int width, int height) {
     StencilImage image;
-    if (Status s = allocate(image.values_, width, height, "stencil image", uint8_t(0)); !s.ok())
+    if (Status s = allocate(image.values_, width, height, 1, "stencil image", uint8_t(0)); !s.ok())
         return s;
     image.width_ = width;
     image.height_ = height;

@@ -16,7 +16,8 @@ Status check_clear_target(const Framebuffer& target, int& width, int& height) {
 
 void clear_target(PipelineContext& context, const RecordedClear& clear) {
     const Framebuffer& target = clear.target;
-    const int width = clear.width, height = clear.height;
+    // A multisampled image's planes follow each other: as many rows again a sample.
+    const int width = clear.width, height = clear.height * target_samples(target);
     constexpr int kStripRows = 16;  // 120 KiB of a 1080p colour row strip: a worker's L2 share
     const int strips = (height + kStripRows - 1) / kStripRows;
     std::atomic<int> next{0};

@@ -13,6 +13,7 @@
 #include "pipeline/memory_plan.h"
 #include "raster/rasterizer.h"
 #include "tessera/kernel/blend.h"
+#include "tessera/kernel/validate_draw.h"
 
 namespace tessera::detail {
 
@@ -100,8 +101,10 @@ void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void
     worker.vertex_ms += std::chrono::duration<double, std::milli>(binning_start - start).count();
 
     const std::vector<RasterFace>& faces = chunk.faces.raster;
+    // Lines and points cover pixel centres on every target (their boxes are exact).
+    const int reach = state.primitive == Primitive::triangles ? shape.sample_reach : 0;
     for (size_t i = 0; i < faces.size(); ++i)
-        bin_face(faces[i], uint32_t(i), grid, chunk, queue, worker);
+        bin_face(faces[i], uint32_t(i), grid, reach, chunk, queue, worker);
     worker.binning_ms += elapsed_ms(binning_start);
 }
 
@@ -123,8 +126,7 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
                         WorkerState& worker) const {
     const auto start = std::chrono::steady_clock::now();
     worker.coverage.clear();
-    rasterize_tile(context, tile, shape.drawable, state.primitive != Primitive::triangles, slot,
-                   worker);
+    rasterize_tile(context, tile, shape, state.primitive != Primitive::triangles, slot, worker);
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
@@ -135,7 +137,9 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
                       &state.blend,
                       shape.fragment_depth,
                       &state.stencil,
-                      target->depth && state.depth_write};
+                      target->depth && state.depth_write,
+                      shape.sample_mask,
+                      state.primitive == Primitive::triangles};
     shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
@@ -164,6 +168,8 @@ ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const
                                 ? DepthMode::none
                             : state.depth_func == DepthFunc::less ? DepthMode::less
                                                                   : DepthMode::any;
+    if (target_samples(target) > 1)
+        return kernels.multisample_tile_kernel(depth, depth_write, color);
     return kernels.tile_kernel(depth, depth_write, color);
 }
 
@@ -214,7 +220,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
             WorkerState& worker = context.workers[size_t(w)];
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
                 const auto tile_start = std::chrono::steady_clock::now();
-                rasterize_tile(context, queue.tiles[i], work.shape.drawable,
+                rasterize_tile(context, queue.tiles[i], work.shape,
                                work.state.primitive != Primitive::triangles, slot, worker);
                 if (tile_stats) tile_stats[queue.tiles[i]].raster_ms += elapsed_ms(tile_start);
             }
@@ -231,7 +237,9 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
                           &work.state.blend,
                           work.shape.fragment_depth,
                           &work.state.stencil,
-                          work.target->depth && work.state.depth_write};
+                          work.target->depth && work.state.depth_write,
+                          work.shape.sample_mask,
+                          work.state.primitive == Primitive::triangles};
         context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
@@ -332,10 +340,11 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
         const PendingDraw& p = draws[d];
         const size_t triangles = p.triangles(), batch = plans[d].batch_triangles;
         for (uint32_t n = 0; n < p.instances.count; ++n) {
-            work.push_back(DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
-                                    TargetShape::for_draw(width, height, p.state), &p.target,
-                                    choose_tile_kernel(*p.kernels, p.state, p.target), tile_stats,
-                                    triangles, batch, (triangles + batch - 1) / batch, d});
+            work.push_back(
+                DrawWork{*p.kernels, p.shader, p.vertices, p.indices, p.state,
+                         TargetShape::for_draw(width, height, p.state, target_samples(p.target)),
+                         &p.target, choose_tile_kernel(*p.kernels, p.state, p.target), tile_stats,
+                         triangles, batch, (triangles + batch - 1) / batch, d});
             work.back().instance = p.instances.first + n;
             work.back().cache_key = work.size() - 1;
         }
@@ -390,7 +399,7 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
                   draw.vertices,
                   draw.indices,
                   draw.state,
-                  TargetShape::for_draw(width, height, draw.state),
+                  TargetShape::for_draw(width, height, draw.state, target_samples(draw.target)),
                   &draw.target,
                   choose_tile_kernel(kernels, draw.state, draw.target),
                   tile_stats,

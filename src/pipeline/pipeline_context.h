@@ -38,6 +38,15 @@ class CoverageBuffer {
         }
         return segments_[segment_][used_++];
     }
+    // `count` masks (at most kSegmentMasks) one after another in one segment.
+    CoverageMask* append_contiguous(size_t count) {
+        if (segment_ < segments_.size() && used_ + count > kSegmentMasks) ++segment_, used_ = 0;
+        if (segment_ == segments_.size())
+            segments_.push_back(std::make_unique<CoverageMask[]>(kSegmentMasks));
+        CoverageMask* first = &segments_[segment_][used_];
+        used_ += count;
+        return first;
+    }
     // Where the next append() will write, to delimit one tile's masks.
     const CoverageMask* cursor() const {
         return segment_ < segments_.size() ? &segments_[segment_][used_] : nullptr;
@@ -172,7 +181,7 @@ struct PipelineContext {
     PipelineConfig config;
     simd::Isa isa;  // of the library's rasterizer and the registered shaders' kernels
     // rasterize_tile compiled for `isa` (raster/rasterizer.h).
-    void (*rasterizer)(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+    void (*rasterizer)(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                        bool exact_boxes, BatchSlot& batch, WorkerState& out);
     ThreadPool pool;
     std::vector<WorkerState> workers;

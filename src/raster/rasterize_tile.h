@@ -50,13 +50,14 @@ struct GroupLanes {
     }
 };
 
-// Pixels of the block covered by edge e, N lanes at a time in 32-bit lanes.
+// Pixels of the block covered by edge e, N lanes at a time in 32-bit lanes; at the pixels'
+// centres moved by (dx, dy) fixed-point units (a sample's offset, within the sample reach).
 template <int N>
-uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by) {
+uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by, int dx = 0, int dy = 0) {
     using G = PixelGroup<N>;
     static const GroupLanes<N> lanes;
     const int64_t step_x = e.a * kSubPixelScale, step_y = e.b * kSubPixelScale;
-    const int64_t origin = e.at(centre(bx), centre(by)) + e.bias;
+    const int64_t origin = e.at(centre(bx) + dx, centre(by) + dy) + e.bias;
     // The steps fit 32 bits (|a|, |b| < 2^17, so |step| < 2^25).
     const Int<N> lane_offset =
         Int<N>(int32_t(step_x)) * lanes.x + Int<N>(int32_t(step_y)) * lanes.y;
@@ -72,11 +73,12 @@ uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by) {
 }
 
 // The same in 64-bit scalar code, for faces whose edges are too steep for 32-bit lanes.
-uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by) {
+uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by, int dx = 0, int dy = 0) {
     uint64_t bits = 0;
     for (int y = 0; y < kBlockSize; ++y)
         for (int x = 0; x < kBlockSize; ++x)
-            if (e.covers(centre(bx + x), centre(by + y))) bits |= 1ull << (y * kBlockSize + x);
+            if (e.covers(centre(bx + x) + dx, centre(by + y) + dy))
+                bits |= 1ull << (y * kBlockSize + x);
     return bits;
 }
 
@@ -96,16 +98,17 @@ bool has_short_edges(const RasterFace& face) {
 // The same pixels as the general walk finds (a triangle covers no pixel centre outside its box).
 // Inlined into the tile loop: with two instances of that loop (ExactBoxes), GCC would otherwise
 // call it, 5% slower on a million small triangles.
+// (dx, dy): as for edge_block_mask_lanes.
 template <int N>
-[[gnu::always_inline]] inline uint64_t short_edged_face_mask(const RasterFace& face, int bx,
-                                                             int by) {
+[[gnu::always_inline]] inline uint64_t short_edged_face_mask(const RasterFace& face, int bx, int by,
+                                                             int dx = 0, int dy = 0) {
     using G = PixelGroup<N>;
     static const GroupLanes<N> lanes;
     int32_t origin[3], step_x[3], step_y[3];
     Int<N> lane_offset[3];
     for (int i = 0; i < 3; ++i) {
         const EdgeFunction& e = face.edge[i];
-        origin[i] = int32_t(e.at(centre(bx), centre(by)) + e.bias);
+        origin[i] = int32_t(e.at(centre(bx) + dx, centre(by) + dy) + e.bias);
         step_x[i] = int32_t(e.a * kSubPixelScale);
         step_y[i] = int32_t(e.b * kSubPixelScale);
         lane_offset[i] = Int<N>(step_x[i]) * lanes.x + Int<N>(step_y[i]) * lanes.y;
@@ -135,11 +138,13 @@ template <int N>
 // found with a division in double and shortened by one block, so that rounding can only keep a
 // rejected block, never drop one; the unclamped right corner (x + 7) is never below the clamped
 // one the exact test uses, so a block rejected here is rejected there too. False: an edge
-// rejects the whole row.
-bool block_columns(const RasterFace& face, int by, int by1, int x0, int& first, int& last) {
+// rejects the whole row. With a sample reach, of the blocks' samples.
+bool block_columns(const RasterFace& face, int by, int by1, int x0, int sample_reach, int& first,
+                   int& last) {
     constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubPixelScale;
     for (const EdgeFunction& e : face.edge) {
-        const int64_t y_part = e.b * centre(e.b >= 0 ? by1 : by) + e.c + e.bias;
+        const int64_t y_part =
+            e.b * centre(e.b >= 0 ? by1 : by) + e.c + e.bias + sample_spread(e, sample_reach);
         if (e.a == 0) {
             if (y_part < 0) return false;
             continue;
@@ -172,6 +177,31 @@ class MaskWriter {
             spans_.push_back({&m, 0});
         ++spans_.back().count;
     }
+    // A block of a multisampled target whose pixels cover `samples[s]` (pixels covering sample
+    // s); the kind of mask the fragment stage needs (MaskKind): block, partial or samples.
+    // Counted in `out`. False when it covers nothing.
+    bool emit_samples(const uint64_t (&samples)[kMultisampleCount], uint32_t face, int x, int y,
+                      WorkerState& out) {
+        uint64_t any = 0;
+        bool same = true;
+        for (const uint64_t bits : samples) any |= bits, same = same && bits == samples[0];
+        if (any == 0) return false;
+        if (same) {
+            const MaskKind kind = any == ~0ull ? MaskKind::block : MaskKind::partial;
+            emit(any, face, x, y, kind);
+            ++(kind == MaskKind::block ? out.masks_block : out.masks_partial);
+            return true;
+        }
+        CoverageMask* m = buffer_.append_contiguous(1 + kMultisampleCount);
+        m[0] = {any, face, uint16_t(x), uint16_t(y), MaskKind::samples};
+        for (int s = 0; s < kMultisampleCount; ++s)
+            m[1 + s] = {samples[s], face, uint16_t(x), uint16_t(y), MaskKind::sample};
+        if (spans_.empty() || spans_.back().masks + spans_.back().count != m)
+            spans_.push_back({m, 0});
+        spans_.back().count += 1 + kMultisampleCount;
+        ++out.masks_partial;
+        return true;
+    }
 
   private:
     CoverageBuffer& buffer_;
@@ -181,9 +211,53 @@ class MaskWriter {
 // ExactBoxes: lines and points, whose boxes end them (LineSetup), within the drawable
 // rectangle: each face's box takes the drawable rectangle's place. A triangle covers no pixel
 // centre outside its box, so its box needs no such cut.
-template <int N, bool ExactBoxes>
+// A sample's offset from its pixel's centre, in fixed point.
+inline int sample_dx(int s) { return kSamplePositions[s].x - kPixelCentre; }
+inline int sample_dy(int s) { return kSamplePositions[s].y - kPixelCentre; }
+
+// One block of a triangle on a multisampled target: the edges bounded over its samples, each
+// sample's pixels tested as rasterize_tile_lanes tests the centres.
+template <int N>
+void multisample_block(const RasterFace& face, uint32_t face_id, int bx, int by, bool short_edges,
+                       bool interior, const PixelRect& drawable, const TileGrid& grid,
+                       MaskWriter& writer, WorkerState& out) {
+    uint64_t samples[kMultisampleCount];
+    const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
+    if (short_edges) {
+        for (int s = 0; s < kMultisampleCount; ++s)
+            samples[s] =
+                short_edged_face_mask<N>(face, bx, by, sample_dx(s), sample_dy(s)) & inside;
+        writer.emit_samples(samples, face_id, bx, by, out);
+        return;
+    }
+    const int bx1 = std::min(bx + kBlockSize, grid.width) - 1;
+    const int by1 = std::min(by + kBlockSize, grid.height) - 1;
+    unsigned crossing = 0;
+    for (int i = 0; i < 3; ++i) {
+        const EdgeFunction& e = face.edge[i];
+        const int64_t spread = sample_spread(e, kMultisampleReach);
+        if (edge_max(e, bx, by, bx1, by1) + spread < 0) return;
+        if (edge_min(e, bx, by, bx1, by1) - spread < 0) crossing |= 1u << i;
+    }
+    for (int s = 0; s < kMultisampleCount; ++s) {
+        samples[s] = inside;
+        for (int i = 0; i < 3 && samples[s]; ++i) {
+            if (!(crossing & (1u << i))) continue;
+            const EdgeFunction& e = face.edge[i];
+            samples[s] &= fits_32bit_lanes(e)
+                              ? edge_block_mask_lanes<N>(e, bx, by, sample_dx(s), sample_dy(s))
+                              : edge_block_mask_scalar(e, bx, by, sample_dx(s), sample_dy(s));
+        }
+    }
+    writer.emit_samples(samples, face_id, bx, by, out);
+}
+
+// Multisample: triangles on a multisampled target (multisample_block).
+template <int N, bool ExactBoxes, bool Multisample>
 void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& drawable_rect,
                           BatchSlot& batch, WorkerState& out) {
+    static_assert(!(ExactBoxes && Multisample));
+    constexpr int kReach = Multisample ? kMultisampleReach : 0;
     const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
     const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
     const int px1 = std::min(px0 + grid.tile_size, grid.width) - 1;
@@ -210,13 +284,18 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             for (int by = y0; by <= y1; by += kBlockSize) {
                 int first = x0, last = x1;
                 if (!short_edges &&
-                    !block_columns(face, by, std::min(by + kBlockSize, grid.height) - 1, x0, first,
-                                   last))
+                    !block_columns(face, by, std::min(by + kBlockSize, grid.height) - 1, x0, kReach,
+                                   first, last))
                     continue;
                 for (int bx = first; bx <= last; bx += kBlockSize) {
                     const bool interior = bx >= drawable.min_x && by >= drawable.min_y &&
                                           bx + kBlockSize - 1 <= drawable.max_x &&
                                           by + kBlockSize - 1 <= drawable.max_y;
+                    if constexpr (Multisample) {
+                        multisample_block<N>(face, face_id, bx, by, short_edges, interior, drawable,
+                                             grid, writer, out);
+                        continue;
+                    }
                     if (short_edges) {
                         uint64_t bits = short_edged_face_mask<N>(face, bx, by);
                         if (!interior) bits &= drawable_mask(bx, by, drawable);
@@ -260,6 +339,18 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             }
         }
     }
+}
+
+// The rasterizer of one lane width (rasterizer.h's RasterizeTile).
+template <int N>
+void rasterize_tile_for_lanes(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
+                              bool exact_boxes, BatchSlot& batch, WorkerState& out) {
+    if (exact_boxes)
+        rasterize_tile_lanes<N, true, false>(tile, grid, shape.drawable, batch, out);
+    else if (shape.samples > 1)
+        rasterize_tile_lanes<N, false, true>(tile, grid, shape.drawable, batch, out);
+    else
+        rasterize_tile_lanes<N, false, false>(tile, grid, shape.drawable, batch, out);
 }
 
 }  // namespace

@@ -12,18 +12,21 @@ namespace tessera::detail {
 // Every chunk's bin of the tile in the batch, in chunk order (submission order), emitting
 // coverage masks into `out` and recording their spans in the batch's queue. All of them emit the
 // same masks.
-// No mask holds a pixel outside `drawable` (the draw's TargetShape::drawable). With
+// No mask holds a pixel outside the draw's drawable rectangle (TargetShape::drawable). With
 // `exact_boxes` (lines and points: LineSetup) none holds a pixel outside its face's box either.
-using RasterizeTile = void (*)(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+// On a multisampled target (TargetShape::samples) triangles are tested at the samples: a block
+// whose samples differ gets a samples mask and its sample masks (MaskKind); lines and points
+// cover every sample of the pixels they cover.
+using RasterizeTile = void (*)(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                                bool exact_boxes, BatchSlot& batch, WorkerState& out);
 
-void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                            bool exact_boxes, BatchSlot& batch, WorkerState& out);
-void rasterize_tile_sse4(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_sse4(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                          bool exact_boxes, BatchSlot& batch, WorkerState& out);
-void rasterize_tile_avx2(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_avx2(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                          bool exact_boxes, BatchSlot& batch, WorkerState& out);
-void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                            bool exact_boxes, BatchSlot& batch, WorkerState& out);
 
 inline RasterizeTile rasterizer_for(simd::Isa isa) {
@@ -41,9 +44,9 @@ inline RasterizeTile rasterizer_for(simd::Isa isa) {
 }
 
 // With the pipeline's rasterizer.
-inline void rasterize_tile(const PipelineContext& context, uint32_t tile, const PixelRect& drawable,
+inline void rasterize_tile(const PipelineContext& context, uint32_t tile, const TargetShape& shape,
                            bool exact_boxes, BatchSlot& batch, WorkerState& out) {
-    context.rasterizer(tile, context.grid, drawable, exact_boxes, batch, out);
+    context.rasterizer(tile, context.grid, shape, exact_boxes, batch, out);
 }
 
 }  // namespace tessera::detail

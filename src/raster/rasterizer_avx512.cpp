@@ -15,12 +15,9 @@ TESSERA_TARGET_PUSH("sse4.1,avx2,fma,avx512f")
 
 namespace tessera::detail {
 
-void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_avx512(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                            bool exact_boxes, BatchSlot& batch, WorkerState& out) {
-    if (exact_boxes)
-        rasterize_tile_lanes<16, true>(tile, grid, drawable, batch, out);
-    else
-        rasterize_tile_lanes<16, false>(tile, grid, drawable, batch, out);
+    rasterize_tile_for_lanes<16>(tile, grid, shape, exact_boxes, batch, out);
 }
 
 }  // namespace tessera::detail

@@ -5,12 +5,9 @@
 
 namespace tessera::detail {
 
-void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+void rasterize_tile_scalar(uint32_t tile, const TileGrid& grid, const TargetShape& shape,
                            bool exact_boxes, BatchSlot& batch, WorkerState& out) {
-    if (exact_boxes)
-        rasterize_tile_lanes<1, true>(tile, grid, drawable, batch, out);
-    else
-        rasterize_tile_lanes<1, false>(tile, grid, drawable, batch, out);
+    rasterize_tile_for_lanes<1>(tile, grid, shape, exact_boxes, batch, out);
 }
 
 }  // namespace tessera::detail

@@ -92,10 +92,14 @@ inline ColorImage draw_picture(const scene::Scene& s, const render::RenderSettin
 struct PlanePoint {
     double x, y;
 };
-inline PlanePoint front_view_hit(int x, int y, double z, int size) {
+// The same through any point (px, py) of the image, in pixels from its top-left corner.
+inline PlanePoint front_view_hit_at(double px, double py, double z, int size) {
     const double cot = 1.0 / std::tan(22.5 * 3.14159265358979323846 / 180.0), half = size / 2.0;
-    const double dx = ((x + 0.5) / half - 1.0) / cot, dy = (1.0 - (y + 0.5) / half) / cot;
+    const double dx = (px / half - 1.0) / cot, dy = (1.0 - py / half) / cot;
     return {(5.0 - z) * dx, (5.0 - z) * dy};
+}
+inline PlanePoint front_view_hit(int x, int y, double z, int size) {
+    return front_view_hit_at(x + 0.5, y + 0.5, z, size);
 }
 
 inline uint8_t to_byte(double c) { return uint8_t(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }

@@ -58,15 +58,32 @@ TEST(RenderCli, WritesTheDemoAtTheAskedSize) {
     EXPECT_GT(bright, 96 * 54 / 10);
 }
 
+// --msaa 4: the demo's picture, antialiased: the same size, and different from --msaa 1 only
+// along edges (most pixels equal).
+TEST(RenderCli, MsaaFourWritesTheResolvedPicture) {
+    const std::string one = scratch("demo_msaa1.png").string();
+    const std::string four = scratch("demo_msaa4.png").string();
+    ASSERT_EQ(run("--size 96x54 --shadow-map 128 --msaa 1 --out " + one).status, 0);
+    const CommandResult r = run("--size 96x54 --shadow-map 128 --msaa 4 --out " + four);
+    ASSERT_EQ(r.status, 0) << r.output;
+    const tessera::ColorImage a = load(one), b = load(four);
+    ASSERT_EQ(b.width(), 96);
+    ASSERT_EQ(b.height(), 54);
+    int differ = 0;
+    for (size_t i = 0; i < a.pixels().size(); ++i) differ += a.pixels()[i] != b.pixels()[i];
+    EXPECT_GT(differ, 20);
+    EXPECT_LT(differ, 96 * 54 / 2);
+}
+
 TEST(RenderCli, HelpListsEveryOptionOfTheContract) {
     const CommandResult r = run("--help");
     ASSERT_EQ(r.status, 0);
     for (const char* option :
-         {"--size",       "--out",        "--eye",        "--target",    "--up",
-          "--fov",        "--near",       "--far",        "--shading",   "--light-dir",
-          "--shadow-map", "--background", "--cull",       "--filter",    "--threads",
-          "--frames",     "--save-scene", "--stats",      "--png-level", "1920x1080",
-          "--turntable",  "-0.4,-1,-0.3", "0.1,0.1,0.12", "trilinear",   "1024"})
+         {"--size",      "--out",     "--eye",       "--target",     "--up",         "--fov",
+          "--near",      "--far",     "--shading",   "--light-dir",  "--shadow-map", "--background",
+          "--cull",      "--filter",  "--threads",   "--frames",     "--save-scene", "--stats",
+          "--png-level", "1920x1080", "--turntable", "-0.4,-1,-0.3", "0.1,0.1,0.12", "trilinear",
+          "1024",        "--msaa"})
         EXPECT_NE(r.output.find(option), std::string::npos) << option;
 }
 
@@ -78,6 +95,8 @@ TEST(RenderCli, BadOptionsAreUsageErrors) {
                              "--frames 0",
                              "--bogus",
                              "--shadow-map 99999",
+                             "--msaa 2",
+                             "--msaa 0",
                              "--out",
                              "--eye 1,2",
                              "--eye 1,2,x",

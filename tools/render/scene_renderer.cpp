@@ -18,6 +18,9 @@ Status check_settings(const RenderSettings& s) {
     const vec3& d = s.light_dir;
     if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.z) || !(length(d) > 0.0f))
         return {ErrorCode::invalid_argument, "the light direction must be a non-zero vector"};
+    if (s.msaa != 1 && s.msaa != kMultisampleCount)
+        return {ErrorCode::invalid_argument,
+                "--msaa must be 1 or 4 (got " + std::to_string(s.msaa) + ")"};
     return Status::success();
 }
 
@@ -37,7 +40,9 @@ Status check_memory(const scene::Scene& scene, const RenderSettings& s) {
         textures += uint64_t(image.pixels.width()) * uint64_t(image.pixels.height()) * 4 * 4 / 3;
     if (Status st = budget.charge(textures, "the scene's textures with their mipmaps"); !st.ok())
         return st;
-    const uint64_t targets = uint64_t(s.width) * uint64_t(s.height) * 8 +
+    // Colour and depth of msaa samples a pixel, and the resolved picture.
+    const uint64_t pixels = uint64_t(s.width) * uint64_t(s.height);
+    const uint64_t targets = pixels * 8 * uint64_t(s.msaa) + (s.msaa > 1 ? pixels * 4 : 0) +
                              uint64_t(s.shadow_map_size) * uint64_t(s.shadow_map_size) * 4;
     return budget.charge(targets, "the colour, depth and shadow targets");
 }
@@ -97,14 +102,31 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
     r.camera_ = std::move(camera.value());
     r.light_view_projection_ = light_view_projection(r.flat_.bounds, settings.light_dir);
 
-    Result<ColorImage> color = ColorImage::create(settings.width, settings.height);
-    if (!color.ok()) return color.status();
-    Result<DepthImage> depth = DepthImage::create(settings.width, settings.height);
-    if (!depth.ok()) return depth.status();
-    r.color_ = std::move(color.value());
-    r.depth_ = std::move(depth.value());
+    if (Status s = r.allocate_targets(settings.width, settings.height); !s.ok()) return s;
     if (Status s = r.allocate_shadow_map(); !s.ok()) return s;
     return r;
+}
+
+Status SceneRenderer::allocate_targets(int width, int height) {
+    const int samples = settings_.msaa;
+    Result<ColorImage> color = ColorImage::create(width, height, samples);
+    if (!color.ok()) return color.status();
+    Result<DepthImage> depth = DepthImage::create(width, height, samples);
+    if (!depth.ok()) return depth.status();
+    ColorImage picture;
+    if (samples > 1) {
+        Result<ColorImage> made = ColorImage::create(width, height);
+        if (!made.ok()) return made.status();
+        picture = std::move(made.value());
+    }
+    color_ = std::move(color.value());
+    depth_ = std::move(depth.value());
+    picture_ = std::move(picture);
+    return Status::success();
+}
+
+Status SceneRenderer::resolve_picture() {
+    return settings_.msaa > 1 ? resolve(color_, picture_) : Status::success();
 }
 
 // The shadow map the settings ask for: one for lit shading with a size, else none.
@@ -152,12 +174,7 @@ Status SceneRenderer::set_shadow_map_size(int size) {
 
 Status SceneRenderer::resize(int width, int height) {
     if (Status s = check_image_size(width, height, "the output image"); !s.ok()) return s;
-    Result<ColorImage> color = ColorImage::create(width, height);
-    if (!color.ok()) return color.status();
-    Result<DepthImage> depth = DepthImage::create(width, height);
-    if (!depth.ok()) return depth.status();
-    color_ = std::move(color.value());
-    depth_ = std::move(depth.value());
+    if (Status s = allocate_targets(width, height); !s.ok()) return s;
     settings_.width = width;
     settings_.height = height;
     camera_.projection = camera_projection(camera_, float(width) / float(height));
@@ -265,7 +282,10 @@ Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
 }
 
 Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
-    return finish_pass(pipeline, record_main_pass(pipeline));
+    Result<DrawStats> done = finish_pass(pipeline, record_main_pass(pipeline));
+    if (done.ok())
+        if (Status s = resolve_picture(); !s.ok()) return s;
+    return done;
 }
 
 Status SceneRenderer::record_frame(Pipeline& pipeline) {
@@ -289,6 +309,7 @@ Result<FrameStats> SceneRenderer::finish_frame(Pipeline& pipeline) {
     FrameStats stats;
     for (size_t i = 0; i < done->size(); ++i)
         (i < shadow_draws_recorded_ ? stats.shadow_pass : stats.main_pass) += (*done)[i];
+    if (Status s = resolve_picture(); !s.ok()) return s;
     return stats;
 }
 

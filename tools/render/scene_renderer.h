@@ -34,6 +34,9 @@ struct RenderSettings {
     uint64_t memory_budget_bytes = 0;
     // Threads that build the textures (mipmaps) at create(); 0: the machine's hardware threads.
     int threads = 0;
+    // Samples a pixel of the main pass (the contract's --msaa): 1, or 4 (MSAA 4x, resolved into
+    // the picture after the pass). The shadow pass has one.
+    int msaa = 1;
 };
 
 struct FrameStats {
@@ -81,7 +84,8 @@ class SceneRenderer {
     // field of view and clip planes stay). Errors: invalid_argument, out_of_memory.
     Status resize(int width, int height);
 
-    const ColorImage& color() const { return color_; }
+    // The picture: the main pass's colour target, or with msaa its resolved samples.
+    const ColorImage& color() const { return settings_.msaa > 1 ? picture_ : color_; }
     const DepthImage& shadow_map() const { return shadow_; }
     const ViewCamera& camera() const { return camera_; }
     const SceneBounds& bounds() const { return flat_.bounds; }
@@ -111,7 +115,8 @@ class SceneRenderer {
     // (a MASK or BLEND material without a texture gets white_).
     BaseColor base_color(int material) const;
     Status allocate_shadow_map();
-
+    Status allocate_targets(int width, int height);
+    Status resolve_picture();  // with msaa, after the main pass
     RenderSettings settings_;
     FlatScene flat_;
     std::vector<Texture> textures_;  // one per scene image, with mips
@@ -123,6 +128,7 @@ class SceneRenderer {
     ViewCamera camera_;
     mat4 light_view_projection_;
     ColorImage color_;
+    ColorImage picture_;  // with msaa: color_ resolved
     DepthImage depth_, shadow_;
 };
 

@@ -110,6 +110,9 @@ void apply(const std::string& name, const std::string& v, Options& o) {
             throw Bad{"--light-dir must not be the zero vector"};
     } else if (name == "--shadow-map") {
         r.shadow_map_size = to_int(v, name, 0, kMaxImageSize);
+    } else if (name == "--msaa") {
+        static constexpr std::pair<const char*, int> kSamples[] = {{"1", 1}, {"4", 4}};
+        r.msaa = to_choice(v, name, kSamples);
     } else if (name == "--background") {
         r.background = to_vec3(v, name);
         for (float c : {r.background.x, r.background.y, r.background.z})
@@ -271,6 +274,7 @@ constexpr const char* kHelp =
     "  --shading MODE           lit|unlit|normal|depth (default lit)\n"
     "  --light-dir x,y,z        direction the light travels (default -0.4,-1,-0.3)\n"
     "  --shadow-map N           shadow map size, 0 = no shadows (default 1024)\n"
+    "  --msaa 1|4               samples per pixel of the main pass (default 1): MSAA 4x\n"
     "  --background r,g,b       clear colour in [0,1] (default 0.1,0.1,0.12)\n"
     "  --cull back|none         back-face culling (default back; doubleSided\n"
     "                           materials are never culled)\n"

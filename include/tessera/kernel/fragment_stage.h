@@ -81,10 +81,15 @@ struct LaneOffsets {
     }
 };
 
-template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color>
+// Samples: the target's samples a pixel (1, or kMultisampleCount with Depth none or any and
+// Color none, write or blend: shade_group_samples).
+template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color, int Samples = 1>
 class TileShader {
     static_assert(Depth != DepthMode::none || !DepthWrite);
     static_assert(Depth != DepthMode::stencil || !DepthWrite);  // from TileJob::depth_write
+    static_assert(Samples == 1 || (Samples == kMultisampleCount &&
+                                   (Depth == DepthMode::none || Depth == DepthMode::any) &&
+                                   Color != ColorMode::blend_by_source_alpha));
 
   public:
     static constexpr int N = simd::kWidth;
@@ -104,7 +109,19 @@ class TileShader {
           depth_min_(job.fragment_depth.min),
           depth_max_(job.fragment_depth.max),
           tile_mask_(job.tile_size - 1),
-          queued_pixels_(job.tile_size) {}
+          queued_pixels_(job.tile_size) {
+        if constexpr (Samples > 1) {
+            // Depths at the centre: no offsets.
+            const float at = job.depth_at_samples ? 1.0f / kSubPixelScale : 0.0f;
+            for (int s = 0; s < Samples; ++s) {
+                sample_enabled_[s] = (job.sample_mask >> s) & 1u ? ~0u : 0u;
+                sample_x_[s] = F(float(kSamplePositions[s].x - kPixelCentre) * at);
+                sample_y_[s] = F(float(kSamplePositions[s].y - kPixelCentre) * at);
+            }
+            plane_ = ptrdiff_t(target_.depth ? target_.depth->width() * target_.depth->height()
+                                             : target_.color->width() * target_.color->height());
+        }
+    }
 
     void shade(std::span<const CoverageSpan> tile_masks, ShadeCounters& counters) {
         for (const CoverageSpan& span : tile_masks) {
@@ -116,7 +133,20 @@ class TileShader {
                 const size_t index = m.face & (kMaxFacesPerChunk - 1);
                 const auto& face = *reinterpret_cast<const FaceShading<K>*>(owner.shading.data() +
                                                                             index * owner.stride);
-                if (m.kind == MaskKind::tile) {
+                if constexpr (Samples > 1) {
+                    // Each sample's pixels: the masks after a samples mask, else the mask's.
+                    uint64_t sample_bits[Samples];
+                    const uint64_t bits = m.kind == MaskKind::tile ? ~0ull : m.bits;
+                    for (int s = 0; s < Samples; ++s)
+                        sample_bits[s] =
+                            m.kind == MaskKind::samples ? span.masks[i + 1 + s].bits : bits;
+                    if (m.kind == MaskKind::samples) i += Samples;
+                    const int blocks = m.kind == MaskKind::tile ? job_.tile_size : kBlockSize;
+                    for (int by = 0; by < blocks; by += kBlockSize)
+                        for (int bx = 0; bx < blocks; bx += kBlockSize)
+                            shade_block_samples(face, m.block_x + bx, m.block_y + by, bits,
+                                                sample_bits, counters);
+                } else if (m.kind == MaskKind::tile) {
                     shade_queue(counters);  // the tile covers every queued pixel
                     // Whole tiles are walked block by block, to stay in the L1 cache.
                     for (int by = 0; by < job_.tile_size; by += kBlockSize)
@@ -139,7 +169,8 @@ class TileShader {
 
     // The first and last rows of the mask's pixels (a small face's pixels span a row or two).
     void prefetch_depth(const CoverageMask& m) const {
-        if (Depth == DepthMode::none || Depth == DepthMode::stencil || m.kind == MaskKind::tile)
+        if (Depth == DepthMode::none || Depth == DepthMode::stencil || m.kind == MaskKind::tile ||
+            m.kind == MaskKind::sample)  // (a sample's mask may be empty)
             return;
         const int first = m.block_y + std::countr_zero(m.bits) / kBlockSize;
         const int last = m.block_y + (63 - std::countl_zero(m.bits)) / kBlockSize;
@@ -150,7 +181,7 @@ class TileShader {
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      ShadeCounters& counters) {
         // Not with the stencil test: the queue does not carry its updates.
-        if constexpr (N > 1 && Depth != DepthMode::stencil) {
+        if constexpr (N > 1 && Depth != DepthMode::stencil && Samples == 1) {
             // A face's few pixels (a small face) wait in the queue for other faces' pixels.
             if (std::popcount(bits) <= N) {
                 queue_face(face, bx, by, bits, counters);
@@ -270,6 +301,65 @@ class TileShader {
         if constexpr (kBlends) {
             const Int<N> stored = simd::load_group<N>(color, color_stride(), write);
             simd::store_group<N>(color, color_stride(), write, blend(c, stored));
+        }
+    }
+
+    // A block of a multisampled target: `bits` the pixels with a covered sample, sample_bits[s]
+    // those covering sample s.
+    void shade_block_samples(const FaceShading<K>& face, int bx, int by, uint64_t bits,
+                             const uint64_t (&sample_bits)[Samples], ShadeCounters& counters) {
+        constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
+        const float z_block = block_depth(face, bx, by);
+        for (int gy = 0; gy < kBlockSize; gy += G::height) {
+            for (int gx = 0; gx < kBlockSize; gx += G::width) {
+                const int shift = gy * kBlockSize + gx;
+                if (!((bits >> shift) & kGroupBits)) continue;
+                uint32_t group[Samples];
+                for (int s = 0; s < Samples; ++s)
+                    group[s] =
+                        uint32_t((sample_bits[s] >> shift) & kGroupBits) & sample_enabled_[s];
+                shade_group_samples(face, bx, by, gx, gy, z_block, group, counters);
+            }
+        }
+    }
+
+    // The covered lanes of one pixel group of a multisampled target: each sample's depth (the
+    // plane at the sample) tested against its own stored depth; the shader once, at the pixel
+    // centres of the lanes with a sample that passed; each passing sample written.
+    void shade_group_samples(const FaceShading<K>& face, int bx, int by, int gx, int gy,
+                             float z_block, const uint32_t (&group)[Samples],
+                             ShadeCounters& counters) {
+        const int x = bx + gx, y = by + gy;
+        const F lx = F(float(gx)) + lanes_.x, ly = F(float(gy)) + lanes_.y;
+        float* const depth = depth_at(x, y);
+        Mask<N> pass[Samples];
+        F z[Samples];
+        Mask<N> any(false);
+        for (int s = 0; s < Samples; ++s) {
+            pass[s] = Mask<N>::from_bits(group[s]);
+            if constexpr (Depth != DepthMode::none) {
+                z[s] = lane_depth(face, bx, by, lx + sample_x_[s], ly + sample_y_[s], z_block);
+                const F stored = simd::load_group<N>(depth + s * plane_, depth_stride(), pass[s]);
+                pass[s] = pass[s] & depth_test_.template passes<Depth>(z[s], stored);
+            }
+            any = any | pass[s];
+        }
+        if (none(any)) return;
+
+        const F z_centre = lane_depth(face, bx, by, lx, ly, z_block);
+        const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z_centre, any);
+        FragmentOutput<N> out;
+        const Mask<N> write = run_shader(in, out, counters);
+        int32_t* const color = color_at(x, y);
+        [[maybe_unused]] Int<N> packed;
+        if constexpr (Color == ColorMode::write) packed = pack_rgba8(out.color);
+        for (int s = 0; s < Samples; ++s) {
+            const Mask<N> w = pass[s] & write;
+            if constexpr (DepthWrite)
+                simd::store_group<N>(depth + s * plane_, depth_stride(), w, z[s]);
+            if constexpr (Color == ColorMode::write)
+                simd::store_group<N>(color + s * plane_, color_stride(), w, packed);
+            if constexpr (Color == ColorMode::blend) write_color(color + s * plane_, w, out.color);
         }
     }
 
@@ -413,7 +503,9 @@ class TileShader {
         alignas(64) float ox[N], oy[N], z[N];
         lx.store(ox), ly.store(oy);
         for (int l = 0; l < N; ++l) {
-            const double px = double(bx + int(ox[l])) + 0.5, py = double(by + int(oy[l])) + 0.5;
+            // (ox, oy: whole pixels, or with a sample's offset)
+            const double px = double(bx) + double(ox[l]) + 0.5;
+            const double py = double(by) + double(oy[l]) + 0.5;
             z[l] = float(face.z_ref + face.z_ref_dx * (px - double(face.x0)) +
                          face.z_ref_dy * (py - double(face.y0)));
         }
@@ -440,16 +532,22 @@ class TileShader {
     LaneOffsets<N> lanes_;
     const F depth_min_, depth_max_;
     const int tile_mask_;
+    // Multisampled targets: the samples DrawState::sample_mask keeps (all bits or none), where
+    // each sample's depth is taken (its offset from the pixel centre, or 0: TileJob), and the
+    // distance between two sample planes.
+    uint32_t sample_enabled_[Samples] = {};
+    F sample_x_[Samples], sample_y_[Samples];
+    ptrdiff_t plane_ = 0;
     int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
     FragmentQueue<N, K> queue_;
     QueuedPixels queued_pixels_;
 };
 
 // The fragment stage of one tile: its coverage masks, in order.
-template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color>
+template <Shader S, DepthMode Depth, bool DepthWrite, ColorMode Color, int Samples = 1>
 void shade_tile(const void* shader, const TileJob& job, std::span<const CoverageSpan> tile_masks,
                 ShadeCounters& counters) {
-    TileShader<S, Depth, DepthWrite, Color>(*static_cast<const S*>(shader), job)
+    TileShader<S, Depth, DepthWrite, Color, Samples>(*static_cast<const S*>(shader), job)
         .shade(tile_masks, counters);
 }
 

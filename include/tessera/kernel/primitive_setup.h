@@ -91,9 +91,16 @@ struct TargetShape {
     ViewportTransform viewport;
     PolygonOffset polygon_offset;
     DepthBounds fragment_depth;
+    int samples = 1;  // a pixel's (1 or kMultisampleCount, image.h)
+    // How far (in 1/256 pixel) a pixel's samples lie from its centre along each axis, at most:
+    // 0 with one sample, 96 with the four standard ones. A triangle's box holds the pixels with
+    // a sample in its corners' bounds, and bounds over a rectangle of pixels reach this far.
+    int sample_reach = 0;
+    // Which of the samples a draw writes (DrawState::sample_mask; every one with one sample).
+    uint32_t sample_mask = 1;
 
-    // A draw's shape on a width x height target.
-    static TargetShape for_draw(int width, int height, const DrawState& state);
+    // A draw's shape on a width x height target of `samples` samples a pixel.
+    static TargetShape for_draw(int width, int height, const DrawState& state, int samples = 1);
 };
 
 // A window depth from double: rounded to float, saturating at the float range rather than

@@ -31,8 +31,19 @@ struct ShaderKernels {
     using DepthKernels = std::array<ColorKernels, 2>;  // by depth write
     std::array<DepthKernels, 4> shade_tile;            // by DepthMode
 
+    // Multisampled targets' (TileShader's Samples): [depth none or any][depth write][colour none,
+    // write or blend]; null for no depth test with depth writes. Any depth function runs the
+    // `any` kernels and any blend state the `blend` ones (a third as many kernels as above).
+    using MultisampleColorKernels = std::array<TileKernel, 3>;
+    std::array<std::array<MultisampleColorKernels, 2>, 2> multisample_tile;
+
     TileKernel tile_kernel(DepthMode depth, bool depth_write, ColorMode color) const {
         return shade_tile[int(depth)][depth_write ? 1 : 0][int(color)];
+    }
+    // For a draw to a multisampled target (DepthMode::stencil is never one).
+    TileKernel multisample_tile_kernel(DepthMode depth, bool depth_write, ColorMode color) const {
+        const int c = color == ColorMode::none ? 0 : color == ColorMode::write ? 1 : 2;
+        return multisample_tile[depth == DepthMode::none ? 0 : 1][depth_write ? 1 : 0][c];
     }
 };
 
@@ -46,6 +57,15 @@ constexpr ShaderKernels::ColorKernels tile_kernels() {
             &shade_tile<S, Depth, DepthWrite, ColorMode::write>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::blend_by_source_alpha>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::blend>};
+}
+
+// One depth state's multisample kernels, by colour.
+template <Shader S, DepthMode Depth, bool DepthWrite>
+constexpr ShaderKernels::MultisampleColorKernels multisample_tile_kernels() {
+    constexpr int n = kMultisampleCount;
+    return {&shade_tile<S, Depth, DepthWrite, ColorMode::none, n>,
+            &shade_tile<S, Depth, DepthWrite, ColorMode::write, n>,
+            &shade_tile<S, Depth, DepthWrite, ColorMode::blend, n>};
 }
 
 template <Shader S>
@@ -63,6 +83,9 @@ inline constexpr ShaderKernels kShaderKernels = {
      // for both, which keeps a shader's compile time within a tenth of what it was without.
      ShaderKernels::DepthKernels{tile_kernels<S, DepthMode::stencil, false>(),
                                  tile_kernels<S, DepthMode::stencil, false>()}},
+    {{{multisample_tile_kernels<S, DepthMode::none, false>(), {}},
+      {multisample_tile_kernels<S, DepthMode::any, false>(),
+       multisample_tile_kernels<S, DepthMode::any, true>()}}},
 };
 
 }  // namespace TESSERA_KERNEL_NAMESPACE

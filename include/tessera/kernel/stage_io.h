@@ -44,10 +44,15 @@ struct FaceBuffer {
     }
 };
 
+// On a multisampled target, tile, block and partial masks cover every sample of their pixels;
+// a block whose samples differ has a samples mask (its pixels with any sample covered) followed,
+// in the same span, by kMultisampleCount sample masks, the pixels covering sample 0, 1, 2, 3.
 enum class MaskKind : uint8_t {
     tile,     // the whole tile is covered
     block,    // one whole 8x8 block is covered
     partial,  // some pixels of one block: `bits`, bit y * 8 + x
+    samples,  // some samples of some pixels of one block: the next masks say which
+    sample,   // the pixels of the block covering one sample, after a samples mask
 };
 
 // One coverage mask; faces are named by chunk and index in that chunk's face buffer.
@@ -122,6 +127,10 @@ struct TileJob {
     DepthBounds fragment_depth;   // TargetShape::fragment_depth
     const StencilState* stencil;  // read by DepthMode::stencil
     bool depth_write;             // read by DepthMode::stencil (the others have it compiled in)
+    uint32_t sample_mask = ~0u;   // a multisampled target's (TargetShape::sample_mask)
+    // A multisampled target's depth is the face's at each sample (triangles), or at the pixel
+    // centre for all of them (lines and points, as the render contract has it).
+    bool depth_at_samples = true;
 };
 
 }  // namespace tessera::detail

@@ -37,7 +37,7 @@ inline constexpr int32_t kLaneExtentLimit = 1 << 15;
 // to_window makes them (within +-2^24, so that corner differences never wrap).
 template <int N>
 TriangleLanes<N> cull_and_bound(const Int<N> (&x)[3], const Int<N> (&y)[3], CullMode cull,
-                                const PixelRect& drawable) {
+                                const PixelRect& drawable, int sample_reach = 0) {
     using I = Int<N>;
     TriangleLanes<N> t;
     // The area as setup_triangle computes it: edge b->c evaluated at a.
@@ -51,15 +51,14 @@ TriangleLanes<N> cull_and_bound(const Int<N> (&x)[3], const Int<N> (&y)[3], Cull
     if (cull == CullMode::back) drawn = drawn & (t.area > I(0));
     if (cull == CullMode::front) drawn = drawn & (t.area < I(0));
 
-    // First pixel whose centre is at or after the smallest coordinate, last at or before the
-    // largest, clamped to the drawable pixels.
-    constexpr int kToFirst = kSubPixelScale - 1 - kPixelCentre;
-    t.min_x = max((min(min(x[0], x[1]), x[2]) + I(kToFirst)) >> kSubPixelBits, I(drawable.min_x));
-    t.min_y = max((min(min(y[0], y[1]), y[2]) + I(kToFirst)) >> kSubPixelBits, I(drawable.min_y));
-    t.max_x =
-        min((max(max(x[0], x[1]), x[2]) - I(kPixelCentre)) >> kSubPixelBits, I(drawable.max_x));
-    t.max_y =
-        min((max(max(y[0], y[1]), y[2]) - I(kPixelCentre)) >> kSubPixelBits, I(drawable.max_y));
+    // First pixel whose centre is at or after the smallest coordinate (less the sample reach),
+    // last at or before the largest (plus the reach), clamped to the drawable pixels.
+    const I to_first(kSubPixelScale - 1 - kPixelCentre - sample_reach);
+    const I to_last(kPixelCentre - sample_reach);
+    t.min_x = max((min(min(x[0], x[1]), x[2]) + to_first) >> kSubPixelBits, I(drawable.min_x));
+    t.min_y = max((min(min(y[0], y[1]), y[2]) + to_first) >> kSubPixelBits, I(drawable.min_y));
+    t.max_x = min((max(max(x[0], x[1]), x[2]) - to_last) >> kSubPixelBits, I(drawable.max_x));
+    t.max_y = min((max(max(y[0], y[1]), y[2]) - to_last) >> kSubPixelBits, I(drawable.max_y));
     t.kept = t.exact & drawn & (t.min_x <= t.max_x) & (t.min_y <= t.max_y);
     return t;
 }
@@ -108,7 +107,8 @@ struct PendingTriangles {
         if (count == 0) return;
         Int<N> cx[3], cy[3];
         for (int i = 0; i < 3; ++i) cx[i] = Int<N>::load(x[i]), cy[i] = Int<N>::load(y[i]);
-        const TriangleLanes<N> t = cull_and_bound<N>(cx, cy, cull, target.drawable);
+        const TriangleLanes<N> t =
+            cull_and_bound<N>(cx, cy, cull, target.drawable, target.sample_reach);
         alignas(64) int32_t area[N], min_x[N], min_y[N], max_x[N], max_y[N];
         t.area.store(area);
         t.min_x.store(min_x), t.min_y.store(min_y), t.max_x.store(max_x), t.max_y.store(max_y);

@@ -9,9 +9,15 @@
 
 namespace tessera::detail {
 
-// A colour or a depth image or both, none empty, both of one size; `what` starts the message.
-// On success `width` and `height` are the target's size.
+// Any of a colour, a depth and a stencil image, none empty, all of one size and one sample count
+// (no stencil image with multisampled ones); `what` starts the message. On success `width` and
+// `height` are the target's size.
 Status validate_target(const Framebuffer& target, const char* what, int& width, int& height);
+
+// The target's samples a pixel (1 or kMultisampleCount), once validate_target accepted it.
+inline int target_samples(const Framebuffer& target) {
+    return target.color ? target.color->samples() : target.depth ? target.depth->samples() : 1;
+}
 
 // Every field of the state one the pipelines support.
 Status validate_state(const DrawState& state);
