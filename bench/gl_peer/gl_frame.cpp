@@ -342,6 +342,12 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
         return gl_failure("the RGBA8 + DEPTH_COMPONENT32F framebuffer is not complete");
     if (samples > 0) {
+        GLint got = 0;
+        glBindRenderbuffer(GL_RENDERBUFFER, color_rb_);
+        glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+        if (got != samples)
+            return gl_failure("asked for " + std::to_string(samples) +
+                              " samples a pixel, this GL gave " + std::to_string(got));
         glGenFramebuffers(1, &resolve_fbo_);
         glGenRenderbuffers(1, &resolve_rb_);
         glBindRenderbuffer(GL_RENDERBUFFER, resolve_rb_);
@@ -384,7 +390,11 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
     glDisable(GL_BLEND);
     glDisable(GL_STENCIL_TEST);
     glDisable(GL_SCISSOR_TEST);
-    glDisable(GL_MULTISAMPLE);
+    // On with --msaa 4 (multisampled targets), as the contract's main pass; off it does nothing.
+    if (settings_.msaa > 1)
+        glEnable(GL_MULTISAMPLE);
+    else
+        glDisable(GL_MULTISAMPLE);
     glDisable(GL_FRAMEBUFFER_SRGB);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
