@@ -47,6 +47,7 @@ add_library(tessera STATIC
   src/pipeline/draw_loop.cpp
   src/pipeline/overlapped_batches.cpp
   src/pipeline/clear_target.cpp
+  src/pipeline/resolve_image.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/submission.cpp
   src/pipeline/work_in_flight.cpp

@@ -141,6 +141,10 @@ class Pipeline {
     // (invalid_argument), two of different sizes (mismatch), or an earlier command's.
     Status clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f,
                  uint8_t stencil = 0);
+    // resolve() (image.h) split over the workers, after any recorded or flushed commands (done
+    // first, as for clear): a multisampled frame's picture. Errors: resolve()'s, or an earlier
+    // command's.
+    Status resolve(const ColorImage& image, ColorImage& out);
     // The same clear recorded as a command, in order with the draws (see submit).
     Status submit_clear(const Framebuffer& target, const vec4& colour, float depth = 1.0f,
                         uint8_t stencil = 0);

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <new>
 #include <string>
 #include <utility>
 
 #include "image/pixel_fill.h"
+#include "image/resolve.h"
 #include "pipeline/work_in_flight.h"
 #include "tessera/texture.h"
 
@@ -73,7 +75,7 @@ Result<ColorImage> ColorImage::create(int width, int height, int samples) {
     return image;
 }
 
-Status resolve(const ColorImage& image, ColorImage& out) {
+Status detail::prepare_resolve(const ColorImage& image, ColorImage& out) {
     if (image.empty()) return {ErrorCode::invalid_argument, "resolve: the image is empty"};
     if (&image == &out)
         return {ErrorCode::invalid_argument, "resolve: the output is the image itself"};
@@ -83,25 +85,30 @@ Status resolve(const ColorImage& image, ColorImage& out) {
         if (!made.ok()) return made.status();
         out = std::move(made).value();
     }
-    const int n = image.samples();
-    for (int y = 0; y < image.height(); ++y) {
-        Rgba8* const to = out.row(y);
-        if (n == 1) {
-            std::copy_n(image.row(y), image.width(), to);
+    return Status::success();
+}
+
+void detail::resolve_rows(const ColorImage& image, ColorImage& out, int first, int last) {
+    const size_t bytes = size_t(image.width()) * sizeof(Rgba8);
+    for (int y = first; y < last; ++y) {
+        auto* const to = reinterpret_cast<uint8_t*>(out.row(y));
+        if (image.samples() == 1) {
+            std::memcpy(to, image.row(y), bytes);
             continue;
         }
-        const Rgba8* plane[kMultisampleCount];
-        for (int s = 0; s < n; ++s) plane[s] = image.sample_row(s, y);
-        for (int x = 0; x < image.width(); ++x) {
-            unsigned sum[4] = {2, 2, 2, 2};  // + 2: rounded half up
-            for (int s = 0; s < n; ++s) {
-                const Rgba8 c = plane[s][x];
-                sum[0] += c.r, sum[1] += c.g, sum[2] += c.b, sum[3] += c.a;
-            }
-            to[x] = {uint8_t(sum[0] / 4), uint8_t(sum[1] / 4), uint8_t(sum[2] / 4),
-                     uint8_t(sum[3] / 4)};
-        }
+        static_assert(kMultisampleCount == 4);
+        const auto* const s0 = reinterpret_cast<const uint8_t*>(image.sample_row(0, y));
+        const auto* const s1 = reinterpret_cast<const uint8_t*>(image.sample_row(1, y));
+        const auto* const s2 = reinterpret_cast<const uint8_t*>(image.sample_row(2, y));
+        const auto* const s3 = reinterpret_cast<const uint8_t*>(image.sample_row(3, y));
+        for (size_t i = 0; i < bytes; ++i)  // + 2: rounded half up
+            to[i] = uint8_t((unsigned(s0[i]) + s1[i] + s2[i] + s3[i] + 2) >> 2);
     }
+}
+
+Status resolve(const ColorImage& image, ColorImage& out) {
+    if (Status s = detail::prepare_resolve(image, out); !s.ok()) return s;
+    detail::resolve_rows(image, out, 0, image.height());
     return Status::success();
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "image/resolve.h"
 #include "pipeline/draw_loop.h"
 #include "pipeline/memory_plan.h"
 #include "pipeline/pipeline_context.h"
@@ -195,6 +196,19 @@ Status Pipeline::clear(const Framebuffer& target, const vec4& colour, float dept
     Result<std::vector<DrawStats>> r = submission.finish();
     if (!r.ok()) return r.status();
     submission.keep(*r);
+    return Status::success();
+}
+
+Status Pipeline::resolve(const ColorImage& image, ColorImage& out) {
+    if (Status s = detail::prepare_resolve(image, out); !s.ok()) return s;
+    detail::PipelineContext& c = *context_;
+    detail::Submission& submission = *c.submission;
+    if (submission.run_if_idle([&] { detail::resolve_image(c, image, out); }))
+        return Status::success();
+    Result<std::vector<DrawStats>> r = submission.finish();
+    if (!r.ok()) return r.status();
+    submission.keep(*r);
+    detail::resolve_image(c, image, out);
     return Status::success();
 }
 

@@ -34,6 +34,9 @@ using RecordedCommand = std::variant<PendingDraw, RecordedClear>;
 // The target checked as a clear needs it: an image at least, non-empty, both of one size.
 Status check_clear_target(const Framebuffer& target, int& width, int& height);
 void clear_target(PipelineContext& context, const RecordedClear& clear);
+// Pipeline::resolve's rows split over the workers (src/pipeline/resolve_image.cpp), `out`
+// already prepared (detail::prepare_resolve).
+void resolve_image(PipelineContext& context, const ColorImage& image, ColorImage& out);
 
 // A hash of the draw's vertex bytes and index values: debug builds compare the one taken at
 // submit with the one at run time.

@@ -357,6 +357,40 @@ TEST(Multisample, ResolveIsTheRoundedMeanOfTheSamples) {
     EXPECT_EQ(resolve(out, out).code(), ErrorCode::invalid_argument);
 }
 
+// Pipeline::resolve runs after the recorded draws and gives resolve()'s picture.
+TEST(Multisample, ThePipelinesResolveWaitsForItsDrawsAndMatchesResolve) {
+    for (const PipelineConfig& config : {PipelineConfig{1, 16, 0}, PipelineConfig{2, 32, 7}}) {
+        std::optional<Pipeline> p = make_pipeline(config);
+        ASSERT_TRUE(p);
+        const Mesh faces = soup_2d(931, kW, kH, 150, true);
+        Multisampled target;
+        SceneShader shader;
+        shader.paint = Paint::lit;
+        DrawState state;
+        state.cull = CullMode::none;
+        ASSERT_TRUE(p->submit(shader, std::span<const SceneVertex>(faces.vertices),
+                              Indices(std::span<const uint32_t>(faces.indices)), state,
+                              target.framebuffer())
+                        .ok());
+        p->flush();
+        ColorImage by_pipeline, by_function;
+        ASSERT_TRUE(p->resolve(target.color, by_pipeline).ok());
+        // The draw is done, its stats kept for finish().
+        const Result<std::vector<DrawStats>> stats = p->finish();
+        ASSERT_TRUE(stats.ok());
+        ASSERT_EQ(stats->size(), 1u);
+        EXPECT_GT(stats->front().fragments_shaded, 0u);
+        ASSERT_TRUE(resolve(target.color, by_function).ok());
+        ASSERT_EQ(by_pipeline.width(), kW);
+        EXPECT_TRUE(std::equal(by_pipeline.pixels().begin(), by_pipeline.pixels().end(),
+                               by_function.pixels().begin()));
+        int drawn = 0;
+        for (const Rgba8& c : by_function.pixels()) drawn += c.a != 0;
+        EXPECT_GT(drawn, kW * kH / 4);
+        EXPECT_EQ(p->resolve(target.color, target.color).code(), ErrorCode::invalid_argument);
+    }
+}
+
 TEST(Multisample, ClearFillsEverySample) {
     std::optional<Pipeline> p = make_pipeline({2, 16, 0});
     ASSERT_TRUE(p);

@@ -125,8 +125,10 @@ Status SceneRenderer::allocate_targets(int width, int height) {
     return Status::success();
 }
 
-Status SceneRenderer::resolve_picture() {
-    return settings_.msaa > 1 ? resolve(color_, picture_) : Status::success();
+// On the pipeline's workers when there is one.
+Status SceneRenderer::resolve_picture(Pipeline* pipeline) {
+    if (settings_.msaa == 1) return Status::success();
+    return pipeline ? pipeline->resolve(color_, picture_) : resolve(color_, picture_);
 }
 
 // The shadow map the settings ask for: one for lit shading with a size, else none.
@@ -284,7 +286,7 @@ Result<DrawStats> SceneRenderer::render_shadow_pass(Pipeline* pipeline) {
 Result<DrawStats> SceneRenderer::render_main_pass(Pipeline* pipeline) {
     Result<DrawStats> done = finish_pass(pipeline, record_main_pass(pipeline));
     if (done.ok())
-        if (Status s = resolve_picture(); !s.ok()) return s;
+        if (Status s = resolve_picture(pipeline); !s.ok()) return s;
     return done;
 }
 
@@ -309,7 +311,7 @@ Result<FrameStats> SceneRenderer::finish_frame(Pipeline& pipeline) {
     FrameStats stats;
     for (size_t i = 0; i < done->size(); ++i)
         (i < shadow_draws_recorded_ ? stats.shadow_pass : stats.main_pass) += (*done)[i];
-    if (Status s = resolve_picture(); !s.ok()) return s;
+    if (Status s = resolve_picture(&pipeline); !s.ok()) return s;
     return stats;
 }
 

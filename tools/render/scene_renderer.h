@@ -116,7 +116,7 @@ class SceneRenderer {
     BaseColor base_color(int material) const;
     Status allocate_shadow_map();
     Status allocate_targets(int width, int height);
-    Status resolve_picture();  // with msaa, after the main pass
+    Status resolve_picture(Pipeline* pipeline);  // with msaa, after the main pass
     RenderSettings settings_;
     FlatScene flat_;
     std::vector<Texture> textures_;  // one per scene image, with mips

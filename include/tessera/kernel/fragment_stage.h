@@ -174,8 +174,11 @@ class TileShader {
             return;
         const int first = m.block_y + std::countr_zero(m.bits) / kBlockSize;
         const int last = m.block_y + (63 - std::countl_zero(m.bits)) / kBlockSize;
-        __builtin_prefetch(depth_at(m.block_x, first));
-        __builtin_prefetch(depth_at(m.block_x, last));
+        // Every sample plane's rows (each plane is a separate stretch of memory).
+        for (int s = 0; s < Samples; ++s) {
+            __builtin_prefetch(depth_at(m.block_x, first) + s * plane_);
+            __builtin_prefetch(depth_at(m.block_x, last) + s * plane_);
+        }
     }
 
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
@@ -308,6 +311,13 @@ class TileShader {
     // those covering sample s.
     void shade_block_samples(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                              const uint64_t (&sample_bits)[Samples], ShadeCounters& counters) {
+        if constexpr (N > 1) {
+            if (std::popcount(bits) <= N) {
+                queue_face_samples(face, bx, by, bits, sample_bits, counters);
+                return;
+            }
+            if (queue_.count > 0 && queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
+        }
         constexpr uint64_t kGroupBits = N == 64 ? ~0ull : (1ull << N) - 1;
         const float z_block = block_depth(face, bx, by);
         for (int gy = 0; gy < kBlockSize; gy += G::height) {
@@ -361,6 +371,72 @@ class TileShader {
                 simd::store_group<N>(color + s * plane_, color_stride(), w, packed);
             if constexpr (Color == ColorMode::blend) write_color(color + s * plane_, w, out.color);
         }
+    }
+
+    // queue_face for a multisampled target: each pixel's covered samples depth tested now at
+    // their own positions, the lanes with a passing sample shaded with the queue, and the
+    // passing samples' depths kept for its writes (sample_queue_).
+    void queue_face_samples(const FaceShading<K>& face, int bx, int by, uint64_t bits,
+                            const uint64_t (&sample_bits)[Samples], ShadeCounters& counters) {
+        if (queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
+        const simd::PixelLanes<N> pixels = simd::pixel_lanes<N>(bits);
+        const Int<N> column = pixels.bit & Int<N>(kBlockSize - 1), row = pixels.bit >> 3;
+        const F lx = to_float(column), ly = to_float(row);
+        const float z_block = block_depth(face, bx, by);
+        const Int<N> tile_column = Int<N>(bx & tile_mask_) + column;
+        const Int<N> tile_row = Int<N>(by & tile_mask_) + row;
+        const Int<N> depth_offset = tile_row * Int<N>(int32_t(depth_stride())) + tile_column;
+        const int tile_x = bx & ~tile_mask_, tile_y = by & ~tile_mask_;
+        // Lane l is the l-th pixel of `bits`: which of its samples are covered.
+        uint32_t lane_bits[Samples] = {};
+        int lane = 0;
+        for (uint64_t b = bits; b != 0; b &= b - 1, ++lane) {
+            const uint64_t pixel = b & (~b + 1);
+            for (int s = 0; s < Samples; ++s)
+                lane_bits[s] |= uint32_t((sample_bits[s] & pixel) != 0) << lane;
+        }
+        Mask<N> pass[Samples];
+        F z[Samples];
+        Mask<N> any(false);
+        for (int s = 0; s < Samples; ++s) {
+            pass[s] = Mask<N>::from_bits(lane_bits[s] & sample_enabled_[s]);
+            if constexpr (Depth != DepthMode::none) {
+                z[s] = lane_depth(face, bx, by, lx + sample_x_[s], ly + sample_y_[s], z_block);
+                const F stored =
+                    gather(depth_at(tile_x, tile_y) + s * plane_, depth_offset, pass[s]);
+                pass[s] = pass[s] & depth_test_.template passes<Depth>(z[s], stored);
+            }
+            any = any | pass[s];
+        }
+        if (none(any)) return;
+        if (queue_.count + pixels.count > N ||
+            (queue_.count > 0 && queue_.front_facing != face.front_facing))
+            shade_queue(counters);
+
+        const int at = queue_.count;
+        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
+        F w;
+        std::array<F, K> varyings;
+        interpolate(face, px, py, w, varyings);
+        px.store(queue_.x + at);
+        py.store(queue_.y + at);
+        lane_depth(face, bx, by, lx, ly, z_block).store(queue_.depth + at);
+        w.store(queue_.w + at);
+        for (int j = 0; j < K; ++j) varyings[j].store(queue_.varyings[j].data() + at);
+        depth_offset.store(queue_.depth_offset + at);
+        (tile_row * Int<N>(int32_t(color_stride())) + tile_column).store(queue_.color_offset + at);
+        Int<N>(queue_.faces).store(queue_.face + at);
+        for (int s = 0; s < Samples; ++s) {
+            if constexpr (Depth != DepthMode::none) z[s].store(sample_queue_.depth[s] + at);
+            sample_queue_.active[s] |= pass[s].bits() << at;
+        }
+        queue_.gradients[queue_.faces++] = face.gradients;
+        queue_.active |= any.bits() << at;
+        queue_.count += pixels.count;
+        queue_.front_facing = face.front_facing;
+        queued_pixels_.add(bx, by, bits);
+        tile_x_ = tile_x, tile_y_ = tile_y;
+        if (queue_.count == N) shade_queue(counters);
     }
 
     // shade_group with the stencil test before the depth test (StencilState, draw.h). Lanes
@@ -461,32 +537,38 @@ class TileShader {
 
         FragmentOutput<N> out;
         const Mask<N> write = run_shader(in, out, counters);
-        if constexpr (DepthWrite) {
-            float* const depth = depth_at(tile_x_, tile_y_);
-            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
-                const int l = std::countr_zero(b);
-                depth[queue_.depth_offset[l]] = queue_.depth[l];
-            }
-        }
-        if constexpr (Color != ColorMode::none) {
-            int32_t* const color = color_at(tile_x_, tile_y_);
-            alignas(64) int32_t packed[N];
-            if constexpr (Color == ColorMode::write) {
-                pack_rgba8(out.color).store(packed);
-            } else {
-                // The queued pixels are distinct, so each reads what the faces before it left.
-                alignas(64) int32_t stored[N] = {};
-                for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+        alignas(64) int32_t packed[N];
+        if constexpr (Color == ColorMode::write) pack_rgba8(out.color).store(packed);
+        // Each sample plane: with one sample the lanes written, else those whose sample passed.
+        for (int s = 0; s < Samples; ++s) {
+            const uint32_t lanes =
+                Samples == 1 ? write.bits() : write.bits() & sample_queue_.active[s];
+            const float* const z = Samples == 1 ? queue_.depth : sample_queue_.depth[s];
+            if constexpr (DepthWrite) {
+                float* const depth = depth_at(tile_x_, tile_y_) + s * plane_;
+                for (uint32_t b = lanes; b != 0; b &= b - 1) {
                     const int l = std::countr_zero(b);
-                    std::memcpy(&stored[l], color + queue_.color_offset[l], sizeof(int32_t));
+                    depth[queue_.depth_offset[l]] = z[l];
                 }
-                blend(out.color, Int<N>::load(stored)).store(packed);
             }
-            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
-                const int l = std::countr_zero(b);
-                // memcpy: the colour target holds Rgba8.
-                std::memcpy(color + queue_.color_offset[l], &packed[l], sizeof(int32_t));
+            if constexpr (Color != ColorMode::none) {
+                int32_t* const color = color_at(tile_x_, tile_y_) + s * plane_;
+                if constexpr (kBlends) {
+                    // The queued pixels are distinct: each reads what the faces before it left.
+                    alignas(64) int32_t stored[N] = {};
+                    for (uint32_t b = lanes; b != 0; b &= b - 1) {
+                        const int l = std::countr_zero(b);
+                        std::memcpy(&stored[l], color + queue_.color_offset[l], sizeof(int32_t));
+                    }
+                    blend(out.color, Int<N>::load(stored)).store(packed);
+                }
+                for (uint32_t b = lanes; b != 0; b &= b - 1) {
+                    const int l = std::countr_zero(b);
+                    // memcpy: the colour target holds Rgba8.
+                    std::memcpy(color + queue_.color_offset[l], &packed[l], sizeof(int32_t));
+                }
             }
+            if constexpr (Samples > 1) sample_queue_.active[s] = 0;
         }
         queue_.count = queue_.faces = 0;
         queue_.active = 0;
@@ -538,6 +620,12 @@ class TileShader {
     uint32_t sample_enabled_[Samples] = {};
     F sample_x_[Samples], sample_y_[Samples];
     ptrdiff_t plane_ = 0;
+    // The queued lanes' sample depths and which samples passed (multisampled targets only).
+    struct SampleQueue {
+        alignas(64) float depth[Samples][2 * N];
+        uint32_t active[Samples] = {};
+    };
+    SampleQueue sample_queue_;
     int tile_x_ = 0, tile_y_ = 0;  // the tile's first pixel
     FragmentQueue<N, K> queue_;
     QueuedPixels queued_pixels_;
