@@ -145,7 +145,7 @@ class StageRig {
         for (uint32_t i = 0; i < active; ++i) q.queued[q.tiles[i]].store(0);
         q.size.store(0);
         for (size_t i = 0; i < c.faces.size(); ++i)
-            bin_face(c.faces.raster[i], uint32_t(i), context_->grid, 0, c, q, worker());
+            bin_face(c.faces.raster[i], uint32_t(i), context_->grid, c, q, worker());
     }
 
     // Rasterization again of every active tile: coverage masks emptied, bins kept.

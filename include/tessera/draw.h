@@ -208,6 +208,15 @@ constexpr bool is_line(Primitive p) {
     return p == Primitive::lines || p == Primitive::line_strip || p == Primitive::line_loop;
 }
 
+// On a multisampled target (4-sample colour and depth images: image.h), a triangle covers the
+// samples of each pixel that the fill rule puts inside it at kSamplePositions, and each covered
+// sample is tested (stencil aside: a stencil image needs one sample) with the face's depth at
+// that sample against its own stored depth. The fragment shader runs once per pixel and face,
+// at the pixel centre (position, varyings and in.depth there, even outside the face), when one
+// of the pixel's samples passes; its colour is written, or blended with each sample's stored
+// colour, into every sample that passed, with that sample's depth. Lines and points cover all
+// four samples of the pixels they cover, with the centre's depth. DrawState applies unchanged;
+// sample_mask turns samples off.
 struct DrawState {
     Primitive primitive = Primitive::triangles;
     float point_size = 1.0f;  // glPointSize: the side of a point's square, (0, 1024] pixels

@@ -8,8 +8,13 @@
 
 namespace tessera::detail {
 
-void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, int sample_reach,
-              BinnedChunk& chunk, TileQueue& queue, WorkerState& worker) {
+namespace {
+
+// kSamples: bounds over the tiles' samples (sample_reach), compiled apart so that one-sample
+// draws pay nothing for it (a million small faces bin 20% slower with the spread computed).
+template <bool kSamples>
+void bin_face_to_tiles(const RasterFace& face, uint32_t index, const TileGrid& grid,
+                       BinnedChunk& chunk, TileQueue& queue, WorkerState& worker) {
     const int shift = grid.tile_shift, size = grid.tile_size;
     const int tx0 = face.min_x >> shift, tx1 = face.max_x >> shift;
     const int ty0 = face.min_y >> shift, ty1 = face.max_y >> shift;
@@ -26,7 +31,7 @@ void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, int 
             bool rejected = false;
             // With samples, bounds over the tile's samples: accepted means every sample.
             for (const EdgeFunction& e : face.edge) {
-                const int64_t spread = sample_spread(e, sample_reach);
+                const int64_t spread = kSamples ? sample_spread(e, grid.sample_reach) : 0;
                 if (edge_max(e, px0, py0, px1, py1) + spread < 0) rejected = true;
                 if (accepted && edge_min(e, px0, py0, px1, py1) - spread < 0) accepted = false;
             }
@@ -47,6 +52,16 @@ void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, int 
         }
     }
     if (any) ++worker.binned;
+}
+
+}  // namespace
+
+void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, BinnedChunk& chunk,
+              TileQueue& queue, WorkerState& worker) {
+    if (grid.sample_reach == 0)
+        bin_face_to_tiles<false>(face, index, grid, chunk, queue, worker);
+    else
+        bin_face_to_tiles<true>(face, index, grid, chunk, queue, worker);
 }
 
 }  // namespace tessera::detail

@@ -10,9 +10,10 @@ namespace tessera::detail {
 // Puts the face (already in the chunk's face buffer at `index`) into the chunk's bins of every
 // tile its bounding box touches that the three edges do not reject, marking tiles it covers
 // entirely, and counts it in `worker`. The first face binned to a tile in a batch puts the tile
-// on the batch's queue. With a sample reach (a triangle on a multisampled target:
-// TargetShape::sample_reach) the edges are bounded over the tiles' samples.
-void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, int sample_reach,
-              BinnedChunk& chunk, TileQueue& queue, WorkerState& worker);
+// on the batch's queue. On a multisampled target (TileGrid::sample_reach) the edges are bounded
+// over the tiles' samples (for lines and points, whose boxes are exact, that only keeps a tile
+// their rasterization then finds empty).
+void bin_face(const RasterFace& face, uint32_t index, const TileGrid& grid, BinnedChunk& chunk,
+              TileQueue& queue, WorkerState& worker);
 
 }  // namespace tessera::detail

@@ -101,10 +101,8 @@ void vertex_and_bin(const ShaderKernels& kernels, const void* shader, const void
     worker.vertex_ms += std::chrono::duration<double, std::milli>(binning_start - start).count();
 
     const std::vector<RasterFace>& faces = chunk.faces.raster;
-    // Lines and points cover pixel centres on every target (their boxes are exact).
-    const int reach = state.primitive == Primitive::triangles ? shape.sample_reach : 0;
     for (size_t i = 0; i < faces.size(); ++i)
-        bin_face(faces[i], uint32_t(i), grid, reach, chunk, queue, worker);
+        bin_face(faces[i], uint32_t(i), grid, chunk, queue, worker);
     worker.binning_ms += elapsed_ms(binning_start);
 }
 
@@ -282,6 +280,8 @@ std::optional<Status> prepare_run(PipelineContext& context, int width, int heigh
                                   TileStats*& tile_stats) {
     try {
         prepare_draw(context, width, height, plan);
+        // A run's draws share a target, and so its samples.
+        context.grid.sample_reach = target_samples(target) > 1 ? kMultisampleReach : 0;
         if (context.tile_stats.enabled) tile_stats = prepare_tile_stats(context, target);
         return std::nullopt;
     } catch (const std::bad_alloc&) {

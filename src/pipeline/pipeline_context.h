@@ -103,7 +103,8 @@ struct TileGrid {
     int tile_size = 64, tile_shift = 6;
     int width = 0, height = 0;  // target size in pixels
     int columns = 0, rows = 0;
-
+    // The target's TargetShape::sample_reach (0 with one sample), which bin_face bounds over.
+    int sample_reach = 0;
     int tile_count() const { return columns * rows; }
     int columns_for(int target_width) const { return (target_width + tile_size - 1) >> tile_shift; }
     int rows_for(int target_height) const { return (target_height + tile_size - 1) >> tile_shift; }

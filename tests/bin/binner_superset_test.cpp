@@ -75,7 +75,7 @@ void expect_superset_with(const BinCase& c, int tile_size, const std::vector<cha
     queue.queued = std::make_unique<std::atomic<uint8_t>[]>(tiles);
     queue.tiles.resize(tiles);
     detail::WorkerState worker;
-    detail::bin_face(face, 0, grid, 0, chunk, queue, worker);
+    detail::bin_face(face, 0, grid, chunk, queue, worker);
 
     std::vector<int> binned(tiles, 0);  // 0 no, 1 partial, 2 accepted
     for (uint32_t t : chunk.binned_tiles) {

@@ -379,14 +379,8 @@ class TileShader {
     void queue_face_samples(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                             const uint64_t (&sample_bits)[Samples], ShadeCounters& counters) {
         if (queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
-        const simd::PixelLanes<N> pixels = simd::pixel_lanes<N>(bits);
-        const Int<N> column = pixels.bit & Int<N>(kBlockSize - 1), row = pixels.bit >> 3;
-        const F lx = to_float(column), ly = to_float(row);
+        const QueuedLanes q = queued_lanes(bx, by, bits);
         const float z_block = block_depth(face, bx, by);
-        const Int<N> tile_column = Int<N>(bx & tile_mask_) + column;
-        const Int<N> tile_row = Int<N>(by & tile_mask_) + row;
-        const Int<N> depth_offset = tile_row * Int<N>(int32_t(depth_stride())) + tile_column;
-        const int tile_x = bx & ~tile_mask_, tile_y = by & ~tile_mask_;
         // Lane l is the l-th pixel of `bits`: which of its samples are covered.
         uint32_t lane_bits[Samples] = {};
         int lane = 0;
@@ -401,42 +395,21 @@ class TileShader {
         for (int s = 0; s < Samples; ++s) {
             pass[s] = Mask<N>::from_bits(lane_bits[s] & sample_enabled_[s]);
             if constexpr (Depth != DepthMode::none) {
-                z[s] = lane_depth(face, bx, by, lx + sample_x_[s], ly + sample_y_[s], z_block);
+                z[s] = lane_depth(face, bx, by, q.lx + sample_x_[s], q.ly + sample_y_[s], z_block);
                 const F stored =
-                    gather(depth_at(tile_x, tile_y) + s * plane_, depth_offset, pass[s]);
+                    gather(depth_at(q.tile_x, q.tile_y) + s * plane_, q.depth_offset, pass[s]);
                 pass[s] = pass[s] & depth_test_.template passes<Depth>(z[s], stored);
             }
             any = any | pass[s];
         }
         if (none(any)) return;
-        if (queue_.count + pixels.count > N ||
-            (queue_.count > 0 && queue_.front_facing != face.front_facing))
-            shade_queue(counters);
-
-        const int at = queue_.count;
-        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
-        F w;
-        std::array<F, K> varyings;
-        interpolate(face, px, py, w, varyings);
-        px.store(queue_.x + at);
-        py.store(queue_.y + at);
-        lane_depth(face, bx, by, lx, ly, z_block).store(queue_.depth + at);
-        w.store(queue_.w + at);
-        for (int j = 0; j < K; ++j) varyings[j].store(queue_.varyings[j].data() + at);
-        depth_offset.store(queue_.depth_offset + at);
-        (tile_row * Int<N>(int32_t(color_stride())) + tile_column).store(queue_.color_offset + at);
-        Int<N>(queue_.faces).store(queue_.face + at);
+        const int at = make_room(face, q.pixels.count, counters);
         for (int s = 0; s < Samples; ++s) {
             if constexpr (Depth != DepthMode::none) z[s].store(sample_queue_.depth[s] + at);
             sample_queue_.active[s] |= pass[s].bits() << at;
         }
-        queue_.gradients[queue_.faces++] = face.gradients;
-        queue_.active |= any.bits() << at;
-        queue_.count += pixels.count;
-        queue_.front_facing = face.front_facing;
-        queued_pixels_.add(bx, by, bits);
-        tile_x_ = tile_x, tile_y_ = tile_y;
-        if (queue_.count == N) shade_queue(counters);
+        enqueue(face, bx, by, bits, q, at, lane_depth(face, bx, by, q.lx, q.ly, z_block),
+                any.bits(), counters);
     }
 
     // shade_group with the stencil test before the depth test (StencilState, draw.h). Lanes
@@ -479,28 +452,55 @@ class TileShader {
                     ShadeCounters& counters) {
         // The face's depth test must see the writes of the queued faces before it.
         if (queued_pixels_.overlaps(bx, by, bits)) shade_queue(counters);
-        const simd::PixelLanes<N> pixels = simd::pixel_lanes<N>(bits);
-        const Int<N> column = pixels.bit & Int<N>(kBlockSize - 1), row = pixels.bit >> 3;
-        const F lx = to_float(column), ly = to_float(row);
-        const F z = lane_depth(face, bx, by, lx, ly, block_depth(face, bx, by));
-        const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << pixels.count) - 1));
-        // Offsets of the pixels from the tile's first pixel, in each target.
-        const Int<N> tile_column = Int<N>(bx & tile_mask_) + column;
-        const Int<N> tile_row = Int<N>(by & tile_mask_) + row;
-        const Int<N> depth_offset = tile_row * Int<N>(int32_t(depth_stride())) + tile_column;
-        const int tile_x = bx & ~tile_mask_, tile_y = by & ~tile_mask_;
+        const QueuedLanes q = queued_lanes(bx, by, bits);
+        const F z = lane_depth(face, bx, by, q.lx, q.ly, block_depth(face, bx, by));
+        const Mask<N> covered = Mask<N>::from_bits(uint32_t((uint64_t(1) << q.pixels.count) - 1));
         Mask<N> pass = covered;
         if constexpr (Depth != DepthMode::none) {
-            const F stored = gather(depth_at(tile_x, tile_y), depth_offset, covered);
+            const F stored = gather(depth_at(q.tile_x, q.tile_y), q.depth_offset, covered);
             pass = pass & depth_test_.template passes<Depth>(z, stored);
             if (none(pass)) return;
         }
-        if (queue_.count + pixels.count > N ||
+        enqueue(face, bx, by, bits, q, make_room(face, q.pixels.count, counters), z, pass.bits(),
+                counters);
+    }
+
+    // A small face's pixels as lanes: where each lies in its block and in the tile.
+    struct QueuedLanes {
+        simd::PixelLanes<N> pixels;
+        F lx, ly;                      // in the block
+        Int<N> tile_column, tile_row;  // from the tile's first pixel
+        Int<N> depth_offset;           // from the tile's first pixel, in the depth target
+        int tile_x, tile_y;            // the tile's first pixel
+    };
+    [[gnu::always_inline]] QueuedLanes queued_lanes(int bx, int by, uint64_t bits) const {
+        QueuedLanes q;
+        q.pixels = simd::pixel_lanes<N>(bits);
+        const Int<N> column = q.pixels.bit & Int<N>(kBlockSize - 1), row = q.pixels.bit >> 3;
+        q.lx = to_float(column), q.ly = to_float(row);
+        q.tile_column = Int<N>(bx & tile_mask_) + column;
+        q.tile_row = Int<N>(by & tile_mask_) + row;
+        q.depth_offset = q.tile_row * Int<N>(int32_t(depth_stride())) + q.tile_column;
+        q.tile_x = bx & ~tile_mask_, q.tile_y = by & ~tile_mask_;
+        return q;
+    }
+
+    // The lane where `count` lanes of `face` go, the queue shaded first when they do not fit or
+    // it holds the other facing.
+    [[gnu::always_inline]] int make_room(const FaceShading<K>& face, int count,
+                                         ShadeCounters& counters) {
+        if (queue_.count + count > N ||
             (queue_.count > 0 && queue_.front_facing != face.front_facing))
             shade_queue(counters);
+        return queue_.count;
+    }
 
-        const int at = queue_.count;
-        const F px = F(float(bx) + 0.5f) + lx, py = F(float(by) + 0.5f) + ly;
+    // The face's pixels q at lane `at` (make_room's): interpolated at their centres, depth z,
+    // the lanes `active` to shade; the queue is shaded when full.
+    [[gnu::always_inline]] void enqueue(const FaceShading<K>& face, int bx, int by, uint64_t bits,
+                                        const QueuedLanes& q, int at, F z, uint32_t active,
+                                        ShadeCounters& counters) {
+        const F px = F(float(bx) + 0.5f) + q.lx, py = F(float(by) + 0.5f) + q.ly;
         F w;
         std::array<F, K> varyings;
         interpolate(face, px, py, w, varyings);
@@ -509,15 +509,16 @@ class TileShader {
         z.store(queue_.depth + at);
         w.store(queue_.w + at);
         for (int j = 0; j < K; ++j) varyings[j].store(queue_.varyings[j].data() + at);
-        depth_offset.store(queue_.depth_offset + at);
-        (tile_row * Int<N>(int32_t(color_stride())) + tile_column).store(queue_.color_offset + at);
+        q.depth_offset.store(queue_.depth_offset + at);
+        (q.tile_row * Int<N>(int32_t(color_stride())) + q.tile_column)
+            .store(queue_.color_offset + at);
         Int<N>(queue_.faces).store(queue_.face + at);
         queue_.gradients[queue_.faces++] = face.gradients;
-        queue_.active |= pass.bits() << at;
-        queue_.count += pixels.count;
+        queue_.active |= active << at;
+        queue_.count += q.pixels.count;
         queue_.front_facing = face.front_facing;
         queued_pixels_.add(bx, by, bits);
-        tile_x_ = tile_x, tile_y_ = tile_y;
+        tile_x_ = q.tile_x, tile_y_ = q.tile_y;
         if (queue_.count == N) shade_queue(counters);
     }
 
@@ -537,13 +538,56 @@ class TileShader {
 
         FragmentOutput<N> out;
         const Mask<N> write = run_shader(in, out, counters);
+        if constexpr (Samples == 1) {
+            write_queue(write, out);
+        } else {
+            write_queue_samples(write, out);
+        }
+        queue_.count = queue_.faces = 0;
+        queue_.active = 0;
+        queued_pixels_.clear();
+    }
+
+    // The queue's writes on a one-sample target, one pixel at a time. (Kept apart from
+    // write_queue_samples: with one loop for both, GCC stopped inlining the shader into
+    // shade_queue, 6% slower on a million small triangles.)
+    void write_queue(Mask<N> write, const FragmentOutput<N>& out) {
+        if constexpr (DepthWrite) {
+            float* const depth = depth_at(tile_x_, tile_y_);
+            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                const int l = std::countr_zero(b);
+                depth[queue_.depth_offset[l]] = queue_.depth[l];
+            }
+        }
+        if constexpr (Color != ColorMode::none) {
+            int32_t* const color = color_at(tile_x_, tile_y_);
+            alignas(64) int32_t packed[N];
+            if constexpr (Color == ColorMode::write) {
+                pack_rgba8(out.color).store(packed);
+            } else {
+                // The queued pixels are distinct, so each reads what the faces before it left.
+                alignas(64) int32_t stored[N] = {};
+                for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                    const int l = std::countr_zero(b);
+                    std::memcpy(&stored[l], color + queue_.color_offset[l], sizeof(int32_t));
+                }
+                blend(out.color, Int<N>::load(stored)).store(packed);
+            }
+            for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
+                const int l = std::countr_zero(b);
+                // memcpy: the colour target holds Rgba8.
+                std::memcpy(color + queue_.color_offset[l], &packed[l], sizeof(int32_t));
+            }
+        }
+    }
+
+    // The same on a multisampled target: each sample plane's lanes whose sample passed.
+    void write_queue_samples(Mask<N> write, const FragmentOutput<N>& out) {
         alignas(64) int32_t packed[N];
         if constexpr (Color == ColorMode::write) pack_rgba8(out.color).store(packed);
-        // Each sample plane: with one sample the lanes written, else those whose sample passed.
         for (int s = 0; s < Samples; ++s) {
-            const uint32_t lanes =
-                Samples == 1 ? write.bits() : write.bits() & sample_queue_.active[s];
-            const float* const z = Samples == 1 ? queue_.depth : sample_queue_.depth[s];
+            const uint32_t lanes = write.bits() & sample_queue_.active[s];
+            const float* const z = sample_queue_.depth[s];
             if constexpr (DepthWrite) {
                 float* const depth = depth_at(tile_x_, tile_y_) + s * plane_;
                 for (uint32_t b = lanes; b != 0; b &= b - 1) {
@@ -568,11 +612,8 @@ class TileShader {
                     std::memcpy(color + queue_.color_offset[l], &packed[l], sizeof(int32_t));
                 }
             }
-            if constexpr (Samples > 1) sample_queue_.active[s] = 0;
+            sample_queue_.active[s] = 0;
         }
-        queue_.count = queue_.faces = 0;
-        queue_.active = 0;
-        queued_pixels_.clear();
     }
 
     Int<N> blend(const Vec4<F>& colour, Int<N> stored) const {
