@@ -26,6 +26,9 @@
 //             depth layer r, u16 or u32 indices, 0..24 triangles (sometimes 1 or 2 extra
 //             indices: refused), each index in range or (1 in 32) out of range: the count, a
 //             little more, or the type's maximum
+//   then one byte more: a quarter of the cases are also drawn on 4-sample colour and depth
+//             targets (MSAA) and compared sample for sample (shading once a pixel, so the per-pixel
+//             fragment records must agree too); an input with no byte left is one-sample only
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <cfloat>
@@ -109,6 +112,9 @@ struct Case {
     std::vector<vec4> vertices;
     std::vector<DrawCase> draws;
     bool flat_depth = false;  // some draw tests depth: every draw uses its layer
+    // Also drawn on 4-sample targets (MSAA) and compared sample for sample. Decided by a byte
+    // after all the others, so that the committed inputs keep their one-sample case as it was.
+    bool also_multisampled = false;
 };
 
 float coordinate(FuzzedDataProvider& in, bool is_w) {
@@ -180,6 +186,7 @@ Case decode(const uint8_t* data, size_t size) {
             }
         }
     }
+    c.also_multisampled = in.ConsumeIntegralInRange(0, 3) == 3;  // 0 once the data runs out
     return c;
 }
 
@@ -242,13 +249,13 @@ struct Frame {
     PixelRecord record;
     std::vector<Result<DrawStats>> results;
 
-    Frame(const Case& c) {
-        color = std::move(ColorImage::create(c.width, c.height).value());
-        depth = std::move(DepthImage::create(c.width, c.height).value());
+    Frame(const Case& c, int samples) {
+        color = std::move(ColorImage::create(c.width, c.height, samples).value());
+        depth = std::move(DepthImage::create(c.width, c.height, samples).value());
         color.clear(Rgba8{0, 0, 0, 0});
         depth.clear(c.clear_depth);
         if (c.target == TargetKind::mismatched) {
-            wide_depth = std::move(DepthImage::create(c.width + 1, c.height).value());
+            wide_depth = std::move(DepthImage::create(c.width + 1, c.height, samples).value());
             wide_depth.clear(c.clear_depth);
         }
         record.width = c.width;
@@ -272,8 +279,8 @@ struct Frame {
 };
 
 template <class DrawFn>
-Frame render(const Case& c, DrawFn&& draw_fn) {
-    Frame frame(c);
+Frame render(const Case& c, int samples, DrawFn&& draw_fn) {
+    Frame frame(c, samples);
     std::vector<FuzzVertex> vertices;
     for (const vec4& v : c.vertices) vertices.push_back({v});
     for (size_t d = 0; d < c.draws.size(); ++d) {
@@ -309,9 +316,9 @@ const char* func_name(DepthFunc f) {
 void print_case(const Case& c) {
     std::fprintf(stderr,
                  "case: config {threads %d, tile %d, batch %d}, target %dx%d kind %d, clear depth "
-                 "%a, flat depth %d\n",
+                 "%a, flat depth %d, also 4 samples %d\n",
                  c.config.threads, c.config.tile_size, c.config.batch_triangles, c.width, c.height,
-                 int(c.target), double(c.clear_depth), int(c.flat_depth));
+                 int(c.target), double(c.clear_depth), int(c.flat_depth), int(c.also_multisampled));
     for (size_t i = 0; i < c.vertices.size(); ++i) {
         const vec4& v = c.vertices[i];
         std::fprintf(stderr, "  v%zu = (%a, %a, %a, %a)  (%g, %g, %g, %g)\n", i, double(v.x),
@@ -386,19 +393,25 @@ void compare(const Case& c, const Frame& ref, const Frame& fast) {
                                 std::to_string(ref.record.weight[i]) + "), fast " +
                                 std::to_string(fast.record.count[i]) + " (weight " +
                                 std::to_string(fast.record.weight[i]) + ")");
-            const Rgba8 a = ref.color.at(x, y), b = fast.color.at(x, y);
-            if (!(a == b))
-                mismatch(c, "colour" + at(x, y) + ": reference " + std::to_string(a.r) + "," +
-                                std::to_string(a.g) + "," + std::to_string(a.a) + " fast " +
-                                std::to_string(b.r) + "," + std::to_string(b.g) + "," +
-                                std::to_string(b.a));
-            const float da = ref.depth.at(x, y), db = fast.depth.at(x, y);
-            const bool both_nan = std::isnan(da) && std::isnan(db);
-            const double tolerance = c.flat_depth ? 0.0 : 1e-6;
-            if (!both_nan && !(std::fabs(double(da) - double(db)) <= tolerance)) {
-                char b2[128];
-                std::snprintf(b2, sizeof b2, ": reference %a, fast %a", double(da), double(db));
-                mismatch(c, "depth" + at(x, y) + b2);
+            for (int s = 0; s < ref.color.samples(); ++s) {
+                const std::string where = at(x, y) + (s > 0 || ref.color.samples() > 1
+                                                          ? " sample " + std::to_string(s) + " of 4"
+                                                          : "");
+                const Rgba8 a = ref.color.sample_row(s, y)[x], b = fast.color.sample_row(s, y)[x];
+                if (!(a == b))
+                    mismatch(c, "colour" + where + ": reference " + std::to_string(a.r) + "," +
+                                    std::to_string(a.g) + "," + std::to_string(a.a) + " fast " +
+                                    std::to_string(b.r) + "," + std::to_string(b.g) + "," +
+                                    std::to_string(b.a));
+                const float da = ref.depth.sample_row(s, y)[x];
+                const float db = fast.depth.sample_row(s, y)[x];
+                const bool both_nan = std::isnan(da) && std::isnan(db);
+                const double tolerance = c.flat_depth ? 0.0 : 1e-6;
+                if (!both_nan && !(std::fabs(double(da) - double(db)) <= tolerance)) {
+                    char b2[128];
+                    std::snprintf(b2, sizeof b2, ": reference %a, fast %a", double(da), double(db));
+                    mismatch(c, "depth" + where + b2);
+                }
             }
         }
     }
@@ -423,21 +436,25 @@ Pipeline& pipeline_for(const PipelineConfig& config) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const Case c = decode(data, size);
-    const Frame ref = render(
-        c, [](const FuzzShader& s, std::span<const FuzzVertex> v, Indices i, const DrawState& st,
-              const Framebuffer& fb) { return reference::draw(s, v, i, st, fb); });
     Pipeline& pipeline = pipeline_for(c.config);
-    const Frame fast = render(
-        c, [&](const FuzzShader& s, std::span<const FuzzVertex> v, Indices i, const DrawState& st,
-               const Framebuffer& fb) { return pipeline.draw(s, v, i, st, fb); });
-    compare(c, ref, fast);
     // TESSERA_FUZZ_PRINT=1 prints every case and what the reference made of it.
     static const bool print = std::getenv("TESSERA_FUZZ_PRINT") != nullptr;
-    if (print) {
-        print_case(c);
-        for (const Result<DrawStats>& r : ref.results)
-            std::fprintf(stderr, "  -> %s\n",
-                         r.ok() ? stats_text(*r).c_str() : r.status().message().c_str());
+    if (print) print_case(c);
+    for (const int samples : {1, 4}) {
+        if (samples == 4 && !c.also_multisampled) break;
+        const Frame ref = render(
+            c, samples,
+            [](const FuzzShader& s, std::span<const FuzzVertex> v, Indices i, const DrawState& st,
+               const Framebuffer& fb) { return reference::draw(s, v, i, st, fb); });
+        const Frame fast = render(
+            c, samples,
+            [&](const FuzzShader& s, std::span<const FuzzVertex> v, Indices i, const DrawState& st,
+                const Framebuffer& fb) { return pipeline.draw(s, v, i, st, fb); });
+        compare(c, ref, fast);
+        if (print)
+            for (const Result<DrawStats>& r : ref.results)
+                std::fprintf(stderr, "  -> %d sample(s): %s\n", samples,
+                             r.ok() ? stats_text(*r).c_str() : r.status().message().c_str());
     }
     return 0;
 }

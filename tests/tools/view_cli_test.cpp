@@ -124,6 +124,13 @@ TEST(ViewCli, NormalShadingScreenshotEqualsTesseraRender) {
                           1);
 }
 
+// --msaa 4: the viewer's frames (submitted in the background, resolved at their finish) give the
+// picture tessera-render resolves.
+TEST(ViewCli, MsaaScreenshotEqualsTesseraRender) {
+    REQUIRE_DISPLAY();
+    expect_same_as_render("msaa", "--size 160x90 --shadow-map 256 --msaa 4", 2);
+}
+
 // One worker leaves a core free (on a machine with more than one): frames are submitted in the
 // background while the one before is shown, and the last is still the picture tessera-render
 // draws.

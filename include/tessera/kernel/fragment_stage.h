@@ -524,6 +524,9 @@ class TileShader {
 
     // The queued fragments: the shader on one register, writes one pixel at a time.
     void shade_queue(ShadeCounters& counters) {
+        // One lane queues nothing (shade_block); compiled out, GCC cannot tell the empty queue
+        // is never read.
+        if constexpr (N == 1) return;
         if (queue_.count == 0) return;
         FragmentInput<N, K> in;
         in.position = {F::load(queue_.x), F::load(queue_.y)};
