@@ -5,8 +5,9 @@
 # caught (the fuzz_image CI failure of issue 20); MSan cannot be used here, since Debian's
 # libspng, libjpeg-turbo and zlib are not built with it.
 # valgrind 3.19 cannot run AVX-512 code, so this build is scalar (build/memcheck), and the
-# kernels the library picks at run time are capped at AVX2 (TESSERA_ISA), so the tools' shaders
-# are compiled for scalar and AVX2 only (TESSERA_SHADER_ISAS).
+# kernels the library picks at run time are capped at AVX2 (TESSERA_ISA). The tools' shaders are
+# compiled for scalar only (TESSERA_SHADER_ISAS; every other entry runs those): what this checks
+# is the decoders' and loaders' memory, not the shaders' lanes, which the ASan build checks.
 # Usage: scripts/memcheck.sh [ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,7 +17,7 @@ ensure_packages cmake make g++ valgrind libgtest-dev libspng-dev libjpeg62-turbo
 
 build=build/memcheck
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
-    -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS="scalar;avx2" >/dev/null
+    -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS=scalar >/dev/null
 cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_gltf replay_fuzz_obj \
     test_io
 TESSERA_ISA=avx2 ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"

@@ -12,10 +12,12 @@ ensure_packages cmake make g++ libgtest-dev libspng-dev libjpeg62-turbo-dev libt
 
 build=build/tsan
 # -O1: a shorter build than RelWithDebInfo, runs short enough for CI, reports still readable.
-# The tools' shaders for two instruction sets (as in scripts/lib/asan_build.sh).
+# The tools' and tests' declared shaders for one instruction set, scalar (every other entry runs
+# it, cmake/TesseraShaders.cmake): what ThreadSanitizer checks is how the workers share data,
+# which does not depend on the lanes; the tests' own shaders still run on this machine's.
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1 -fsanitize=thread" \
     -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=thread -DTESSERA_WERROR=ON \
-    -DTESSERA_SHADER_ISAS="scalar;avx2" \
+    -DTESSERA_SHADER_ISAS=scalar \
     -DTESSERA_SKIP_TEST_MODULES="simd;math;image;texture;geometry;bin;fragment;reference" \
     >/dev/null
 cmake --build "$build" -j"$(jobs)"

@@ -50,6 +50,14 @@ foreach(module simd math image texture geometry bin fragment threads reference)
   tessera_test_module(${module} unit)
 endforeach()
 tessera_test_module(pipeline property)
+if(TARGET test_pipeline)
+  # The shader most of its files draw with: its kernels once, for every ISA (scenes.h).
+  tessera_add_shaders(test_pipeline pipeline/kernels/scene_shader_kernels.cpp
+                      LINK_LIBRARIES GTest::gtest)
+  foreach(isa IN LISTS TESSERA_SHADER_ISAS)
+    target_compile_options(test_pipeline_kernels_${isa} PRIVATE ${tessera_test_warnings})
+  endforeach()
+endif()
 if(TESSERA_HAVE_IO)
   # The tests make their JPEG inputs with libjpeg-turbo's encoder (io/jpeg_writer.h) and their
   # PNG inputs with zlib (io/png_writer.h); the library itself writes PNG only.

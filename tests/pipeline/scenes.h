@@ -16,7 +16,7 @@
 #include "pipeline/compare.h"
 #include "reference/ray_caster.h"
 #include "reference/support.h"
-
+#include "tessera/isa_kernels.h"
 namespace tessera::test {
 
 // attr: [0] triangle id (the same on the triangle's three vertices), [1..2] uv, [3..5] normal.
@@ -420,3 +420,7 @@ inline DrawState counting_state(CullMode cull = CullMode::none) {
 }
 
 }  // namespace tessera::test
+
+// SceneShader's kernels for every ISA, compiled once (kernels/scene_shader_kernels.cpp) rather
+// than in each of the twenty test files that draw with it: they were half of each one's compile.
+TESSERA_DECLARE_SHADER_KERNELS(tessera::test::SceneShader)
