@@ -70,6 +70,9 @@ mkdir -p "$scenes"
 [ -f "$scenes/demo.glb" ] || "$render" --size 64x64 --save-scene "$scenes/demo.glb" >/dev/null 2>&1
 [ -f "$scenes/small-triangles.glb" ] ||
     "$scene_tool" small-triangles --triangles 1000000 --size 1920x1080 "$scenes/small-triangles.glb" >&2
+[ -f "$scenes/instanced.glb" ] ||
+    "$scene_tool" instanced --triangles 1000000 --instances 1000 --size 1920x1080 \
+        "$scenes/instanced.glb" >&2
 [ -f "$scenes/fill.glb" ] ||
     "$scene_tool" fill --layers 64 --size 3840x2160 "$scenes/fill.glb" >&2
 [ -f "$scenes/fill-blended.glb" ] ||
@@ -89,6 +92,7 @@ else
     echo "NOTE: $engine not found (Debian package assimp-testmodels); skipping that scene" >&2
 fi
 args+=(--scene "small-triangles=$scenes/small-triangles.glb,1920x1080,$f_small")
+args+=(--scene "instanced-1M=$scenes/instanced.glb,1920x1080,$f_small")
 args+=(--scene "fill-64=$scenes/fill.glb,3840x2160,$f_fill")
 args+=(--scene "fill-64-blended=$scenes/fill-blended.glb,3840x2160,$f_fill")
 args+=(--scene "lines-10k=$scenes/lines.glb,1920x1080,$f_demo")

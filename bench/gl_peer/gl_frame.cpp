@@ -20,6 +20,8 @@ namespace {
 
 static_assert(sizeof(render::RenderVertex) == 12 * sizeof(float),
               "RenderVertex is uploaded as 12 packed floats");
+static_assert(sizeof(render::InstanceTransform) == 32 * sizeof(float),
+              "InstanceTransform is uploaded as two packed column-major mat4s");
 
 Status gl_failure(const std::string& what) {
     const GLenum e = glGetError();
@@ -90,6 +92,7 @@ GlFrame::~GlFrame() {
         glDeleteVertexArrays(1, &b.vao);
         glDeleteBuffers(1, &b.vertex_buffer);
         glDeleteBuffers(1, &b.index_buffer);
+        if (b.instance_buffer) glDeleteBuffers(1, &b.instance_buffer);
     }
     if (!textures_.empty()) glDeleteTextures(GLsizei(textures_.size()), textures_.data());
     if (!samplers_.empty()) glDeleteSamplers(GLsizei(samplers_.size()), samplers_.data());
@@ -133,6 +136,7 @@ Result<GLuint> GlFrame::program_for(const ProgramVariant& variant) {
                                      ? light_view_projection_
                                      : camera_.projection * camera_.view;
     set_matrix(program, "u_view_projection", view_projection);
+    if (v.instanced) glUniform1f(glGetUniformLocation(program, "u_render_scale"), render_scale_);
     if (v.kind == ProgramKind::lit) {
         set_matrix(program, "u_light_view_projection", light_view_projection_);
         set_vec3(program, "u_eye", camera_.render_eye());
@@ -168,6 +172,7 @@ Result<GlFrame::Program> GlFrame::main_program(const Batch& b, bool shadowed) {
     const bool uses_texture = kind == ProgramKind::lit || kind == ProgramKind::unlit || alpha;
     ProgramVariant variant{kind, uses_texture && textured(b.material),
                            shadowed && kind == ProgramKind::lit, alpha};
+    variant.instanced = b.instance_count > 0;
     return cached_program(variant);
 }
 
@@ -218,6 +223,7 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         return {ErrorCode::out_of_memory, "not enough memory to prepare the scene for drawing"};
     }
     triangle_count_ = flat.triangle_count;
+    render_scale_ = flat.bounds.render_scale;
     Result<render::ViewCamera> camera = render::choose_view_camera(
         scene, flat.bounds, settings.camera, settings.width, settings.height);
     if (!camera.ok()) return camera.status();
@@ -262,6 +268,26 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         attribute(kNormalLocation, 3, offsetof(render::RenderVertex, normal));
         attribute(kUvLocation, 2, offsetof(render::RenderVertex, uv));
         attribute(kColorLocation, 4, offsetof(render::RenderVertex, color));
+        if (db.instances.empty()) continue;
+        // The instances' two matrices, a column an attribute location, advancing per instance.
+        Batch& placed = batches_.back();
+        placed.instance_count = GLsizei(db.instances.size());
+        glGenBuffers(1, &placed.instance_buffer);
+        glBindBuffer(GL_ARRAY_BUFFER, placed.instance_buffer);
+        glBufferData(GL_ARRAY_BUFFER,
+                     GLsizeiptr(db.instances.size() * sizeof(render::InstanceTransform)),
+                     db.instances.data(), GL_STATIC_DRAW);
+        for (int c = 0; c < 4; ++c) {
+            const auto column = [&](GLuint location, size_t matrix_offset) {
+                glEnableVertexAttribArray(location);
+                glVertexAttribPointer(
+                    location, 4, GL_FLOAT, GL_FALSE, sizeof(render::InstanceTransform),
+                    reinterpret_cast<const void*>(matrix_offset + size_t(c) * sizeof(vec4)));
+                glVertexAttribDivisor(location, 1);
+            };
+            column(GLuint(kWorldLocation + c), offsetof(render::InstanceTransform, world));
+            column(GLuint(kNormalMatrixLocation + c), offsetof(render::InstanceTransform, normal));
+        }
     }
     glBindVertexArray(0);
 
@@ -318,7 +344,9 @@ Status GlFrame::create(const scene::Scene& scene, const render::RenderSettings& 
         if (!shadowed || b.mode != GL_TRIANGLES || b.alpha_mode == scene::AlphaMode::blend)
             continue;
         const bool mask = b.alpha_mode == scene::AlphaMode::mask;
-        p = cached_program({ProgramKind::shadow_depth, mask && textured(b.material), false, mask});
+        ProgramVariant shadow{ProgramKind::shadow_depth, mask && textured(b.material), false, mask};
+        shadow.instanced = b.instance_count > 0;
+        p = cached_program(shadow);
         if (!p.ok()) return p.status();
         b.shadow_program = *p;
     }
@@ -419,8 +447,7 @@ void GlFrame::render() {
             if (b.shadow_program.id == 0) continue;
             if (b.shadow_program.id != current) glUseProgram(current = b.shadow_program.id);
             bind_material(b.shadow_program, b.material);
-            glBindVertexArray(b.vao);
-            glDrawElements(GL_TRIANGLES, b.index_count, GL_UNSIGNED_INT, nullptr);
+            draw_batch(b, GL_TRIANGLES);
         }
     }
     glBindFramebuffer(GL_FRAMEBUFFER, main_fbo_);
@@ -450,8 +477,7 @@ void GlFrame::render() {
         const Program& p = b.program;
         if (p.id != current) glUseProgram(current = p.id);
         bind_material(p, b.material);
-        glBindVertexArray(b.vao);
-        glDrawElements(b.mode, b.index_count, GL_UNSIGNED_INT, nullptr);
+        draw_batch(b, b.mode);
     }
     glBindVertexArray(0);
     glDisable(GL_BLEND);
@@ -463,6 +489,14 @@ void GlFrame::render() {
                           settings_.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
         glBindFramebuffer(GL_FRAMEBUFFER, main_fbo_);
     }
+}
+
+void GlFrame::draw_batch(const Batch& b, GLenum mode) const {
+    glBindVertexArray(b.vao);
+    if (b.instance_count > 0)
+        glDrawElementsInstanced(mode, b.index_count, GL_UNSIGNED_INT, nullptr, b.instance_count);
+    else
+        glDrawElements(mode, b.index_count, GL_UNSIGNED_INT, nullptr);
 }
 
 Result<ColorImage> GlFrame::read_color() const {

@@ -56,7 +56,9 @@ class GlFrame {
     };
     struct Batch {
         GLuint vao = 0, vertex_buffer = 0, index_buffer = 0;
+        GLuint instance_buffer = 0;  // an instanced batch's InstanceTransforms
         GLsizei index_count = 0;
+        GLsizei instance_count = 0;  // 0: not instanced
         GLenum mode = GL_TRIANGLES;  // GL_LINES and GL_POINTS for lines and points
         int material = -1;
         bool double_sided = false;
@@ -74,12 +76,13 @@ class GlFrame {
     // The material's base colour uniforms and texture, for a program that reads them.
     void bind_material(const Program& p, int material) const;
     bool textured(int material) const;
-
+    void draw_batch(const Batch& b, GLenum mode) const;  // instanced or not
     render::RenderSettings settings_;
     GlFrameOptions options_;
     render::ViewCamera camera_;
     mat4 light_view_projection_;
     uint64_t triangle_count_ = 0;
+    float render_scale_ = 1.0f;  // SceneBounds::render_scale, for instanced batches
     std::vector<scene::Material> materials_;
     std::vector<Batch> batches_;
     std::vector<GLuint> textures_;             // one per scene image

@@ -9,6 +9,7 @@ std::string header(const ProgramVariant& v) {
     if (v.shadowed) s += "#define SHADOWED 1\n";
     if (v.alpha) s += "#define ALPHA 1\n";
     if (v.y_down) s += "#define Y_DOWN 1\n";
+    if (v.instanced) s += "#define INSTANCED 1\n";
     return s;
 }
 
@@ -20,6 +21,17 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
 layout(location = 3) in vec4 a_color;
 uniform mat4 u_view_projection;
+// Render space: as render::InstancePlacement places an instanced batch's vertices.
+#ifdef INSTANCED
+layout(location = 4) in mat4 a_world;
+layout(location = 8) in mat4 a_normal_matrix;
+uniform float u_render_scale;
+vec3 placed_position() { return (a_world * vec4(a_position, 1.0)).xyz * u_render_scale; }
+vec3 placed_normal() { return (a_normal_matrix * vec4(a_normal, 0.0)).xyz; }
+#else
+vec3 placed_position() { return a_position; }
+vec3 placed_normal() { return a_normal; }
+#endif
 void set_position(vec3 p) {
     gl_Position = u_view_projection * vec4(p, 1.0);
 #ifdef Y_DOWN
@@ -30,7 +42,7 @@ void set_position(vec3 p) {
 
 constexpr const char* kShadowVertex = R"(
 void main() {
-    set_position(a_position);
+    set_position(placed_position());
 }
 )";
 
@@ -54,9 +66,9 @@ out vec3 v_normal;
 out vec2 v_uv;
 out vec4 v_color;
 void main() {
-    set_position(a_position);
-    v_position = a_position;
-    v_normal = a_normal;
+    v_position = placed_position();
+    set_position(v_position);
+    v_normal = placed_normal();
     v_uv = a_uv;
     v_color = a_color;
 }
@@ -245,6 +257,7 @@ std::string variant_name(const ProgramVariant& v) {
     if (v.textured) name += ", textured";
     if (v.shadowed) name += ", shadowed";
     if (v.alpha) name += ", alpha";
+    if (v.instanced) name += ", instanced";
     return name;
 }
 

@@ -12,11 +12,12 @@ enum class ProgramKind { shadow_depth, lit, unlit, normal, depth };
 
 struct ProgramVariant {
     ProgramKind kind = ProgramKind::lit;
-    bool textured = false;  // base colour texture bound (lit, unlit, and every alpha variant)
-    bool shadowed = false;  // lit: shadow map bound
-    bool alpha = false;     // MASK or BLEND: a = factor.a * texture.a * COLOR_0.a discarded below
-                            // u_alpha_cutoff, stored as max(a, u_alpha_floor)
-    bool y_down = false;    // clip y negated: GL row 0 is the image's (and shadow map's) top
+    bool textured = false;   // base colour texture bound (lit, unlit, and every alpha variant)
+    bool shadowed = false;   // lit: shadow map bound
+    bool alpha = false;      // MASK or BLEND: a = factor.a * texture.a * COLOR_0.a discarded below
+                             // u_alpha_cutoff, stored as max(a, u_alpha_floor)
+    bool y_down = false;     // clip y negated: GL row 0 is the image's (and shadow map's) top
+    bool instanced = false;  // an instanced batch: a_world and a_normal_matrix per instance
 };
 
 // Vertex attribute locations (RenderVertex's fields, in order).
@@ -24,6 +25,9 @@ inline constexpr int kPositionLocation = 0;
 inline constexpr int kNormalLocation = 1;
 inline constexpr int kUvLocation = 2;
 inline constexpr int kColorLocation = 3;
+// An instanced batch's per-instance matrices (render::InstanceTransform's), four columns each.
+inline constexpr int kWorldLocation = 4;
+inline constexpr int kNormalMatrixLocation = 8;
 
 // Texture units.
 inline constexpr int kBaseColorUnit = 0;

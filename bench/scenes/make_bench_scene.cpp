@@ -4,6 +4,10 @@
 //   small-triangles --triangles N   a finely tessellated wavy surface filling the view: most
 //                                   triangles cover under 4 pixels (the vertex, setup and
 //                                   binning stages dominate)
+//   instanced --triangles N --instances M
+//                                   the same view filled by M copies of one wavy tile of N / M
+//                                   triangles (nodes sharing a mesh: instanced draws, see
+//                                   render::flatten_scene; defaults 1000000, 1000)
 //   fill --layers K [--blend]       K screen-filling quads, drawn back to front so that every
 //                                   layer passes the depth test: overdraw K (the fragment stage
 //                                   dominates); with --blend a BLEND material of alpha 0.5, so
@@ -50,6 +54,7 @@ struct Args {
     std::string kind, out;
     long long triangles = 1'000'000;
     long long lines = 10'000;
+    long long instances = 1'000;
     int layers = 64;
     bool blend = false;  // fill: the layers' material is BLEND with alpha 0.5
     int width = 1920, height = 1080;
@@ -61,6 +66,7 @@ struct Args {
     std::fprintf(stderr,
                  "tessera-bench-scene: %s\n"
                  "usage: tessera-bench-scene small-triangles [--triangles N] OUT.glb\n"
+                 "       tessera-bench-scene instanced [--triangles N] [--instances M] OUT.glb\n"
                  "       tessera-bench-scene fill [--layers K] [--blend] OUT.glb\n"
                  "       tessera-bench-scene triangles [--triangles N] OUT.glb\n"
                  "       tessera-bench-scene textured [--triangles N] [--texture-size T] OUT.glb\n"
@@ -68,7 +74,7 @@ struct Args {
                  "       tessera-bench-scene alpha [--lines N] OUT.glb\n"
                  "options: --size WxH (the target the statistics are computed for, and whose\n"
                  "         aspect ratio the scene is laid out for; default 1920x1080)\n"
-                 "defaults: --triangles 1000000, --layers 64, --lines 10000\n",
+                 "defaults: --triangles 1000000, --layers 64, --lines 10000, --instances 1000\n",
                  message);
     std::exit(2);
 }
@@ -88,6 +94,8 @@ Args parse(int argc, char** argv) {
             a.triangles_given = true;
         } else if (arg == "--lines") {
             a.lines = std::atoll(next());
+        } else if (arg == "--instances") {
+            a.instances = std::atoll(next());
         } else if (arg == "--texture-size") {
             a.texture_size = std::atoi(next());
         } else if (arg == "--layers") {
@@ -107,12 +115,14 @@ Args parse(int argc, char** argv) {
         }
     }
     if (a.kind.empty() || a.out.empty()) usage("a scene kind and an output file are required");
-    if (a.kind != "small-triangles" && a.kind != "fill" && a.kind != "triangles" &&
-        a.kind != "textured" && a.kind != "lines" && a.kind != "alpha")
+    if (a.kind != "small-triangles" && a.kind != "instanced" && a.kind != "fill" &&
+        a.kind != "triangles" && a.kind != "textured" && a.kind != "lines" && a.kind != "alpha")
         usage(("unknown scene kind " + a.kind).c_str());
     if (a.triangles < 2 || a.triangles > 50'000'000) usage("--triangles must be 2 to 50000000");
     if (a.layers < 1 || a.layers > 4096) usage("--layers must be 1 to 4096");
     if (a.lines < 4 || a.lines > 50'000'000) usage("--lines must be 4 to 50000000");
+    if (a.instances < 1 || a.instances > 1'000'000 || a.triangles / a.instances < 2)
+        usage("--instances must be 1 to 1000000, with at least 2 triangles each");
     if (a.texture_size < 1 || a.texture_size > 8192) usage("--texture-size must be 1 to 8192");
     if (a.width < 1 || a.height < 1) usage("bad --size");
     return a;
@@ -177,6 +187,56 @@ scene::Scene wavy_surface(long long triangles, float aspect) {
     s.materials.push_back(material("wavy surface", {0.75f, 0.62f, 0.45f, 1.0f}));
     s.meshes.push_back({"small triangles", {std::move(p)}});
     s.instances.push_back({0, mat4::identity(), "small triangles"});
+    s.camera = camera_at(distance, distance - 2.0f, distance + 2.0f);
+    return s;
+}
+
+// The view of wavy_surface tiled by `instances` nodes of one mesh: a tile of triangles /
+// instances triangles whose wave repeats with the tile, so that neighbouring copies join.
+scene::Scene instanced_tiles(long long triangles, long long instances, float aspect) {
+    const float distance = 10.0f;
+    const float hy = 0.97f * distance * std::tan(0.5f * kFov), hx = hy * aspect;
+    const int tiles_x = std::max(1, int(std::lround(std::sqrt(double(instances) * hx / hy))));
+    const int tiles_y = int((instances + tiles_x - 1) / tiles_x);
+    const float tw = 2.0f * hx / float(tiles_x), th = 2.0f * hy / float(tiles_y);
+    const long long per_tile = triangles / instances;
+    const long long quads = (per_tile + 1) / 2;
+    const int cols = std::max(1, int(std::lround(std::sqrt(double(quads) * tw / th))));
+    const int rows = std::max(1, int((quads + cols - 1) / cols));
+    const float amplitude = 0.12f * std::min(1.0f, tw), kx = 2.0f * kPi / tw, ky = 2.0f * kPi / th;
+
+    scene::Primitive p;
+    for (int j = 0; j <= rows; ++j) {
+        const float y = th * float(j) / float(rows);
+        for (int i = 0; i <= cols; ++i) {
+            const float x = tw * float(i) / float(cols);
+            const float z = amplitude * std::sin(kx * x) * std::sin(ky * y);
+            const float dzdx = amplitude * kx * std::cos(kx * x) * std::sin(ky * y);
+            const float dzdy = amplitude * ky * std::sin(kx * x) * std::cos(ky * y);
+            p.positions.push_back({x, y, z});
+            p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
+        }
+    }
+    const uint32_t stride = uint32_t(cols + 1);
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < cols; ++i) {
+            const uint32_t a = uint32_t(j) * stride + uint32_t(i), b = a + 1, c = a + stride,
+                           d = c + 1;
+            if (p.indices.size() / 3 < size_t(per_tile))
+                p.indices.insert(p.indices.end(), {a, b, d});
+            if (p.indices.size() / 3 < size_t(per_tile))
+                p.indices.insert(p.indices.end(), {a, d, c});
+        }
+    }
+    p.material = 0;
+    scene::Scene s;
+    s.materials.push_back(material("tiles", {0.45f, 0.62f, 0.75f, 1.0f}));
+    s.meshes.push_back({"tile", {std::move(p)}});
+    for (long long n = 0; n < instances; ++n) {
+        const int tx = int(n % tiles_x), ty = int(n / tiles_x);
+        const vec3 at{-hx + tw * float(tx), -hy + th * float(ty), 0.0f};
+        s.instances.push_back({0, mat4::translate(at), "tile " + std::to_string(n)});
+    }
     s.camera = camera_at(distance, distance - 2.0f, distance + 2.0f);
     return s;
 }
@@ -479,7 +539,8 @@ double clipped_area(std::vector<vec2> poly, float w, float h) {
 // Projects every triangle with the camera the render contract gives this scene and prints the
 // distribution of front-facing on-screen areas and the overdraw factor.
 int print_statistics(const scene::Scene& s, int width, int height) {
-    const render::FlatScene flat = render::flatten_scene(s);
+    // Flattened without instancing: every triangle where it is drawn.
+    const render::FlatScene flat = render::flatten_scene(s, false);
     Result<render::ViewCamera> cam = render::choose_view_camera(s, flat.bounds, {}, width, height);
     if (!cam.ok()) {
         std::fprintf(stderr, "tessera-bench-scene: %s\n", cam.status().message().c_str());
@@ -560,6 +621,8 @@ int main(int argc, char** argv) {
     scene::Scene s;
     if (a.kind == "small-triangles")
         s = wavy_surface(a.triangles, aspect);
+    else if (a.kind == "instanced")
+        s = instanced_tiles(a.triangles, a.instances, aspect);
     else if (a.kind == "fill")
         s = fill_layers(a.layers, a.blend, aspect);
     else if (a.kind == "lines")

@@ -66,7 +66,9 @@ struct CaptureShader {
     CapturedFrame* frame;
     int draw;
 
-    VertexOutput<K> vertex(const Vertex& v) const { return shader->vertex(v); }
+    VertexOutput<K> vertex(const Vertex& v, uint32_t instance) const {
+        return detail::shade_vertex(*shader, v, instance);
+    }
 
     template <int N>
     void fragment(const FragmentInput<N, K>& in, FragmentOutput<N>& out) const {

@@ -132,7 +132,8 @@ Result<bench::CapturedFrame> capture(render::SceneRenderer& renderer, Pipeline& 
                               "the frame's draws have different varying counts"};
             const bench::CaptureShader<S> capture{&shader, &*frame, draw++};
             return pipeline.draw(capture, std::span<const render::RenderVertex>(batch.vertices),
-                                 std::span<const uint32_t>(batch.indices), state,
+                                 std::span<const uint32_t>(batch.indices),
+                                 render::instances_of(batch), state,
                                  Framebuffer{&picture, &depth.value()});
         });
     if (!drawn.ok()) return drawn.status();

@@ -1,4 +1,4 @@
-// The render contract's shaders have kernels for every ISA (tools/render/scene_kernels.cpp,
+// The render contract's shaders have kernels for every ISA (tools/render/scene_kernels_*.cpp,
 // compiled by tessera_add_shaders): a pipeline capped at each ISA this CPU has uses it, and
 // every one of them draws the demo the scalar kernels draw, pixel for pixel, in every shading
 // mode; and that is the reference pipeline's picture (but for depth shading, whose depth the fast

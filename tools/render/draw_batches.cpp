@@ -146,19 +146,70 @@ void append_primitive(const scene::Primitive& p, const mat4& world,
     }
 }
 
-// The contract's bounds: only vertices that a drawn triangle uses.
+// Which meshes flatten_scene draws instanced (see kMinInstances), and which of their primitives.
+std::vector<bool> instanced_meshes(const scene::Scene& scene, bool instancing) {
+    std::vector<bool> instanced(scene.meshes.size(), false);
+    if (!instancing) return instanced;
+    std::vector<size_t> uses(scene.meshes.size(), 0);
+    for (const scene::Instance& inst : scene.instances)
+        if (determinant(inst.world) > 0.0f) ++uses[size_t(inst.mesh)];
+    for (size_t m = 0; m < scene.meshes.size(); ++m) {
+        if (uses[m] < kMinInstances) continue;
+        instanced[m] = std::none_of(
+            scene.meshes[m].primitives.begin(), scene.meshes[m].primitives.end(),
+            [&](const scene::Primitive& p) {
+                return !p.indices.empty() && p.material >= 0 &&
+                       scene.materials[size_t(p.material)].alpha_mode == scene::AlphaMode::blend;
+            });
+    }
+    return instanced;
+}
+
+bool instanced_primitive(const scene::Primitive& p) {
+    return p.topology == scene::Topology::triangles &&
+           p.indices.size() / 3 >= kMinInstancedTriangles;
+}
+
+bool instanced_here(const std::vector<bool>& instanced_mesh, const scene::Instance& inst,
+                    const scene::Primitive& p) {
+    return instanced_mesh[size_t(inst.mesh)] && determinant(inst.world) > 0.0f &&
+           instanced_primitive(p);
+}
+
+void count_elements(const scene::Primitive& p, FlatScene& flat) {
+    const uint64_t elements = p.indices.size() / indices_per_element(p.topology);
+    switch (p.topology) {
+        case scene::Topology::triangles:
+            flat.triangle_count += elements;
+            break;
+        case scene::Topology::lines:
+            flat.line_count += elements;
+            break;
+        case scene::Topology::points:
+            flat.point_count += elements;
+            break;
+    }
+}
+
+// The contract's bounds: only vertices that a drawn triangle uses; an instanced batch's, where
+// each instance puts them (as flattening would have computed them).
 SceneBounds bounds_of(const std::vector<DrawBatch>& batches) {
     constexpr float inf = std::numeric_limits<float>::infinity();
     vec3 lo(inf, inf, inf), hi(-inf, -inf, -inf);
     bool any = false;
+    const auto include = [&](const vec3& p) {
+        lo = vec3(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
+        hi = vec3(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
+        any = true;
+    };
     for (const DrawBatch& b : batches) {
         if (b.topology != scene::Topology::triangles) continue;
-        for (uint32_t i : b.indices) {
-            const vec3& p = b.vertices[i].position;
-            lo = vec3(std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z));
-            hi = vec3(std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z));
-            any = true;
+        if (b.instances.empty()) {
+            for (uint32_t i : b.indices) include(b.vertices[i].position);
+            continue;
         }
+        for (const InstanceTransform& t : b.instances)
+            for (uint32_t i : b.indices) include(transform_point(t.world, b.vertices[i].position));
     }
     SceneBounds bounds;
     if (!any) return bounds;
@@ -188,24 +239,48 @@ SceneBounds bounds_of(const std::vector<DrawBatch>& batches) {
 void scale_to_render_space(std::vector<DrawBatch>& batches, float scale) {
     if (scale == 1.0f) return;
     for (DrawBatch& b : batches)
-        for (RenderVertex& v : b.vertices) v.position = v.position * scale;
+        if (b.instances.empty())  // an instanced batch's placement scales
+            for (RenderVertex& v : b.vertices) v.position = v.position * scale;
 }
 
 }  // namespace
 
-FlatScene flatten_scene(const scene::Scene& scene) {
+FlatScene flatten_scene(const scene::Scene& scene, bool instancing) {
     FlatScene flat;
     std::vector<DrawBatch> blended;
+    const std::vector<bool> instanced_mesh = instanced_meshes(scene, instancing);
+    // [mesh][primitive]: the instanced batch, once made.
+    std::vector<std::vector<int>> instanced_batch(scene.meshes.size());
     // One batch per material and topology, in the order of first use: a draw call costs the
     // fast pipeline a few barriers, so a scene of many small instances should not become many
     // small draws. [3 * (material + 1) + topology]: material -1 first.
     std::vector<int> batch_of(3 * (scene.materials.size() + 1), -1);
     const scene::Material no_material;
     for (const scene::Instance& inst : scene.instances) {
-        for (const scene::Primitive& p : scene.meshes[size_t(inst.mesh)].primitives) {
+        const scene::Mesh& mesh = scene.meshes[size_t(inst.mesh)];
+        for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+            const scene::Primitive& p = mesh.primitives[pi];
             if (p.indices.empty()) continue;
             const scene::Material& m =
                 p.material >= 0 ? scene.materials[size_t(p.material)] : no_material;
+            count_elements(p, flat);
+            if (instanced_here(instanced_mesh, inst, p)) {
+                std::vector<int>& slots = instanced_batch[size_t(inst.mesh)];
+                if (slots.empty()) slots.assign(mesh.primitives.size(), -1);
+                if (slots[pi] < 0) {
+                    // The mesh's own vertices, once: through the identity, which keeps them.
+                    slots[pi] = int(flat.batches.size());
+                    DrawBatch& b = flat.batches.emplace_back();
+                    b.topology = p.topology;
+                    b.material = p.material;
+                    b.double_sided = m.double_sided;
+                    b.alpha_mode = m.alpha_mode;
+                    append_primitive(p, mat4::identity(), m.uv_transform, b);
+                }
+                flat.batches[size_t(slots[pi])].instances.push_back(
+                    {inst.world, normal_matrix_of(inst.world)});
+                continue;
+            }
             const auto matches = [&](const DrawBatch& b) {
                 return b.material == p.material && b.topology == p.topology;
             };
@@ -227,18 +302,6 @@ FlatScene flatten_scene(const scene::Scene& scene) {
             batch->double_sided = m.double_sided;
             batch->alpha_mode = m.alpha_mode;
             append_primitive(p, inst.world, m.uv_transform, *batch);
-            const uint64_t elements = p.indices.size() / indices_per_element(p.topology);
-            switch (p.topology) {
-                case scene::Topology::triangles:
-                    flat.triangle_count += elements;
-                    break;
-                case scene::Topology::lines:
-                    flat.line_count += elements;
-                    break;
-                case scene::Topology::points:
-                    flat.point_count += elements;
-                    break;
-            }
         }
     }
     for (DrawBatch& b : blended) flat.batches.push_back(std::move(b));
@@ -247,17 +310,25 @@ FlatScene flatten_scene(const scene::Scene& scene) {
     return flat;
 }
 
-FlatSceneSize flat_scene_size(const scene::Scene& scene) {
+FlatSceneSize flat_scene_size(const scene::Scene& scene, bool instancing) {
     FlatSceneSize size;
+    const std::vector<bool> instanced_mesh = instanced_meshes(scene, instancing);
+    // An instanced primitive's vertices are counted once, for the mesh's first instance.
+    std::vector<bool> mesh_counted(scene.meshes.size(), false);
     for (const scene::Instance& instance : scene.instances) {
         for (const scene::Primitive& p : scene.meshes[size_t(instance.mesh)].primitives) {
-            // append_primitive: flat-shaded triangles get three vertices each.
             const bool triangles = p.topology == scene::Topology::triangles;
+            if (triangles) size.triangles += p.indices.size() / 3;
+            const bool instanced = instanced_here(instanced_mesh, instance, p);
+            if (instanced) size.bytes += sizeof(InstanceTransform);
+            if (instanced && mesh_counted[size_t(instance.mesh)]) continue;
+            // append_primitive: flat-shaded triangles get three vertices each.
             const uint64_t vertices =
                 triangles && p.normals.empty() ? p.indices.size() : p.positions.size();
             size.bytes += vertices * sizeof(RenderVertex) + p.indices.size() * sizeof(uint32_t);
-            if (triangles) size.triangles += p.indices.size() / 3;
         }
+        if (instanced_mesh[size_t(instance.mesh)] && determinant(instance.world) > 0.0f)
+            mesh_counted[size_t(instance.mesh)] = true;
     }
     size.bytes += size.bytes / 2;  // push_back's doubling leaves up to half again unused
     return size;

@@ -29,7 +29,7 @@ Status check_settings(const RenderSettings& s) {
 // container's OOM killer) half-way.
 Status check_memory(const scene::Scene& scene, const RenderSettings& s) {
     scene::MemoryBudget budget(s.memory_budget_bytes);
-    const FlatSceneSize flat = flat_scene_size(scene);
+    const FlatSceneSize flat = flat_scene_size(scene, s.instancing);
     if (Status st =
             budget.charge(flat.bytes, "drawing the scene's " + std::to_string(flat.triangles) +
                                           " triangles (after instancing)");
@@ -71,7 +71,7 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
     r.settings_ = settings;
     r.settings_.light_dir = usable_direction(settings.light_dir);  // the shaders normalise it
     try {
-        r.flat_ = flatten_scene(scene);
+        r.flat_ = flatten_scene(scene, settings.instancing);
         r.materials_ = scene.materials;
         // Mipmaps on several threads, one texture each at a time, kept in scene order.
         std::vector<std::optional<Result<Texture>>> textures(scene.images.size());
@@ -188,12 +188,15 @@ Result<DrawStats> SceneRenderer::draw(Pipeline* pipeline, const S& shader, const
                                       const DrawState& state, const Framebuffer& target) {
     const std::span<const RenderVertex> vertices(batch.vertices);
     const std::span<const uint32_t> indices(batch.indices);
-    if (!pipeline) return reference::draw(shader, vertices, indices, state, target);
+    const S placed = placed_for(shader, batch, flat_.bounds.render_scale);
+    const Instances instances = instances_of(batch);
+    if (!pipeline) return reference::draw(placed, vertices, indices, instances, state, target);
     // Recorded, to run with the pass's other draws at finish_pass: a copy of the shader lives
     // until then. The stats come from finish_pass.
-    auto held = std::make_shared<const S>(shader);
+    auto held = std::make_shared<const S>(placed);
     recorded_shaders_.push_back(held);
-    if (Status s = pipeline->submit(*held, vertices, indices, state, target); !s.ok()) return s;
+    if (Status s = pipeline->submit(*held, vertices, indices, instances, state, target); !s.ok())
+        return s;
     return DrawStats{};
 }
 
@@ -252,11 +255,12 @@ Result<DrawStats> SceneRenderer::record_shadow_pass(Pipeline* pipeline) {
             continue;
         Result<DrawStats> s =
             batch.alpha_mode == scene::AlphaMode::mask
-                ? draw(pipeline,
-                       DepthOnlyShader<true>{light_view_projection_, base_color(batch.material)},
-                       batch, state, shadow_target)
-                : draw(pipeline, DepthOnlyShader<false>{light_view_projection_, {}}, batch, state,
-                       shadow_target);
+                ? draw(
+                      pipeline,
+                      DepthOnlyShader<true>{light_view_projection_, base_color(batch.material), {}},
+                      batch, state, shadow_target)
+                : draw(pipeline, DepthOnlyShader<false>{light_view_projection_, {}, {}}, batch,
+                       state, shadow_target);
         if (!s.ok()) return s.status();
         stats += *s;
     }

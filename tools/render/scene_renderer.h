@@ -37,6 +37,9 @@ struct RenderSettings {
     // Samples a pixel of the main pass (the contract's --msaa): 1, or 4 (MSAA 4x, resolved into
     // the picture after the pass). The shadow pass has one.
     int msaa = 1;
+    // Meshes that several nodes draw are drawn with instanced draws (render::flatten_scene);
+    // false flattens every copy, as a comparison.
+    bool instancing = true;
 };
 
 struct FrameStats {
@@ -65,8 +68,9 @@ class SceneRenderer {
     Result<DrawStats> render_main_pass(Pipeline* pipeline);  // clears colour and depth first
 
     // Calls draw(shader, batch, state, target) for each draw of the main pass, in order, with
-    // the shader, state and target render_main_pass uses for it (it does not clear), and stops
-    // at the first error. For drawing the frame's own draws another way: the shading-limit
+    // the shader (placing the batch's instances: draw it with instances_of(batch)), state and
+    // target render_main_pass uses for it (it does not clear), and stops at the first error.
+    // For drawing the frame's own draws another way: the shading-limit
     // benchmark captures their fragments.
     template <class DrawFn>
     Result<DrawStats> for_each_main_draw(DrawFn&& draw);
@@ -190,22 +194,22 @@ Result<DrawStats> SceneRenderer::with_main_shader(const DrawBatch& batch, DrawFn
         case Shading::unlit:
             switch (source) {
                 case BaseSource::factor:
-                    return draw(UnlitShader<BaseSource::factor>{view_projection, base}, state,
+                    return draw(UnlitShader<BaseSource::factor>{view_projection, base, {}}, state,
                                 target);
                 case BaseSource::texture:
-                    return draw(UnlitShader<BaseSource::texture>{view_projection, base}, state,
+                    return draw(UnlitShader<BaseSource::texture>{view_projection, base, {}}, state,
                                 target);
                 case BaseSource::texture_and_alpha:
                     break;
             }
-            return draw(UnlitShader<BaseSource::texture_and_alpha>{view_projection, base}, state,
-                        target);
+            return draw(UnlitShader<BaseSource::texture_and_alpha>{view_projection, base, {}},
+                        state, target);
         case Shading::normal:
-            if (alpha) return draw(NormalShader<true>{view_projection, base}, state, target);
-            return draw(NormalShader<false>{view_projection, base}, state, target);
+            if (alpha) return draw(NormalShader<true>{view_projection, base, {}}, state, target);
+            return draw(NormalShader<false>{view_projection, base, {}}, state, target);
         case Shading::depth:
-            if (alpha) return draw(DepthShader<true>{view_projection, base}, state, target);
-            return draw(DepthShader<false>{view_projection, base}, state, target);
+            if (alpha) return draw(DepthShader<true>{view_projection, base, {}}, state, target);
+            return draw(DepthShader<false>{view_projection, base, {}}, state, target);
     }
     return Status{ErrorCode::invalid_argument, "unknown shading mode"};
 }
@@ -216,7 +220,8 @@ Result<DrawStats> SceneRenderer::for_each_main_draw(DrawFn&& draw) {
     for (const DrawBatch& batch : flat_.batches) {
         Result<DrawStats> s = with_main_shader(
             batch, [&](const auto& shader, const DrawState& state, const Framebuffer& target) {
-                return draw(shader, batch, state, target);
+                return draw(placed_for(shader, batch, flat_.bounds.render_scale), batch, state,
+                            target);
             });
         if (!s.ok()) return s.status();
         stats += *s;

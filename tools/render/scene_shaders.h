@@ -1,6 +1,7 @@
 // The render contract's shaders over RenderVertex: a depth-only pass from the light, and one
 // shader per shading mode. Texturing, alpha and shadowing are template parameters, so the
-// fragment loops carry no branch on them.
+// fragment loops carry no branch on them. Every one places its vertices with the batch's
+// InstancePlacement (draw_batches.h), which the renderer sets for each draw.
 #pragma once
 
 #include <array>
@@ -89,9 +90,10 @@ struct DepthOnlyShader {
     static constexpr int varying_count = kAlphaTested ? 3 : 0;
     mat4 view_projection;
     BaseColor base;
+    InstancePlacement placement;
 
-    VertexOutput<varying_count> vertex(const Vertex& v) const {
-        return position_and_alpha<kAlphaTested>(view_projection, v);
+    VertexOutput<varying_count> vertex(const Vertex& v, uint32_t instance) const {
+        return position_and_alpha<kAlphaTested>(view_projection, placement(v, instance));
     }
     template <int N>
     void fragment(const FragmentInput<N, varying_count>& in, FragmentOutput<N>& out) const {
@@ -105,8 +107,10 @@ struct UnlitShader {
     static constexpr int varying_count = base_varying_count<kSource>;
     mat4 view_projection;
     BaseColor base;
+    InstancePlacement placement;
 
-    VertexOutput<varying_count> vertex(const Vertex& v) const {
+    VertexOutput<varying_count> vertex(const Vertex& vertex, uint32_t instance) const {
+        const RenderVertex v = placement(vertex, instance);
         VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
         put_base_varyings<kSource>(v, o.varyings, 0);
         return o;
@@ -127,8 +131,10 @@ struct NormalShader {
     static constexpr int varying_count = kAlpha ? 6 : 3;
     mat4 view_projection;
     BaseColor base;
+    InstancePlacement placement;
 
-    VertexOutput<varying_count> vertex(const Vertex& v) const {
+    VertexOutput<varying_count> vertex(const Vertex& vertex, uint32_t instance) const {
+        const RenderVertex v = placement(vertex, instance);
         VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
         o.varyings[0] = v.normal.x;
         o.varyings[1] = v.normal.y;
@@ -155,9 +161,10 @@ struct DepthShader {
     static constexpr int varying_count = kAlpha ? 3 : 0;
     mat4 view_projection;
     BaseColor base;
+    InstancePlacement placement;
 
-    VertexOutput<varying_count> vertex(const Vertex& v) const {
-        return position_and_alpha<kAlpha>(view_projection, v);
+    VertexOutput<varying_count> vertex(const Vertex& v, uint32_t instance) const {
+        return position_and_alpha<kAlpha>(view_projection, placement(v, instance));
     }
     template <int N>
     void fragment(const FragmentInput<N, varying_count>& in, FragmentOutput<N>& out) const {
@@ -182,8 +189,10 @@ struct LitShader {
     vec3 to_light;
     BaseColor base;
     TextureView shadow_map;  // a DepthImage's: r32f, rows of width floats
+    InstancePlacement placement;
 
-    VertexOutput<varying_count> vertex(const Vertex& v) const {
+    VertexOutput<varying_count> vertex(const Vertex& vertex, uint32_t instance) const {
+        const RenderVertex v = placement(vertex, instance);
         VertexOutput<varying_count> o{view_projection * vec4(v.position, 1.0f)};
         const float world[6] = {v.position.x, v.position.y, v.position.z,
                                 v.normal.x,   v.normal.y,   v.normal.z};
@@ -260,25 +269,36 @@ struct LitShader {
 }  // namespace tessera::render
 
 // The main pass's shaders, and with the shadow pass's every shader of the frame, as lists for
-// X-macros: TESSERA_SCENE_SHADERS(TESSERA_DECLARE_SHADER_KERNELS) declares their kernels.
-#define TESSERA_SCENE_MAIN_SHADERS(X)                                                    \
-    X(tessera::render::UnlitShader<tessera::render::BaseSource::factor>)                 \
-    X(tessera::render::UnlitShader<tessera::render::BaseSource::texture>)                \
-    X(tessera::render::UnlitShader<tessera::render::BaseSource::texture_and_alpha>)      \
-    X(tessera::render::NormalShader<false>)                                              \
-    X(tessera::render::NormalShader<true>)                                               \
-    X(tessera::render::DepthShader<false>)                                               \
-    X(tessera::render::DepthShader<true>)                                                \
-    X(tessera::render::LitShader<tessera::render::BaseSource::factor, false>)            \
-    X(tessera::render::LitShader<tessera::render::BaseSource::factor, true>)             \
-    X(tessera::render::LitShader<tessera::render::BaseSource::texture, false>)           \
+// X-macros: TESSERA_SCENE_SHADERS(TESSERA_DECLARE_SHADER_KERNELS) declares their kernels. In
+// three groups of about equal compile time, one kernels file each (scene_kernels_*.cpp), so that
+// a build compiles them side by side.
+#define TESSERA_SCENE_VIEW_SHADERS(X)                                               \
+    X(tessera::render::UnlitShader<tessera::render::BaseSource::factor>)            \
+    X(tessera::render::UnlitShader<tessera::render::BaseSource::texture>)           \
+    X(tessera::render::UnlitShader<tessera::render::BaseSource::texture_and_alpha>) \
+    X(tessera::render::NormalShader<false>)                                         \
+    X(tessera::render::NormalShader<true>)                                          \
+    X(tessera::render::DepthShader<false>)                                          \
+    X(tessera::render::DepthShader<true>)
+#define TESSERA_SCENE_LIT_SHADERS(X)                                          \
+    X(tessera::render::LitShader<tessera::render::BaseSource::factor, false>) \
+    X(tessera::render::LitShader<tessera::render::BaseSource::factor, true>)  \
+    X(tessera::render::LitShader<tessera::render::BaseSource::texture, false>)
+#define TESSERA_SCENE_LIT_TEXTURED_SHADERS(X)                                            \
     X(tessera::render::LitShader<tessera::render::BaseSource::texture, true>)            \
     X(tessera::render::LitShader<tessera::render::BaseSource::texture_and_alpha, false>) \
     X(tessera::render::LitShader<tessera::render::BaseSource::texture_and_alpha, true>)
-#define TESSERA_SCENE_SHADERS(X)               \
+#define TESSERA_SCENE_MAIN_SHADERS(X) \
+    TESSERA_SCENE_VIEW_SHADERS(X)     \
+    TESSERA_SCENE_LIT_SHADERS(X)      \
+    TESSERA_SCENE_LIT_TEXTURED_SHADERS(X)
+#define TESSERA_SCENE_SHADOW_SHADERS(X)        \
     X(tessera::render::DepthOnlyShader<false>) \
-    X(tessera::render::DepthOnlyShader<true>)  \
+    X(tessera::render::DepthOnlyShader<true>)
+#define TESSERA_SCENE_SHADERS(X)    \
+    TESSERA_SCENE_SHADOW_SHADERS(X) \
     TESSERA_SCENE_MAIN_SHADERS(X)
 
-// Kernels for every ISA (scene_kernels.cpp): the tools run on any x86-64 with its widest lanes.
+// Kernels for every ISA (scene_kernels_*.cpp): the tools run on any x86-64 with its widest
+// lanes.
 TESSERA_SCENE_SHADERS(TESSERA_DECLARE_SHADER_KERNELS)

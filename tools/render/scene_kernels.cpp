@@ -1,5 +1,0 @@
-// The render contract's shaders' kernels, compiled once per ISA by tessera_add_shaders
-// (tools/render/CMakeLists.txt): kernels only, as that function asks.
-#include "render/scene_shaders.h"
-
-TESSERA_SCENE_SHADERS(TESSERA_DEFINE_SHADER_KERNELS)
