@@ -145,6 +145,22 @@ scene::Material material(const char* name, vec4 color) {
     return m;
 }
 
+// The triangles of a grid of cols x rows quads over its (cols + 1) x (rows + 1) vertices, row by
+// row, two counter-clockwise (seen from +Z) a quad: exactly `triangles` of them, the last quad
+// maybe half.
+void add_grid_triangles(int cols, int rows, long long triangles, std::vector<uint32_t>& indices) {
+    indices.reserve(size_t(triangles) * 3);
+    const uint32_t stride = uint32_t(cols + 1);
+    for (int j = 0; j < rows; ++j) {
+        for (int i = 0; i < cols; ++i) {
+            const uint32_t a = uint32_t(j) * stride + uint32_t(i), b = a + 1, c = a + stride,
+                           d = c + 1;
+            if (indices.size() / 3 < size_t(triangles)) indices.insert(indices.end(), {a, b, d});
+            if (indices.size() / 3 < size_t(triangles)) indices.insert(indices.end(), {a, d, c});
+        }
+    }
+}
+
 // A cols x rows grid of quads (two triangles each) over [-hx, hx] x [-hy, hy] at z = the
 // wave's height, counter-clockwise seen from +Z, with analytic normals.
 scene::Scene wavy_surface(long long triangles, float aspect) {
@@ -169,19 +185,7 @@ scene::Scene wavy_surface(long long triangles, float aspect) {
             p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
         }
     }
-    // Exactly `triangles` triangles: the last quad may be half.
-    p.indices.reserve(size_t(triangles) * 3);
-    const uint32_t stride = uint32_t(cols + 1);
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < cols; ++i) {
-            const uint32_t a = uint32_t(j) * stride + uint32_t(i), b = a + 1, c = a + stride,
-                           d = c + 1;
-            if (p.indices.size() / 3 < size_t(triangles))
-                p.indices.insert(p.indices.end(), {a, b, d});
-            if (p.indices.size() / 3 < size_t(triangles))
-                p.indices.insert(p.indices.end(), {a, d, c});
-        }
-    }
+    add_grid_triangles(cols, rows, triangles, p.indices);
     p.material = 0;
     scene::Scene s;
     s.materials.push_back(material("wavy surface", {0.75f, 0.62f, 0.45f, 1.0f}));
@@ -217,17 +221,7 @@ scene::Scene instanced_tiles(long long triangles, long long instances, float asp
             p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
         }
     }
-    const uint32_t stride = uint32_t(cols + 1);
-    for (int j = 0; j < rows; ++j) {
-        for (int i = 0; i < cols; ++i) {
-            const uint32_t a = uint32_t(j) * stride + uint32_t(i), b = a + 1, c = a + stride,
-                           d = c + 1;
-            if (p.indices.size() / 3 < size_t(per_tile))
-                p.indices.insert(p.indices.end(), {a, b, d});
-            if (p.indices.size() / 3 < size_t(per_tile))
-                p.indices.insert(p.indices.end(), {a, d, c});
-        }
-    }
+    add_grid_triangles(cols, rows, per_tile, p.indices);
     p.material = 0;
     scene::Scene s;
     s.materials.push_back(material("tiles", {0.45f, 0.62f, 0.75f, 1.0f}));
