@@ -32,14 +32,17 @@ struct PipelineCounters {
     uint64_t tiles_active = 0;      // summed over batches
     uint64_t masks_tile = 0, masks_block = 0, masks_partial = 0;  // coverage masks by kind
     uint64_t fragments_shaded = 0, fragments_discarded = 0;
-    // Calls of the fragment shader on a register of simd_width lanes (the fast pipeline).
-    uint64_t shader_calls = 0;
+    // Calls of the fragment shader (the fast pipeline), and the lanes they offered: each call's
+    // register is as wide as the shader's kernels, which is simd_width (the library's lanes, of
+    // Pipeline::isa()) unless they were compiled narrower (a shader declared without that ISA's
+    // kernels, or one drawn with the kernels of a unit built for fewer lanes).
+    uint64_t shader_calls = 0, shader_lanes = 0;
     int simd_width = 1;
     uint64_t vertex_cache_lookups = 0, vertex_cache_hits = 0;
 
     // Share of the shader's lanes that held a fragment to shade.
     double lane_utilisation() const {
-        return shader_calls ? double(fragments_shaded) / (double(shader_calls) * simd_width) : 0.0;
+        return shader_lanes ? double(fragments_shaded) / double(shader_lanes) : 0.0;
     }
     double vertex_cache_hit_rate() const {
         return vertex_cache_lookups ? double(vertex_cache_hits) / double(vertex_cache_lookups)

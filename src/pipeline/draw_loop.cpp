@@ -63,6 +63,7 @@ void collect_counters(PipelineContext& context, size_t batches, uint64_t tiles_a
         c.fragments_shaded += w.shaded.fragments;
         c.fragments_discarded += w.shaded.discarded;
         c.shader_calls += w.shaded.calls;
+        c.shader_lanes += w.shaded.lanes;
     }
     c.simd_width = simd::isa_lanes(context.isa);
     clear_worker_counters(context);

@@ -154,10 +154,14 @@ TEST(FragmentQueue, SeveralFacesShareOneShaderCall) {
     for (const uint32_t n : got.record.count) recorded += n;
     ASSERT_EQ(c.fragments_shaded, recorded);
     ASSERT_GT(recorded, uint64_t(w * h) * 9 / 10);
-    if (c.simd_width == 1) GTEST_SKIP() << "scalar kernels: one fragment per call";
+    // The width SceneShader's kernels run at (a build may leave its widest ISA out).
+    ASSERT_GT(c.shader_calls, 0u);
+    ASSERT_EQ(c.shader_lanes % c.shader_calls, 0u);
+    const uint64_t lanes = c.shader_lanes / c.shader_calls;
+    if (lanes == 1) GTEST_SKIP() << "scalar kernels: one fragment per call";
     EXPECT_LT(c.shader_calls, m.triangles() / 2)
         << "shader calls for " << m.triangles() << " faces";
-    EXPECT_GT(c.lane_utilisation(), 0.75) << c.shader_calls << " calls of " << c.simd_width
+    EXPECT_GT(c.lane_utilisation(), 0.75) << c.shader_calls << " calls of " << lanes
                                           << " lanes for " << c.fragments_shaded << " fragments";
 }
 

@@ -256,6 +256,7 @@ class TileShader {
         counters.fragments += uint64_t(popcount(in.active));
         counters.discarded += uint64_t(popcount(in.active & out.discarded));
         ++counters.calls;
+        counters.lanes += N;
         return and_not(out.discarded, in.active);
     }
 

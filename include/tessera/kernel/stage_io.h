@@ -101,9 +101,10 @@ struct VertexJob {
     float point_size = 1.0f;
 };
 
-// Fragments the fragment stage shaded and discarded, and the shader's calls, per worker.
+// Fragments the fragment stage shaded and discarded, and the shader's calls and the lanes they
+// offered (a shader's kernels may be narrower than the library's: isa_kernels.h), per worker.
 struct ShadeCounters {
-    uint64_t fragments = 0, discarded = 0, calls = 0;
+    uint64_t fragments = 0, discarded = 0, calls = 0, lanes = 0;
 };
 
 // How a fragment loop tests depth: not at all (no depth target, or always without writes), with
