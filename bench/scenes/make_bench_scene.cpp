@@ -145,6 +145,29 @@ scene::Material material(const char* name, vec4 color) {
     return m;
 }
 
+// A height field's value and slopes at a point.
+struct Height {
+    float z, dzdx, dzdy;
+};
+
+// The (cols + 1) x (rows + 1) vertices of the height field `height` over [x0, x0 + w] x
+// [y0, y0 + h], row by row, with its analytic normals.
+template <class HeightField>
+void add_height_field(int cols, int rows, float x0, float y0, float w, float h, scene::Primitive& p,
+                      HeightField&& height) {
+    p.positions.reserve(size_t(cols + 1) * size_t(rows + 1));
+    p.normals.reserve(p.positions.capacity());
+    for (int j = 0; j <= rows; ++j) {
+        const float y = y0 + h * float(j) / float(rows);
+        for (int i = 0; i <= cols; ++i) {
+            const float x = x0 + w * float(i) / float(cols);
+            const Height at = height(x, y);
+            p.positions.push_back({x, y, at.z});
+            p.normals.push_back(normalize(vec3(-at.dzdx, -at.dzdy, 1.0f)));
+        }
+    }
+}
+
 // The triangles of a grid of cols x rows quads over its (cols + 1) x (rows + 1) vertices, row by
 // row, two counter-clockwise (seen from +Z) a quad: exactly `triangles` of them, the last quad
 // maybe half.
@@ -172,19 +195,11 @@ scene::Scene wavy_surface(long long triangles, float aspect) {
     const float amplitude = 0.12f, kx = 2.0f * kPi / 1.7f, ky = 2.0f * kPi / 2.3f;
 
     scene::Primitive p;
-    p.positions.reserve(size_t(cols + 1) * size_t(rows + 1));
-    p.normals.reserve(p.positions.capacity());
-    for (int j = 0; j <= rows; ++j) {
-        const float y = -hy + 2.0f * hy * float(j) / float(rows);
-        for (int i = 0; i <= cols; ++i) {
-            const float x = -hx + 2.0f * hx * float(i) / float(cols);
-            const float z = amplitude * std::sin(kx * x) * std::cos(ky * y);
-            const float dzdx = amplitude * kx * std::cos(kx * x) * std::cos(ky * y);
-            const float dzdy = -amplitude * ky * std::sin(kx * x) * std::sin(ky * y);
-            p.positions.push_back({x, y, z});
-            p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
-        }
-    }
+    add_height_field(cols, rows, -hx, -hy, 2.0f * hx, 2.0f * hy, p, [&](float x, float y) {
+        return Height{amplitude * std::sin(kx * x) * std::cos(ky * y),
+                      amplitude * kx * std::cos(kx * x) * std::cos(ky * y),
+                      -amplitude * ky * std::sin(kx * x) * std::sin(ky * y)};
+    });
     add_grid_triangles(cols, rows, triangles, p.indices);
     p.material = 0;
     scene::Scene s;
@@ -210,17 +225,11 @@ scene::Scene instanced_tiles(long long triangles, long long instances, float asp
     const float amplitude = 0.12f * std::min(1.0f, tw), kx = 2.0f * kPi / tw, ky = 2.0f * kPi / th;
 
     scene::Primitive p;
-    for (int j = 0; j <= rows; ++j) {
-        const float y = th * float(j) / float(rows);
-        for (int i = 0; i <= cols; ++i) {
-            const float x = tw * float(i) / float(cols);
-            const float z = amplitude * std::sin(kx * x) * std::sin(ky * y);
-            const float dzdx = amplitude * kx * std::cos(kx * x) * std::sin(ky * y);
-            const float dzdy = amplitude * ky * std::sin(kx * x) * std::cos(ky * y);
-            p.positions.push_back({x, y, z});
-            p.normals.push_back(normalize(vec3(-dzdx, -dzdy, 1.0f)));
-        }
-    }
+    add_height_field(cols, rows, 0.0f, 0.0f, tw, th, p, [&](float x, float y) {
+        return Height{amplitude * std::sin(kx * x) * std::sin(ky * y),
+                      amplitude * kx * std::cos(kx * x) * std::sin(ky * y),
+                      amplitude * ky * std::sin(kx * x) * std::cos(ky * y)};
+    });
     add_grid_triangles(cols, rows, per_tile, p.indices);
     p.material = 0;
     scene::Scene s;
