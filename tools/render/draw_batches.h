@@ -99,14 +99,14 @@ struct FlatScene {
 // (each one blends over what is drawn before it), consecutive ones of one material and topology
 // in one batch. UVs go through the material's texture transform.
 //
-// With `instancing`, a mesh that kMinInstances or more instances draw, none of them mirrored,
-// none of its primitives blended, is drawn with instanced draws instead: each of its triangle
-// primitives of kMinInstancedTriangles or more becomes one batch of the mesh's own vertices and
-// the instances' transforms (InstancePlacement then computes positions and normals exactly as
+// With `instancing`, a mesh that kMinInstances or more unmirrored instances draw, none of its
+// primitives blended, is drawn with instanced draws instead: each of its triangle primitives of
+// kMinInstancedTriangles or more becomes one batch of the mesh's own vertices and those
+// instances' transforms (InstancePlacement then computes positions and normals exactly as
 // flattening does; flat normals are the mesh's own faces' through the normal matrix, the same
-// directions). Memory and load time then grow with
-// the mesh, not with its copies. Its smaller primitives, and its lines and points, are
-// flattened as before: a draw per instance of a few triangles costs more than their copies.
+// directions). Memory and load time then grow with the mesh, not with its copies. Its mirrored
+// instances, its smaller primitives, and its lines and points are flattened as before: a draw
+// per instance of a few triangles costs more than their copies.
 inline constexpr size_t kMinInstances = 2;
 inline constexpr size_t kMinInstancedTriangles = 256;
 FlatScene flatten_scene(const scene::Scene& scene, bool instancing = true);
