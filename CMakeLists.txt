@@ -31,6 +31,7 @@ add_library(tessera STATIC
   src/math/mat4.cpp
   src/image/image.cpp
   src/texture/texture.cpp
+  src/texture/wide_texture_sampling.cpp
   src/draw/validate_draw.cpp
   src/geometry/clip.cpp
   src/geometry/triangle_setup.cpp

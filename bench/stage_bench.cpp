@@ -3,7 +3,9 @@
 // (fragment loop), each on one thread.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "tessera/math/mat4.h"
@@ -56,18 +58,52 @@ Scene triangle_soup(int count, float size, int width, int height) {
     return s;
 }
 
+// FlatShader's colour into a G-buffer of three targets: RGBA8, RGBA16F and R32F.
+struct GBufferShader {
+    using Vertex = vec4;
+    static constexpr int varying_count = 2;
+    static constexpr std::array<ColorFormat, 3> color_formats = {
+        ColorFormat::rgba8, ColorFormat::rgba16f, ColorFormat::r32f};
+    VertexOutput<2> vertex(const Vertex& v) const { return {v, {v.x, v.y}}; }
+    template <int N>
+    void fragment(const FragmentInput<N, 2>& in, FragmentOutput<N, 3>& out) const {
+        out.color = Vec4<Float<N>>(in[0], in[1], Float<N>(0.5f), Float<N>(1.0f));
+        out.more_colors[0] =
+            Vec4<Float<N>>(in[0] * Float<N>(4.0f), in[1], in.depth, Float<N>(1.0f));
+        out.more_colors[1].x = in.w;
+    }
+};
+
+struct Targets {
+    ColorImage color;
+    FloatImage half, single;
+    DepthImage depth;
+    Targets(int width, int height)
+        : color(ColorImage::create(width, height).value()),
+          half(FloatImage::create(width, height, ColorFormat::rgba16f).value()),
+          single(FloatImage::create(width, height, ColorFormat::r32f).value()),
+          depth(DepthImage::create(width, height).value()) {}
+    Framebuffer framebuffer(bool gbuffer) {
+        Framebuffer f;
+        f.color = &color;
+        if (gbuffer) f.colors = {nullptr, &half, &single};
+        f.depth = &depth;
+        return f;
+    }
+};
+
+template <class S = FlatShader>
 void draw_scene(benchmark::State& state, const Scene& scene, const DrawState& draw_state, int width,
                 int height) {
     auto pipeline = Pipeline::create({1, 64, 0});
-    auto color = ColorImage::create(width, height);
-    auto depth = DepthImage::create(width, height);
-    FlatShader shader;
+    Targets targets(width, height);
+    S shader;
     for (auto _ : state) {
-        depth->clear(1.0f);
+        targets.depth.clear(1.0f);
         auto r = pipeline->draw(shader, std::span<const vec4>(scene.vertices),
                                 std::span<const uint32_t>(scene.indices), draw_state,
-                                Framebuffer{&color.value(), &depth.value()});
-        if (!r.ok()) state.SkipWithError("draw failed");
+                                targets.framebuffer(!std::is_same_v<S, FlatShader>));
+        if (!r.ok()) state.SkipWithError(r.status().message().c_str());
     }
     const PipelineCounters& c = pipeline->counters();
     const double n = double(state.iterations());
@@ -86,18 +122,20 @@ void BM_SmallTriangles(benchmark::State& state) {
 }
 BENCHMARK(BM_SmallTriangles)->Unit(benchmark::kMillisecond);
 
+Scene eight_layers() {
+    Scene s;
+    for (int layer = 0; layer < 8; ++layer) {
+        const float z = 0.9f - 0.2f * float(layer);
+        const uint32_t b = uint32_t(s.vertices.size());
+        s.vertices.insert(s.vertices.end(),
+                          {{-1, -1, z, 1}, {1, -1, z, 1}, {1, 1, z, 1}, {-1, 1, z, 1}});
+        s.indices.insert(s.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+    }
+    return s;
+}
+
 void BM_Fill(benchmark::State& state) {
-    static const Scene scene = [] {
-        Scene s;
-        for (int layer = 0; layer < 8; ++layer) {
-            const float z = 0.9f - 0.2f * float(layer);
-            const uint32_t b = uint32_t(s.vertices.size());
-            s.vertices.insert(s.vertices.end(),
-                              {{-1, -1, z, 1}, {1, -1, z, 1}, {1, 1, z, 1}, {-1, 1, z, 1}});
-            s.indices.insert(s.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
-        }
-        return s;
-    }();
+    static const Scene scene = eight_layers();
     DrawState s;
     s.depth_func = DepthFunc::always;
     // Arg: 0 colour written, 1 blended with BlendState::alpha(), 2 with every factor taking
@@ -114,5 +152,17 @@ void BM_Fill(benchmark::State& state) {
     state.SetItemsProcessed(int64_t(state.iterations()) * 8 * 1920 * 1080);
 }
 BENCHMARK(BM_Fill)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The same fill into a G-buffer (RGBA8, RGBA16F, R32F: 14 bytes a pixel against BM_Fill's 4).
+// Arg: 0 written, 1 every target blended additively.
+void BM_FillGBuffer(benchmark::State& state) {
+    static const Scene scene = eight_layers();
+    DrawState s;
+    s.depth_func = DepthFunc::always;
+    if (state.range(0) == 1) s.blend = BlendState::additive();
+    draw_scene<GBufferShader>(state, scene, s, 1920, 1080);
+    state.SetItemsProcessed(int64_t(state.iterations()) * 8 * 1920 * 1080);
+}
+BENCHMARK(BM_FillGBuffer)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

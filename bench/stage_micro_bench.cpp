@@ -169,7 +169,7 @@ class StageRig {
                           context_->grid.tile_size,
                           &target,
                           DepthFunc::less,
-                          &no_blending,
+                          {&no_blending, &no_blending, &no_blending, &no_blending},
                           DepthBounds{},
                           nullptr,
                           true};

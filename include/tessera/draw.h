@@ -1,6 +1,7 @@
 // What a draw call is given besides its shader: the index buffer and the fixed-function state.
 #pragma once
 
+#include <array>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <span>
 #include <type_traits>
 
+#include "tessera/color_format.h"
 #include "tessera/math/vec.h"
 
 namespace tessera {
@@ -51,6 +53,12 @@ enum class BlendFactor {
 //   min: min(S, D)         max: max(S, D)
 // in float, and the result stored as round(clamp(result, 0, 1) * 255). Red, green and blue use
 // the colour factors and op, alpha the alpha ones. Disabled, the fragment's colour is stored.
+//
+// Into a float target (FloatImage) nothing is clamped, as OpenGL blends into a floating-point
+// one: S, D (the stored texel as it reads, an R32F one as (r, 0, 0, 1)), the constant and the
+// result are used as they are, and the result stored as the target stores (RGBA16F rounds it to a
+// half). min(S, D) is D when D < S, else S, and max(S, D) is D when S < D, else S (for a NaN: S),
+// src_alpha_saturate min(As, 1 - Ad) likewise.
 struct BlendState {
     bool enabled = false;
     BlendFactor src_color = BlendFactor::one;
@@ -224,7 +232,13 @@ struct DrawState {
     DepthFunc depth_func = DepthFunc::less;
     bool depth_write = true;  // passing fragments store their depth (ALWAYS + no write = no test)
     bool color_write = true;
-    BlendState blend;  // after the depth test, when colour is written
+    // After the depth test, when colour is written: every colour target's blending, target 0's
+    // alone with independent_blend.
+    BlendState blend;
+    // Direct3D's IndependentBlendEnable (OpenGL's glBlendFunci): colour target i >= 1 blends by
+    // other_blend[i - 1] instead.
+    bool independent_blend = false;
+    std::array<BlendState, kMaxColorTargets - 1> other_blend{};
     Scissor scissor;
     Viewport viewport;
     PolygonOffset polygon_offset;
@@ -239,6 +253,10 @@ struct DrawState {
     // (kSamplePositions, image.h); a sample whose bit is 0 is neither tested nor written, as if
     // uncovered. Targets of one sample ignore it.
     uint32_t sample_mask = ~0u;
+
+    const BlendState& blend_of(int target) const {
+        return independent_blend && target > 0 ? other_blend[size_t(target - 1)] : blend;
+    }
 };
 
 // An instanced draw's instances (OpenGL's glDrawElementsInstancedBaseInstance): every triangle

@@ -1,5 +1,6 @@
-// Render targets: an RGBA8 colour image, a float32 depth image and an 8-bit stencil image, any
-// size from 1x1 to 8192x8192. Row 0 is the top row of the picture; pixels are stored row by row.
+// Render targets: RGBA8 colour images, float colour images (R32F, RGBA16F, RGBA32F), a float32
+// depth image and an 8-bit stencil image, any size from 1x1 to 8192x8192. Row 0 is the top row of
+// the picture; pixels are stored row by row.
 //
 // Colour and depth images hold 1 or 4 samples a pixel (MSAA 4x, multisampled targets): sample s
 // of every pixel lies in plane s, a whole image's worth of rows after plane s - 1, so row(y),
@@ -10,10 +11,13 @@
 // and shades once a pixel (DrawState, draw.h); resolve() averages the samples into a picture.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "tessera/color_format.h"
 #include "tessera/math/vec.h"
 #include "tessera/status.h"
 
@@ -93,6 +97,95 @@ class ColorImage {
     std::vector<Rgba8> pixels_;
 };
 
+// A float colour target (ColorFormat r32f, rgba16f or rgba32f): HDR colour, G-buffers, data a
+// later draw samples (as_texture). Samples are planes as in ColorImage. Texels are stored as
+// texel_bytes(format()) bytes, channels r, g, b, a at increasing addresses (R32F: r alone;
+// RGBA16F: IEEE halves). Nothing is clamped: a draw stores its fragments' values, blended or
+// not, as they are (rounded to a half for RGBA16F).
+class FloatImage {
+  public:
+    FloatImage() = default;
+    // Moving, assigning and destroying wait for any pipeline's submitted work first.
+    FloatImage(const FloatImage&) = default;
+    FloatImage(FloatImage&& other) noexcept;
+    FloatImage& operator=(const FloatImage& other);
+    FloatImage& operator=(FloatImage&& other) noexcept;
+    ~FloatImage();
+    // Every channel 0. Errors: a size outside 1x1 .. kMaxImageSize squared, samples other than 1
+    // and 4, or format rgba8 (a ColorImage) or not a ColorFormat (invalid_argument), no memory
+    // (out_of_memory).
+    static Result<FloatImage> create(int width, int height, ColorFormat format, int samples = 1);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int samples() const { return samples_; }
+    ColorFormat format() const { return format_; }
+    int channels() const { return format_ == ColorFormat::r32f ? 1 : 4; }
+    bool empty() const { return words_.empty(); }
+
+    // Texel (x, y) of sample plane s as a sampler reads it: R32F as (r, 0, 0, 1), halves widened.
+    vec4 read(int x, int y, int sample = 0) const;
+    // Stores `colour` as a draw does: R32F keeps r, RGBA16F rounds each channel to a half.
+    void write(int x, int y, const vec4& colour, int sample = 0);
+
+    // Row y of sample plane s: width() texels of texel_bytes(format()) bytes.
+    std::byte* sample_row(int s, int y) { return data() + texel_offset(s, y); }
+    const std::byte* sample_row(int s, int y) const { return data() + texel_offset(s, y); }
+    std::byte* data() { return reinterpret_cast<std::byte*>(words_.data()); }
+    const std::byte* data() const { return reinterpret_cast<const std::byte*>(words_.data()); }
+    size_t size_bytes() const { return words_.size() * sizeof(uint32_t); }
+
+    void clear(const vec4& colour);  // every texel of every sample, stored as write() stores
+
+    // A one-level texture of plane 0 (TextureFormat r32f, rgba16f or rgba32f; no copy), valid
+    // while the image lives and is not resized.
+    TextureView as_texture() const;
+
+  private:
+    size_t texel_offset(int s, int y) const {
+        return (size_t(s) * size_t(height_) + size_t(y)) * size_t(width_) * texel_bytes(format_);
+    }
+
+    int width_ = 0, height_ = 0, samples_ = 1;
+    ColorFormat format_ = ColorFormat::r32f;
+    std::vector<uint32_t> words_;  // 1, 2 or 4 a texel
+};
+
+// One colour target of a Framebuffer: an RGBA8 ColorImage, a FloatImage, or none.
+class ColorTarget {
+  public:
+    ColorTarget() = default;
+    ColorTarget(std::nullptr_t) {}
+    ColorTarget(ColorImage* image) : rgba8_(image) {}
+    ColorTarget(FloatImage* image) : floats_(image) {}
+
+    bool present() const { return rgba8_ != nullptr || floats_ != nullptr; }
+    ColorImage* rgba8() const { return rgba8_; }
+    FloatImage* floats() const { return floats_; }
+    ColorFormat format() const { return floats_ ? floats_->format() : ColorFormat::rgba8; }
+    // Of the image (0 and 1 sample when there is none).
+    int width() const { return rgba8_ ? rgba8_->width() : floats_ ? floats_->width() : 0; }
+    int height() const { return rgba8_ ? rgba8_->height() : floats_ ? floats_->height() : 0; }
+    int samples() const { return rgba8_ ? rgba8_->samples() : floats_ ? floats_->samples() : 1; }
+    bool empty() const { return rgba8_ ? rgba8_->empty() : !floats_ || floats_->empty(); }
+    // The first texel of sample plane 0 (null without an image).
+    std::byte* data() const {
+        return rgba8_    ? reinterpret_cast<std::byte*>(rgba8_->pixels().data())
+               : floats_ ? floats_->data()
+                         : nullptr;
+    }
+    friend bool operator==(const ColorTarget&, const ColorTarget&) = default;
+
+  private:
+    ColorImage* rgba8_ = nullptr;
+    FloatImage* floats_ = nullptr;
+};
+
+// The picture of a multisampled float image: each channel of each pixel
+// ((s0 + s1) + (s2 + s3)) * 0.25 in float (halves widened first, the mean rounded to a half).
+// The rest as resolve(ColorImage) below.
+Status resolve(const FloatImage& image, FloatImage& out);
+
 // The picture of a multisampled colour image (glBlitFramebuffer's resolve): each channel of
 // each pixel the mean of its samples, rounded half up ((s0 + s1 + s2 + s3 + 2) / 4 in bytes).
 // A 1-sample image is copied. `out` becomes a 1-sample image of the same size (reusing its
@@ -171,13 +264,24 @@ class StencilImage {
     std::vector<uint8_t> values_;
 };
 
-// What a draw writes to: any of a colour, a depth and a stencil image (none is an error), all
-// of one size and one sample count (a stencil image has one sample: it cannot be used with
-// multisampled colour or depth images).
+// What a draw writes to: colour targets, a depth and a stencil image, any of them (none is an
+// error), all of one size and one sample count (a stencil image has one sample: it cannot be
+// used with multisampled colour or depth images).
+//
+// Colour target i receives the fragment shader's output i (its color_formats, shader.h):
+// `color` is target 0 when it is set (the usual single RGBA8 target), colors[i] otherwise.
+// A draw either writes every target its shader declares, each of the declared format, or has no
+// colour target at all (a depth or stencil pass); targets past the shader's outputs, or
+// the same image twice, are errors. Clears (Pipeline::clear) fill every colour target.
 struct Framebuffer {
     ColorImage* color = nullptr;
     DepthImage* depth = nullptr;
     StencilImage* stencil = nullptr;
+    std::array<ColorTarget, kMaxColorTargets> colors{};
+
+    ColorTarget color_target(int i) const {
+        return i == 0 && color ? ColorTarget(color) : colors[size_t(i)];
+    }
 };
 
 }  // namespace tessera

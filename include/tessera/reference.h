@@ -163,6 +163,40 @@ inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) 
     return to_rgba8(result);
 }
 
+// The value stored when `colour` is blended over a float target's texel `stored` (as it reads):
+// nothing clamped (BlendState, draw.h).
+inline vec4 blend_float(const BlendState& b, const vec4& colour, const vec4& stored) {
+    if (!b.enabled) return colour;
+    const vec4& s = colour;
+    const vec4& d = stored;
+    vec4 result(0.0f);
+    for (int i = 0; i < 4; ++i) {
+        const bool alpha = i == 3;
+        const float ws =
+            s[i] * blend_factor(alpha ? b.src_alpha : b.src_color, i, s, d, b.constant);
+        const float wd =
+            d[i] * blend_factor(alpha ? b.dst_alpha : b.dst_color, i, s, d, b.constant);
+        switch (alpha ? b.alpha_op : b.color_op) {
+            case BlendOp::add:
+                result[i] = ws + wd;
+                break;
+            case BlendOp::subtract:
+                result[i] = ws - wd;
+                break;
+            case BlendOp::reverse_subtract:
+                result[i] = wd - ws;
+                break;
+            case BlendOp::min:
+                result[i] = d[i] < s[i] ? d[i] : s[i];
+                break;
+            case BlendOp::max:
+                result[i] = s[i] < d[i] ? d[i] : s[i];
+                break;
+        }
+    }
+    return result;
+}
+
 // Shades the pixels of `box` whose centres the three `cover` edges cover, interpolating by the
 // barycentrics of t (a triangle: its own edges and box; a line or point: LineSetup). On a
 // multisampled target (shape.samples), `at_samples` (a triangle) tests the edges at each sample
@@ -216,7 +250,9 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
         return float(z < lo ? lo : z > hi ? hi : z);
     };
     // The shader at the centre (X, Y) of pixel (px, py); false when it discards.
-    const auto shade = [&](int px, int py, int64_t X, int64_t Y, float depth, vec4& colour) {
+    constexpr auto kFormats = color_formats_of<S>();
+    using Colours = std::array<vec4, kFormats.size()>;
+    const auto shade = [&](int px, int py, int64_t X, int64_t Y, float depth, Colours& colours) {
         double l[3];
         for (int i = 0; i < 3; ++i) l[i] = double(t.edge[i].at(X, Y)) * inv_area;
         const double q = l[0] * t.v[0].q + l[1] * t.v[1].q + l[2] * t.v[2].q;
@@ -231,20 +267,32 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
         }
         in.gradients = &gradients;
         in.front_facing = t.front_facing;
-        FragmentOutput<1> out;
+        FragmentOutputOf<S, 1> out;
         shader.template fragment<1>(in, out);
         ++stats.fragments_shaded;
         if (out.discarded.v) {
             ++stats.fragments_discarded;
             return false;
         }
-        colour = vec4(out.color.x.v, out.color.y.v, out.color.z.v, out.color.w.v);
+        for (size_t i = 0; i < kFormats.size(); ++i) {
+            const Vec4<Float<1>>& c = out.target(int(i));
+            colours[i] = vec4(c.x.v, c.y.v, c.z.v, c.w.v);
+        }
         return true;
     };
-    const auto write_colour = [&](Rgba8& stored, const vec4& colour) {
-        if (state.color_write)
-            stored =
-                state.blend.enabled ? blend_rgba8(state.blend, colour, stored) : to_rgba8(colour);
+    // Output i into colour target i at sample s of pixel (px, py).
+    const auto write_colours = [&](int px, int py, int s, const Colours& colours) {
+        if (!state.color_write) return;
+        for (size_t i = 0; i < kFormats.size(); ++i) {
+            const ColorTarget c = target.color_target(int(i));
+            const BlendState& b = state.blend_of(int(i));
+            if (ColorImage* image = c.rgba8()) {
+                Rgba8& stored = image->sample_row(s, py)[px];
+                stored = b.enabled ? blend_rgba8(b, colours[i], stored) : to_rgba8(colours[i]);
+            } else if (FloatImage* image = c.floats()) {
+                image->write(px, py, blend_float(b, colours[i], image->read(px, py, s)), s);
+            }
+        }
     };
     for (int py = box.min_y; py <= box.max_y; ++py) {
         for (int px = box.min_x; px <= box.max_x; ++px) {
@@ -269,13 +317,13 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
                                                         target.depth->sample_row(s, py)[px]);
                     any = any || passes[s];
                 }
-                vec4 colour;
-                if (!any || !shade(px, py, X, Y, depth_at(X, Y), colour)) continue;
+                Colours colours;
+                if (!any || !shade(px, py, X, Y, depth_at(X, Y), colours)) continue;
                 for (int s = 0; s < shape.samples; ++s) {
                     if (!passes[s]) continue;
                     if (use_depth && state.depth_write)
                         target.depth->sample_row(s, py)[px] = depths[s];
-                    if (target.color) write_colour(target.color->sample_row(s, py)[px], colour);
+                    write_colours(px, py, s, colours);
                 }
                 continue;
             }
@@ -293,12 +341,12 @@ void reference_rasterize(const S& shader, const TriangleSetup& t, const EdgeFunc
                                  : !passes       ? stencil.depth_fail
                                                  : stencil.pass;
             if (!passes && !(use_stencil && stencil_op_writes(op, stencil.write_mask))) continue;
-            vec4 colour;
-            if (!shade(px, py, X, Y, depth, colour)) continue;
+            Colours colours;
+            if (!shade(px, py, X, Y, depth, colours)) continue;
             if (use_stencil) *stored_stencil = stencil_update(stencil, op, *stored_stencil);
             if (!passes) continue;
             if (use_depth && state.depth_write) target.depth->at(px, py) = depth;
-            if (target.color) write_colour(target.color->at(px, py), colour);
+            write_colours(px, py, 0, colours);
         }
     }
 }
@@ -355,8 +403,10 @@ namespace reference {
 // Draws a triangle list: `indices` picks three vertices per triangle from `vertices` (or two a
 // line, one a point: DrawState::primitive).
 // Errors (nothing is drawn): index count not a multiple of 3 (2 for lines), an index >=
-// vertices.size(), no target, colour and depth targets of different sizes, or a DrawState field
-// outside its enumeration (invalid_argument, naming the field). Triangles with a NaN or infinite
+// vertices.size(), no target, targets of different sizes or sample counts, colour targets that
+// are not the shader's outputs (Framebuffer, image.h: a declared one missing or of another
+// format, one it does not write, an image twice), or a DrawState field outside its enumeration
+// (invalid_argument or mismatch, naming the target or field). Triangles with a NaN or infinite
 // position are dropped and counted in DrawStats::triangles_invalid.
 //
 // With `instances`, every triangle is drawn once per instance, in instance order, the vertex
@@ -368,7 +418,8 @@ Result<DrawStats> draw(const S& shader, std::span<const typename S::Vertex> vert
     using namespace detail;
     constexpr int K = S::varying_count;
     int width = 0, height = 0;
-    if (Status s = validate_draw(vertices.size(), indices, instances, state, target, width, height);
+    if (Status s = validate_draw(vertices.size(), indices, instances, state, color_outputs_of<S>(),
+                                 target, width, height);
         !s.ok())
         return s;
 

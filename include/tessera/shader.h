@@ -10,6 +10,17 @@
 //   template <int N>
 //   void fragment(const FragmentInput<N, K>& in, FragmentOutput<N>& out) const;
 //
+// A fragment shader writes one RGBA8 colour target unless it declares its outputs (multiple
+// render targets, float targets):
+//
+//   static constexpr std::array<ColorFormat, T> color_formats = {ColorFormat::rgba8, ...};
+//   template <int N>
+//   void fragment(const FragmentInput<N, K>& in, FragmentOutput<N, T>& out) const;
+//
+// with 1 <= T <= kMaxColorTargets; output i (out.color for 0, out.more_colors[i - 1] after it)
+// goes to the framebuffer's colour target i, which must have format color_formats[i]. The fast
+// pipeline's kernels are compiled for exactly that declaration.
+//
 // The pipelines call these directly (templates, no virtual call or function pointer per vertex
 // or fragment). `fragment` runs on N fragments at once, N being 1 in the reference pipeline and
 // the build's SIMD width in the fast one; written over Float<N> and Vec*<Float<N>> it reads
@@ -20,6 +31,7 @@
 #include <concepts>
 #include <cstdint>
 
+#include "tessera/color_format.h"
 #include "tessera/math/vec.h"
 
 namespace tessera {
@@ -85,10 +97,18 @@ struct FragmentInput {
     static_assert(sizeof(VaryingGradients<K>) % sizeof(float) == 0);
 };
 
-template <int N>
+// The colours of colour targets 0 .. Targets - 1 (Shader's color_formats) and the discards.
+template <int N, int Targets = 1>
 struct FragmentOutput {
-    Vec4<Float<N>> color{Float<N>(0.0f)};
+    static_assert(Targets >= 1 && Targets <= kMaxColorTargets);
+    Vec4<Float<N>> color{Float<N>(0.0f)};                   // target 0's
+    std::array<Vec4<Float<N>>, Targets - 1> more_colors{};  // targets 1 .. Targets - 1
     Mask<N> discarded{false};
+
+    Vec4<Float<N>>& target(int i) { return i == 0 ? color : more_colors[size_t(i - 1)]; }
+    const Vec4<Float<N>>& target(int i) const {
+        return i == 0 ? color : more_colors[size_t(i - 1)];
+    }
 
     // Drops the fragments whose lanes are set in m: no depth or colour write for them.
     void discard(Mask<N> m) { discarded |= m; }
@@ -102,10 +122,28 @@ concept InstancedVertexShader = requires(const S& shader, const typename S::Vert
     { shader.vertex(vertex, instance) } -> std::same_as<VertexOutput<S::varying_count>>;
 };
 
+// The formats of a shader's colour outputs: its color_formats, or one RGBA8 target.
+template <class S>
+constexpr auto color_formats_of() {
+    if constexpr (requires { S::color_formats; })
+        return S::color_formats;
+    else
+        return std::array<ColorFormat, 1>{ColorFormat::rgba8};
+}
+template <class S>
+inline constexpr int kColorOutputs = int(color_formats_of<S>().size());
+
+// What fragment<N> of shader S writes.
+template <class S, int N>
+using FragmentOutputOf = FragmentOutput<N, kColorOutputs<S>>;
+
 template <class S>
 concept Shader = requires(const S& shader, const typename S::Vertex& vertex,
-                          const FragmentInput<1, S::varying_count>& in, FragmentOutput<1>& out) {
+                          const FragmentInput<1, S::varying_count>& in,
+                          FragmentOutput<1, kColorOutputs<S>>& out) {
     requires S::varying_count >= 0 && S::varying_count <= kMaxVaryings;
+    requires kColorOutputs<S>
+    >= 1 && kColorOutputs<S> <= kMaxColorTargets;
     requires InstancedVertexShader<S> || requires {
         { shader.vertex(vertex) } -> std::same_as<VertexOutput<S::varying_count>>;
     };

@@ -12,8 +12,14 @@
 //   Wrap::repeat           index mod size.
 //   Wrap::clamp_to_edge    index clamped to [0, size - 1].
 //   Wrap::mirrored_repeat  GL_MIRRORED_REPEAT: (size-1) - mirror((index mod 2 size) - size).
-// RGBA8 texels read as channel / 255.0f (exactly to_vec4's values at texel centres); R32F texels
-// read as (r, 0, 0, 1).
+// What a texel reads as: RGBA8 as channel / 255.0f (exactly to_vec4's values at texel centres);
+// R32F as (r, 0, 0, 1); RGBA16F as its four halves widened to float (exactly); RGBA32F as its
+// four floats. Bilinear and trilinear filtering blend every channel a format has, in float.
+//
+// RGBA16F and RGBA32F are sampled out of line, lane by lane at width 1, by the library
+// (src/texture/wide_texture_sampling.cpp, through sample_wide_texels and fetch_wide_texels): each
+// shader including this header, compiled once per ISA, then instantiates only the RGBA8 and R32F
+// paths. The results are the same bits as if inline, as every width gives Float<1>'s bits.
 //
 // Robustness: whatever the coordinates and derivatives (NaN, infinities, 1e30), no texel outside
 // the level is ever read: texel-space coordinates are clamped to +-2^23 in float (NaN becomes
@@ -33,12 +39,13 @@
 #include <bit>
 #include <cstdint>
 
+#include "tessera/math/half.h"
 #include "tessera/simd/functions.h"
 
 namespace tessera {
 
 static_assert(std::endian::native == std::endian::little,
-              "RGBA8 texels are unpacked from little-endian 32-bit words");
+              "RGBA8 and RGBA16F texels are unpacked from little-endian 32-bit words");
 
 namespace texture_detail {
 
@@ -52,7 +59,13 @@ inline bool level_usable(const TextureLevel& level) {
 }
 
 inline bool format_known(const TextureView& t) {
-    return t.format == TextureFormat::rgba8 || t.format == TextureFormat::r32f;
+    return t.format == TextureFormat::rgba8 || t.format == TextureFormat::r32f ||
+           t.format == TextureFormat::rgba16f || t.format == TextureFormat::rgba32f;
+}
+
+// The formats sampled out of line (sample_wide_texels, fetch_wide_texels).
+inline bool wide_format(TextureFormat f) {
+    return f == TextureFormat::rgba16f || f == TextureFormat::rgba32f;
 }
 
 // How many levels, from level 0 on, a sampler may read.
@@ -166,24 +179,58 @@ inline Float<N> lerp_lanes(Float<N> a, Float<N> b, Float<N> t) {
     return a + (b - a) * t;
 }
 
-// Texel values before normalisation, from a texel's 32 bits: RGBA8 channels as 0..255, R32F
-// as (r, 0, 0, 1).
+// The channels a format stores (the others read as 0, and alpha as 1).
+template <TextureFormat kFormat>
+inline constexpr int channels = kFormat == TextureFormat::r32f ? 1 : 4;
+
+// 32-bit words a texel: 1 (RGBA8, R32F), 2 (RGBA16F) or 4 (RGBA32F).
+template <TextureFormat kFormat>
+inline constexpr int texel_words = int(texel_bytes(kFormat) / 4);
+
+// One texel's words in every lane, as read from memory.
 template <int N, TextureFormat kFormat>
-inline Vec4<Float<N>> unpack_raw(Int<N> t) {
+struct TexelWords {
+    Int<N> word[texel_words<kFormat>];
+};
+
+// Texel values before normalisation: RGBA8 channels as 0..255, R32F as (r, 0, 0, 1), RGBA16F's
+// halves widened to float, RGBA32F's floats.
+template <int N, TextureFormat kFormat>
+inline Vec4<Float<N>> unpack_raw(TexelWords<N, kFormat> texel) {
     using F = Float<N>;
     using I = Int<N>;
     if constexpr (kFormat == TextureFormat::rgba8) {
+        const I t = texel.word[0];
         return {to_float(t & I(0xff)), to_float(shift_right_logical(t, 8) & I(0xff)),
                 to_float(shift_right_logical(t, 16) & I(0xff)),
                 to_float(shift_right_logical(t, 24))};
+    } else if constexpr (kFormat == TextureFormat::r32f) {
+        return {bit_cast_to_float(texel.word[0]), F(0.0f), F(0.0f), F(1.0f)};
+    } else if constexpr (kFormat == TextureFormat::rgba16f) {
+        const I rg = texel.word[0], ba = texel.word[1];
+        return {float_from_half(rg & I(0xffff)), float_from_half(shift_right_logical(rg, 16)),
+                float_from_half(ba & I(0xffff)), float_from_half(shift_right_logical(ba, 16))};
     } else {
-        return {bit_cast_to_float(t), F(0.0f), F(0.0f), F(1.0f)};
+        return {bit_cast_to_float(texel.word[0]), bit_cast_to_float(texel.word[1]),
+                bit_cast_to_float(texel.word[2]), bit_cast_to_float(texel.word[3])};
     }
 }
 
+// The texel at `index` (in texels) of every lane.
 template <int N, TextureFormat kFormat>
 inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
-    return unpack_raw<N, kFormat>(gather(static_cast<const int32_t*>(level.texels), index));
+    const auto* words = static_cast<const int32_t*>(level.texels);
+    if constexpr (texel_words<kFormat> == 1) {
+        return unpack_raw<N, kFormat>({{gather(words, index)}});
+    } else {
+        // A texel's words are adjacent: one 64-bit read a lane for each pair.
+        TexelWords<N, kFormat> t;
+        gather_pair(words, index * Int<N>(texel_words<kFormat>), t.word[0], t.word[1]);
+        if constexpr (texel_words<kFormat> == 4) {
+            gather_pair(words, index * Int<N>(4) + Int<N>(2), t.word[2], t.word[3]);
+        }
+        return unpack_raw<N, kFormat>(t);
+    }
 }
 
 template <int N, TextureFormat kFormat>
@@ -192,8 +239,10 @@ inline Vec4<Float<N>> finish(const Vec4<Float<N>>& raw) {
     if constexpr (kFormat == TextureFormat::rgba8) {
         const F scale(255.0f);
         return {raw.x / scale, raw.y / scale, raw.z / scale, raw.w / scale};
-    } else {
+    } else if constexpr (kFormat == TextureFormat::r32f) {
         return {raw.x, F(0.0f), F(0.0f), F(1.0f)};
+    } else {
+        return raw;
     }
 }
 
@@ -209,6 +258,17 @@ inline Vec4<Float<N>> nearest_raw(const TextureLevel& level, const Sampler& s,
     return load_raw<N, kFormat>(level, y * Int<N>(level.width) + x);
 }
 
+// Whether the bilinear footprint's two columns can be read as one 64-bit pair a row: texels of
+// one word (two wider texels are no 64-bit read), and no lane wrapping between its columns.
+template <int N, TextureFormat kFormat>
+[[gnu::always_inline]] inline bool pair_reads(const AxisTaps<N>& tx) {
+    if constexpr (texel_words<kFormat> == 1) {
+        return all(tx.i1 == tx.i0 + Int<N>(1));
+    } else {
+        return false;
+    }
+}
+
 template <int N, TextureFormat kFormat>
 [[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level,
                                                           const Sampler& s,
@@ -219,12 +279,12 @@ template <int N, TextureFormat kFormat>
     const I row0 = ty.i0 * I(level.width);
     const I row1 = ty.i1 * I(level.width);
     Vec4<Float<N>> c00, c10, c01, c11;
-    if (all(tx.i1 == tx.i0 + I(1))) {
+    if (pair_reads<N, kFormat>(tx)) {
         // No lane wraps between its two columns: each row's pair of texels is one 64-bit read.
         const auto* texels = static_cast<const int32_t*>(level.texels);
-        I t00, t10, t01, t11;
-        gather_pair(texels, row0 + tx.i0, t00, t10);
-        gather_pair(texels, row1 + tx.i0, t01, t11);
+        TexelWords<N, kFormat> t00, t10, t01, t11;
+        gather_pair(texels, row0 + tx.i0, t00.word[0], t10.word[0]);
+        gather_pair(texels, row1 + tx.i0, t01.word[0], t11.word[0]);
         c00 = unpack_raw<N, kFormat>(t00);
         c10 = unpack_raw<N, kFormat>(t10);
         c01 = unpack_raw<N, kFormat>(t01);
@@ -237,13 +297,12 @@ template <int N, TextureFormat kFormat>
     }
     // Lerps rather than four products: a constant neighbourhood gives its value exactly.
     Vec4<Float<N>> r;
-    constexpr int channels = kFormat == TextureFormat::rgba8 ? 4 : 1;
-    for (int c = 0; c < channels; ++c) {
+    for (int c = 0; c < channels<kFormat>; ++c) {
         const Float<N> top = lerp_lanes(c00[c], c10[c], tx.frac);
         const Float<N> bottom = lerp_lanes(c01[c], c11[c], tx.frac);
         r[c] = lerp_lanes(top, bottom, ty.frac);
     }
-    for (int c = channels; c < 4; ++c) r[c] = c00[c];
+    for (int c = channels<kFormat>; c < 4; ++c) r[c] = c00[c];
     return r;
 }
 
@@ -272,8 +331,7 @@ inline Vec4<Float<N>> trilinear_raw(const TextureView& t, int level_count, const
         c0 = select(in0, c, c0);
         c1 = select(in1, c, c1);
     }
-    constexpr int channels = kFormat == TextureFormat::rgba8 ? 4 : 1;
-    for (int c = 0; c < channels; ++c) c0[c] = lerp_lanes(c0[c], c1[c], frac);
+    for (int c = 0; c < channels<kFormat>; ++c) c0[c] = lerp_lanes(c0[c], c1[c], frac);
     return c0;
 }
 
@@ -290,6 +348,48 @@ template <int N, TextureFormat kFormat>
         default:
             return finish<N, kFormat>(bilinear_raw<N, kFormat>(t.levels[0], s, uv));
     }
+}
+
+// The out-of-line samplers of RGBA16F and RGBA32F (wide_texture_sampling.cpp), which sample_lod
+// and fetch call for those formats: n lanes in plain arrays, each lane computed at width 1.
+// rgba_out holds 4 * n floats, channel by channel: r of every lane, then g, b and a. A view of
+// another format, or without usable levels, reads (0, 0, 0, 1) in every lane.
+//
+// sample_lod's lanes. `level_count` is how many leading levels the filter may read, as
+// sample_lod counts them (1 for nearest and bilinear, usable_levels for trilinear); more than
+// the view has usable are not read.
+void sample_wide_texels(const TextureView& t, const Sampler& s, int level_count, int n,
+                        const float* u, const float* v, const float* lod, float* rgba_out);
+
+// fetch's lanes, `level` clamped to the usable levels and x, y to the level.
+void fetch_wide_texels(const TextureView& t, int level, int n, const int32_t* x, const int32_t* y,
+                       float* rgba_out);
+
+template <int N>
+inline Vec4<Float<N>> load_wide_result(const float* rgba) {
+    using F = Float<N>;
+    return {F::load(rgba), F::load(rgba + N), F::load(rgba + 2 * N), F::load(rgba + 3 * N)};
+}
+
+template <int N>
+inline Vec4<Float<N>> sample_wide(const TextureView& t, const Sampler& s, int level_count,
+                                  const Vec2<Float<N>>& uv, Float<N> lod) {
+    float u[N], v[N], l[N], rgba[4 * N];
+    uv.x.store(u);
+    uv.y.store(v);
+    lod.store(l);
+    sample_wide_texels(t, s, level_count, N, u, v, l, rgba);
+    return load_wide_result<N>(rgba);
+}
+
+template <int N>
+inline Vec4<Float<N>> fetch_wide(const TextureView& t, int level, Int<N> x, Int<N> y) {
+    int32_t xs[N], ys[N];
+    float rgba[4 * N];
+    x.store(xs);
+    y.store(ys);
+    fetch_wide_texels(t, level, N, xs, ys, rgba);
+    return load_wide_result<N>(rgba);
 }
 
 }  // namespace texture_detail
@@ -317,6 +417,7 @@ inline Vec4<Float<N>> sample_lod(const TextureView& t, const Sampler& s, const V
     const int levels =
         s.filter == Filter::trilinear ? usable_levels(t) : (base_level_usable(t) ? 1 : 0);
     if (levels == 0) return empty_colour<N>();
+    if (wide_format(t.format)) return sample_wide<N>(t, s, levels, uv, lod);
     if (t.format == TextureFormat::r32f)
         return sample_format<N, TextureFormat::r32f>(t, levels, s, uv, lod);
     return sample_format<N, TextureFormat::rgba8>(t, levels, s, uv, lod);
@@ -338,6 +439,7 @@ inline Vec4<Float<N>> fetch(const TextureView& t, int level, Int<N> x, Int<N> y)
     using namespace texture_detail;
     const int levels = usable_levels(t);
     if (levels == 0) return empty_colour<N>();
+    if (wide_format(t.format)) return fetch_wide<N>(t, level, x, y);
     const TextureLevel& l = t.levels[std::clamp(level, 0, levels - 1)];
     const Int<N> index = clamp_index(y, l.height) * Int<N>(l.width) + clamp_index(x, l.width);
     if (t.format == TextureFormat::r32f)

@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "tessera/kernel/validate_draw.h"
 
@@ -10,18 +11,37 @@ namespace tessera::detail {
 Status validate_target(const Framebuffer& target, const char* what, int& width, int& height) {
     const std::string w = what;
     struct Image {
-        const char* name;
+        std::string name;
         bool present, empty;
         int width, height, samples;
+        bool stencil = false;
     };
-    auto image = [](const char* name, const auto* i, int samples) {
-        return Image{name,   i != nullptr, i && i->empty(), i ? i->width() : 0, i ? i->height() : 0,
-                     samples};
+    auto image = [](std::string name, const auto* i, int samples) {
+        return Image{std::move(name),    i != nullptr,        i && i->empty(),
+                     i ? i->width() : 0, i ? i->height() : 0, samples};
     };
-    const Image images[] = {
-        image("colour", target.color, target.color ? target.color->samples() : 1),
-        image("depth", target.depth, target.depth ? target.depth->samples() : 1),
-        image("stencil", target.stencil, 1)};
+    if (target.color && target.colors[0].present())
+        return {ErrorCode::invalid_argument,
+                w + ": colour target 0 is given twice (Framebuffer::color and colors[0])"};
+    std::vector<Image> images;
+    for (int t = 0; t < kMaxColorTargets; ++t) {
+        const ColorTarget c = target.color_target(t);
+        if (!c.present()) continue;
+        for (int u = 0; u < t; ++u)
+            if (target.color_target(u) == c)
+                return {ErrorCode::invalid_argument, w + ": colour targets " + std::to_string(u) +
+                                                         " and " + std::to_string(t) +
+                                                         " are the same image"};
+        // A single target keeps its old name in messages.
+        const std::string name = t == 0 && !target.color_target(1).present()
+                                     ? std::string("colour")
+                                     : "colour " + std::to_string(t);
+        images.push_back(Image{name, true, c.empty(), c.width(), c.height(), c.samples()});
+    }
+    images.push_back(image("depth", target.depth, target.depth ? target.depth->samples() : 1));
+    Image stencil = image("stencil", target.stencil, 1);
+    stencil.stencil = true;
+    images.push_back(stencil);
     const Image* first = nullptr;
     for (const Image& i : images) {
         if (!i.present) continue;
@@ -36,7 +56,7 @@ Status validate_target(const Framebuffer& target, const char* what, int& width, 
                         std::to_string(first->height) + " but " + i.name + " target is " +
                         std::to_string(i.width) + "x" + std::to_string(i.height)};
         } else if (i.samples != first->samples) {
-            if (&i == &images[2])  // the stencil image, after a multisampled one
+            if (i.stencil)  // the stencil image, after a multisampled one
                 return {ErrorCode::invalid_argument,
                         w + ": a stencil image cannot be used with multisampled targets (stencil "
                             "has one sample a pixel; multisampled stencil is not supported)"};
@@ -107,24 +127,29 @@ Status validate_state(const DrawState& state) {
     const auto is_op = [](BlendOp op) {
         return int(op) >= int(BlendOp::add) && int(op) <= int(BlendOp::max);
     };
-    const BlendState& b = state.blend;
-    const std::pair<const char*, BlendFactor> factors[] = {{"src_color", b.src_color},
-                                                           {"dst_color", b.dst_color},
-                                                           {"src_alpha", b.src_alpha},
-                                                           {"dst_alpha", b.dst_alpha}};
-    for (const auto& [name, f] : factors)
-        if (!is_factor(f))
-            return {ErrorCode::invalid_argument,
-                    std::string("draw: DrawState::blend.") + name + " is " +
-                        std::to_string(int(f)) +
-                        ", not a BlendFactor (zero .. src_alpha_saturate)"};
-    const std::pair<const char*, BlendOp> ops[] = {{"color_op", b.color_op},
-                                                   {"alpha_op", b.alpha_op}};
-    for (const auto& [name, op] : ops)
-        if (!is_op(op))
-            return {ErrorCode::invalid_argument, std::string("draw: DrawState::blend.") + name +
-                                                     " is " + std::to_string(int(op)) +
-                                                     ", not a BlendOp (add .. max)"};
+    for (int t = 0; t < kMaxColorTargets; ++t) {
+        if (t > 0 && !state.independent_blend) break;
+        const BlendState& b = state.blend_of(t);
+        const std::string field =
+            t == 0 ? "draw: DrawState::blend."
+                   : "draw: DrawState::other_blend[" + std::to_string(t - 1) + "].";
+        const std::pair<const char*, BlendFactor> factors[] = {{"src_color", b.src_color},
+                                                               {"dst_color", b.dst_color},
+                                                               {"src_alpha", b.src_alpha},
+                                                               {"dst_alpha", b.dst_alpha}};
+        for (const auto& [name, f] : factors)
+            if (!is_factor(f))
+                return {ErrorCode::invalid_argument,
+                        field + name + " is " + std::to_string(int(f)) +
+                            ", not a BlendFactor (zero .. src_alpha_saturate)"};
+        const std::pair<const char*, BlendOp> ops[] = {{"color_op", b.color_op},
+                                                       {"alpha_op", b.alpha_op}};
+        for (const auto& [name, op] : ops)
+            if (!is_op(op))
+                return {ErrorCode::invalid_argument, field + name + " is " +
+                                                         std::to_string(int(op)) +
+                                                         ", not a BlendOp (add .. max)"};
+    }
     const auto is_compare = [](CompareFunc f) {
         return int(f) >= int(CompareFunc::never) && int(f) <= int(CompareFunc::always);
     };
@@ -151,9 +176,43 @@ Status validate_state(const DrawState& state) {
     return Status::success();
 }
 
+bool has_color_target(const Framebuffer& target) {
+    for (int t = 0; t < kMaxColorTargets; ++t)
+        if (target.color_target(t).present()) return true;
+    return false;
+}
+
+Status validate_color_outputs(const ColorOutputs& outputs, const Framebuffer& target) {
+    if (!has_color_target(target)) return Status::success();  // a depth or stencil pass
+    for (int t = 0; t < kMaxColorTargets; ++t) {
+        const ColorTarget c = target.color_target(t);
+        const std::string which = "draw: colour target " + std::to_string(t);
+        if (t >= outputs.count) {
+            if (c.present())
+                return {ErrorCode::invalid_argument,
+                        which + " is given, but the shader writes " +
+                            std::to_string(outputs.count) + " colour target" +
+                            (outputs.count == 1 ? "" : "s") + " (its color_formats)"};
+            continue;
+        }
+        const ColorFormat declared = outputs.formats[size_t(t)];
+        if (!c.present())
+            return {ErrorCode::invalid_argument,
+                    which + " is missing: the shader writes " + format_name(declared) +
+                        " to it (give every declared target, or none for a depth pass)"};
+        if (c.format() != declared)
+            return {ErrorCode::mismatch, which + " is " + format_name(c.format()) +
+                                             " but the shader writes " + format_name(declared) +
+                                             " to it (its color_formats)"};
+    }
+    return Status::success();
+}
+
 Status validate_draw(size_t vertex_count, const Indices& indices, const Instances& instances,
-                     const DrawState& state, const Framebuffer& target, int& width, int& height) {
+                     const DrawState& state, const ColorOutputs& outputs, const Framebuffer& target,
+                     int& width, int& height) {
     if (Status s = validate_target(target, "draw", width, height); !s.ok()) return s;
+    if (Status s = validate_color_outputs(outputs, target); !s.ok()) return s;
     if (Status s = validate_state(state); !s.ok()) return s;
     if (uint64_t(instances.first) + instances.count > uint64_t(UINT32_MAX) + 1)
         return {ErrorCode::invalid_argument, "draw: instances " + std::to_string(instances.first) +

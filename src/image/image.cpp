@@ -10,6 +10,7 @@
 #include "image/pixel_fill.h"
 #include "image/resolve.h"
 #include "pipeline/work_in_flight.h"
+#include "tessera/kernel/float_texel.h"
 #include "tessera/texture.h"
 
 namespace tessera {
@@ -24,10 +25,10 @@ uint8_t to_unorm8(float c) {
 
 template <class Pixel>
 Status allocate(std::vector<Pixel>& storage, int width, int height, int samples, const char* what,
-                Pixel initial = Pixel{}) {
+                Pixel initial = Pixel{}, size_t per_pixel = 1) {
     if (Status s = check_image_size(width, height, what); !s.ok()) return s;
     if (Status s = check_sample_count(samples, what); !s.ok()) return s;
-    const size_t count = size_t(width) * size_t(height) * size_t(samples);
+    const size_t count = size_t(width) * size_t(height) * size_t(samples) * per_pixel;
     try {
         storage.assign(count, initial);
     } catch (const std::bad_alloc&) {
@@ -150,6 +151,110 @@ TextureView ColorImage::as_texture() const {
     view.level_count = 1;
     view.levels[0] = {width_, height_, pixels_.data()};
     return view;
+}
+
+Result<FloatImage> FloatImage::create(int width, int height, ColorFormat format, int samples) {
+    if (!is_float_format(format) || int(format) > int(ColorFormat::rgba32f))
+        return {ErrorCode::invalid_argument,
+                "float image format " + std::to_string(int(format)) +
+                    " is not R32F, RGBA16F or RGBA32F (RGBA8 images are ColorImages)"};
+    FloatImage image;
+    if (Status s = allocate(image.words_, width, height, samples, "float image", uint32_t(0),
+                            texel_bytes(format) / sizeof(uint32_t));
+        !s.ok())
+        return s;
+    image.width_ = width;
+    image.height_ = height;
+    image.samples_ = samples;
+    image.format_ = format;
+    return image;
+}
+
+FloatImage::FloatImage(FloatImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
+    format_ = other.format_;
+    words_ = std::move(other.words_);
+    other.words_.clear();
+}
+FloatImage& FloatImage::operator=(const FloatImage& other) {
+    detail::wait_for_work_in_flight();
+    width_ = other.width_;
+    height_ = other.height_;
+    samples_ = other.samples_;
+    format_ = other.format_;
+    words_ = other.words_;
+    return *this;
+}
+FloatImage& FloatImage::operator=(FloatImage&& other) noexcept {
+    detail::wait_for_work_in_flight();
+    width_ = std::exchange(other.width_, 0);
+    height_ = std::exchange(other.height_, 0);
+    samples_ = std::exchange(other.samples_, 1);
+    format_ = other.format_;
+    words_ = std::move(other.words_);
+    other.words_.clear();
+    return *this;
+}
+FloatImage::~FloatImage() { detail::wait_for_work_in_flight(); }
+
+vec4 FloatImage::read(int x, int y, int sample) const {
+    return detail::load_float_texel(format_,
+                                    sample_row(sample, y) + size_t(x) * texel_bytes(format_));
+}
+
+void FloatImage::write(int x, int y, const vec4& colour, int sample) {
+    detail::store_float_texel(format_, sample_row(sample, y) + size_t(x) * texel_bytes(format_),
+                              colour);
+}
+
+void FloatImage::clear(const vec4& colour) {
+    if (empty()) return;
+    const size_t bytes = texel_bytes(format_);
+    std::byte texel[16];
+    detail::store_float_texel(format_, texel, colour);
+    detail::fill_texels(data(), size_bytes() / bytes, texel, bytes);
+}
+
+TextureView FloatImage::as_texture() const {
+    TextureView view;
+    view.format = format_ == ColorFormat::rgba16f   ? TextureFormat::rgba16f
+                  : format_ == ColorFormat::rgba32f ? TextureFormat::rgba32f
+                                                    : TextureFormat::r32f;
+    if (empty()) return view;
+    view.level_count = 1;
+    view.levels[0] = {width_, height_, words_.data()};
+    return view;
+}
+
+Status resolve(const FloatImage& image, FloatImage& out) {
+    if (image.empty()) return {ErrorCode::invalid_argument, "resolve: the image is empty"};
+    if (&image == &out)
+        return {ErrorCode::invalid_argument, "resolve: the output is the image itself"};
+    if (out.empty() || out.samples() != 1 || out.width() != image.width() ||
+        out.height() != image.height() || out.format() != image.format()) {
+        Result<FloatImage> made = FloatImage::create(image.width(), image.height(), image.format());
+        if (!made.ok()) return made.status();
+        out = std::move(made).value();
+    }
+    for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+            if (image.samples() == 1) {
+                out.write(x, y, image.read(x, y));
+                continue;
+            }
+            static_assert(kMultisampleCount == 4);
+            vec4 mean;
+            for (int c = 0; c < 4; ++c)
+                mean[c] = ((image.read(x, y, 0)[c] + image.read(x, y, 1)[c]) +
+                           (image.read(x, y, 2)[c] + image.read(x, y, 3)[c])) *
+                          0.25f;
+            out.write(x, y, mean);
+        }
+    }
+    return Status::success();
 }
 
 Result<DepthImage> DepthImage::create(int width, int height, int samples) {

@@ -20,4 +20,9 @@ inline void fill_pixels(Rgba8* pixels, size_t count, Rgba8 value) {
     std::fill_n(pixels + i, count - i, value);
 }
 
+// `count` copies of the texel of `bytes` bytes.
+inline void fill_texels(std::byte* texels, size_t count, const std::byte* texel, size_t bytes) {
+    for (size_t i = 0; i < count; ++i) std::memcpy(texels + i * bytes, texel, bytes);
+}
+
 }  // namespace tessera::detail

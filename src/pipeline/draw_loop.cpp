@@ -121,6 +121,19 @@ void DrawWork::front_end(size_t k, int c, const TileGrid& grid, BatchSlot& slot,
                    chunk, slot.queue, worker, worker.run_stats[index]);
 }
 
+TileJob DrawWork::tile_job(const BatchSlot& slot, int tile_size) const {
+    return TileJob{slot.chunk_faces.data(),
+                   tile_size,
+                   target,
+                   state.depth_func,
+                   {&state.blend_of(0), &state.blend_of(1), &state.blend_of(2), &state.blend_of(3)},
+                   shape.fragment_depth,
+                   &state.stencil,
+                   target->depth && state.depth_write,
+                   shape.sample_mask,
+                   state.primitive == Primitive::triangles};
+}
+
 void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
                         WorkerState& worker) const {
     const auto start = std::chrono::steady_clock::now();
@@ -129,17 +142,8 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
     const auto shade_start = std::chrono::steady_clock::now();
     const double raster_ms = std::chrono::duration<double, std::milli>(shade_start - start).count();
     const uint64_t fragments = worker.shaded.fragments, discarded = worker.shaded.discarded;
-    const TileJob job{slot.chunk_faces.data(),
-                      context.grid.tile_size,
-                      target,
-                      state.depth_func,
-                      &state.blend,
-                      shape.fragment_depth,
-                      &state.stencil,
-                      target->depth && state.depth_write,
-                      shape.sample_mask,
-                      state.primitive == Primitive::triangles};
-    shade_tile(shader, job, slot.queue.masks[tile], worker.shaded);
+    shade_tile(shader, tile_job(slot, context.grid.tile_size), slot.queue.masks[tile],
+               worker.shaded);
     slot.queue.masks[tile].clear();
     const double fragment_ms = elapsed_ms(shade_start);
     worker.raster_ms += raster_ms;
@@ -157,9 +161,9 @@ void DrawWork::back_end(const PipelineContext& context, uint32_t tile, BatchSlot
 ShaderKernels::TileKernel choose_tile_kernel(const ShaderKernels& kernels, const DrawState& state,
                                              const Framebuffer& target) {
     const bool has_depth = target.depth != nullptr;
-    const ColorMode color = target.color == nullptr || !state.color_write
+    const ColorMode color = !has_color_target(target) || !state.color_write
                                 ? ColorMode::none
-                                : blend_color_mode(state.blend);
+                                : blend_color_mode(kernels.color_outputs, state);
     const bool depth_write = has_depth && state.depth_write;
     const bool stencil = state.stencil.enabled && target.stencil != nullptr;
     const DepthMode depth = stencil ? DepthMode::stencil
@@ -229,16 +233,7 @@ std::optional<Status> run_batches_in_phases(PipelineContext& context, const Draw
 
         start = std::chrono::steady_clock::now();
         queue.next.store(0);
-        const TileJob job{slot.chunk_faces.data(),
-                          context.grid.tile_size,
-                          work.target,
-                          work.state.depth_func,
-                          &work.state.blend,
-                          work.shape.fragment_depth,
-                          &work.state.stencil,
-                          work.target->depth && work.state.depth_write,
-                          work.shape.sample_mask,
-                          work.state.primitive == Primitive::triangles};
+        const TileJob job = work.tile_job(slot, context.grid.tile_size);
         context.pool.run_shared([&](int w) {
             ShadeCounters& counters = context.workers[size_t(w)].shaded;
             for (uint32_t i; (i = queue.next.fetch_add(1)) < active;) {
@@ -424,7 +419,8 @@ Result<DrawStats> run_in_phases(PipelineContext& context, const PendingDraw& dra
 }
 
 bool same_target(const Framebuffer& a, const Framebuffer& b) {
-    return a.color == b.color && a.depth == b.depth && a.stencil == b.stencil;
+    return a.color == b.color && a.depth == b.depth && a.stencil == b.stencil &&
+           a.colors == b.colors;
 }
 
 }  // namespace

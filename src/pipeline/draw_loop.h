@@ -71,6 +71,8 @@ struct DrawWork {
     // only meanwhile), timed into the worker's raster_ms and fragment_ms.
     void back_end(const PipelineContext& context, uint32_t tile, BatchSlot& slot,
                   WorkerState& worker) const;
+    // What the fragment stage needs to shade the tiles of the batch in `slot`.
+    TileJob tile_job(const BatchSlot& slot, int tile_size) const;
 };
 
 // Every batch of the draws (to one target), in order, with the batches overlapping: the front

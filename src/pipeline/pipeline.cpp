@@ -122,8 +122,8 @@ Result<detail::PendingDraw> checked_draw(const detail::ShaderKernels& kernels, c
                                          Instances instances, const DrawState& state,
                                          const Framebuffer& target) {
     int width = 0, height = 0;
-    if (Status s =
-            detail::validate_draw(vertex_count, indices, instances, state, target, width, height);
+    if (Status s = detail::validate_draw(vertex_count, indices, instances, state,
+                                         kernels.color_outputs, target, width, height);
         !s.ok())
         return s;
     detail::PendingDraw draw{&kernels, shader, vertices, vertex_count, indices,
@@ -180,7 +180,7 @@ Result<detail::RecordedClear> checked_clear(const Framebuffer& target, const vec
                                             float depth, uint8_t stencil) {
     int width = 0, height = 0;
     if (Status s = detail::check_clear_target(target, width, height); !s.ok()) return s;
-    return detail::RecordedClear{target, to_rgba8(colour), depth, stencil, width, height};
+    return detail::RecordedClear{target, to_rgba8(colour), colour, depth, stencil, width, height};
 }
 
 }  // namespace

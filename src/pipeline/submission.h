@@ -23,7 +23,8 @@ namespace tessera::detail {
 // with `depth`, its stencil image with `stencil` (whichever it has).
 struct RecordedClear {
     Framebuffer target;
-    Rgba8 colour;
+    Rgba8 colour;       // for RGBA8 targets
+    vec4 float_colour;  // for float ones, as their texels store it
     float depth;
     uint8_t stencil;
     int width, height;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pipeline/work_in_flight.h"
+#include "tessera/math/half.h"
 
 namespace tessera {
 
@@ -71,6 +72,86 @@ void halve_rgba8(int src_w, const uint32_t* src, int dst_w, int dst_h, uint32_t*
     }
 }
 
+// The general RGBA8 path: integer sums, then round half up: the exact box average, correctly
+// rounded.
+void downsample_rgba8(const AxisFilter& fx, const AxisFilter& fy, int src_w, const uint32_t* src,
+                      int dst_w, int dst_h, uint32_t* dst) {
+    const uint64_t denominator = uint64_t(fx.denominator) * fy.denominator;
+    for (int y = 0; y < dst_h; ++y) {
+        const AxisFilter::Taps& ty = fy.taps[y];
+        for (int x = 0; x < dst_w; ++x) {
+            const AxisFilter::Taps& tx = fx.taps[x];
+            std::array<uint64_t, 4> sum{};
+            for (int j = 0; j < ty.count; ++j) {
+                const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w);
+                for (int i = 0; i < tx.count; ++i) {
+                    const uint64_t w = uint64_t(ty.weight[j]) * tx.weight[i];
+                    const uint32_t t = row[tx.index[i]];
+                    for (int c = 0; c < 4; ++c) sum[c] += w * ((t >> (8 * c)) & 0xffu);
+                }
+            }
+            for (uint64_t& s : sum) s = (2 * s + denominator) / (2 * denominator);
+            dst[size_t(y) * size_t(dst_w) + size_t(x)] = pack_rgba8(sum);
+        }
+    }
+}
+
+// The float formats' channels: how many a texel has, read as floats and written back.
+template <TextureFormat kFormat>
+constexpr int kFloatChannels = kFormat == TextureFormat::r32f ? 1 : 4;
+
+template <TextureFormat kFormat>
+void read_float_texel(const uint32_t* texel, float* channels) {
+    if constexpr (kFormat == TextureFormat::rgba16f) {
+        uint16_t halves[4];
+        std::memcpy(halves, texel, sizeof(halves));
+        for (int c = 0; c < 4; ++c) channels[c] = float_from_half(halves[c]);
+    } else {
+        std::memcpy(channels, texel, sizeof(float) * kFloatChannels<kFormat>);
+    }
+}
+
+template <TextureFormat kFormat>
+void write_float_texel(const float* channels, uint32_t* texel) {
+    if constexpr (kFormat == TextureFormat::rgba16f) {
+        uint16_t halves[4];
+        for (int c = 0; c < 4; ++c) halves[c] = half_from_float(channels[c]);
+        std::memcpy(texel, halves, sizeof(halves));
+    } else {
+        std::memcpy(texel, channels, sizeof(float) * kFloatChannels<kFormat>);
+    }
+}
+
+// R32F, RGBA16F, RGBA32F: each channel's weighted sum in double (every product of a 24-bit value
+// and weights below 2^26 is exact, and the sum keeps far more bits than a float), then the
+// average rounded once to float, and for RGBA16F once more, to the half the format stores.
+template <TextureFormat kFormat>
+void downsample_float(const AxisFilter& fx, const AxisFilter& fy, int src_w, const uint32_t* src,
+                      int dst_w, int dst_h, uint32_t* dst) {
+    constexpr int kChannels = kFloatChannels<kFormat>;
+    constexpr size_t kWords = texel_bytes(kFormat) / 4;
+    const double denominator = double(uint64_t(fx.denominator) * fy.denominator);
+    for (int y = 0; y < dst_h; ++y) {
+        const AxisFilter::Taps& ty = fy.taps[y];
+        for (int x = 0; x < dst_w; ++x) {
+            const AxisFilter::Taps& tx = fx.taps[x];
+            std::array<double, kChannels> sum{};
+            for (int j = 0; j < ty.count; ++j) {
+                const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w) * kWords;
+                for (int i = 0; i < tx.count; ++i) {
+                    float v[kChannels];
+                    read_float_texel<kFormat>(row + size_t(tx.index[i]) * kWords, v);
+                    for (int c = 0; c < kChannels; ++c)
+                        sum[c] += double(ty.weight[j]) * double(tx.weight[i]) * double(v[c]);
+                }
+            }
+            float avg[kChannels];
+            for (int c = 0; c < kChannels; ++c) avg[c] = float(sum[c] / denominator);
+            write_float_texel<kFormat>(avg, dst + (size_t(y) * size_t(dst_w) + size_t(x)) * kWords);
+        }
+    }
+}
+
 void downsample(TextureFormat format, int src_w, int src_h, const uint32_t* src, int dst_w,
                 int dst_h, uint32_t* dst) {
     if (format == TextureFormat::rgba8 && src_w % 2 == 0 && src_h % 2 == 0) {
@@ -79,39 +160,26 @@ void downsample(TextureFormat format, int src_w, int src_h, const uint32_t* src,
     }
     const AxisFilter fx = make_axis_filter(src_w, dst_w);
     const AxisFilter fy = make_axis_filter(src_h, dst_h);
-    const uint64_t denominator = uint64_t(fx.denominator) * fy.denominator;
-    for (int y = 0; y < dst_h; ++y) {
-        const AxisFilter::Taps& ty = fy.taps[y];
-        for (int x = 0; x < dst_w; ++x) {
-            const AxisFilter::Taps& tx = fx.taps[x];
-            if (format == TextureFormat::rgba8) {
-                // Integer sums, then round half up: the exact box average, correctly rounded.
-                std::array<uint64_t, 4> sum{};
-                for (int j = 0; j < ty.count; ++j) {
-                    const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w);
-                    for (int i = 0; i < tx.count; ++i) {
-                        const uint64_t w = uint64_t(ty.weight[j]) * tx.weight[i];
-                        const uint32_t t = row[tx.index[i]];
-                        for (int c = 0; c < 4; ++c) sum[c] += w * ((t >> (8 * c)) & 0xffu);
-                    }
-                }
-                for (uint64_t& s : sum) s = (2 * s + denominator) / (2 * denominator);
-                dst[size_t(y) * size_t(dst_w) + size_t(x)] = pack_rgba8(sum);
-            } else {
-                double sum = 0.0;
-                for (int j = 0; j < ty.count; ++j) {
-                    const uint32_t* row = src + size_t(ty.index[j]) * size_t(src_w);
-                    for (int i = 0; i < tx.count; ++i) {
-                        float v;
-                        std::memcpy(&v, &row[tx.index[i]], 4);
-                        sum += double(ty.weight[j]) * double(tx.weight[i]) * double(v);
-                    }
-                }
-                const float avg = float(sum / double(denominator));
-                std::memcpy(&dst[size_t(y) * size_t(dst_w) + size_t(x)], &avg, 4);
-            }
-        }
+    switch (format) {
+        case TextureFormat::rgba8:
+            return downsample_rgba8(fx, fy, src_w, src, dst_w, dst_h, dst);
+        case TextureFormat::r32f:
+            return downsample_float<TextureFormat::r32f>(fx, fy, src_w, src, dst_w, dst_h, dst);
+        case TextureFormat::rgba16f:
+            return downsample_float<TextureFormat::rgba16f>(fx, fy, src_w, src, dst_w, dst_h, dst);
+        case TextureFormat::rgba32f:
+            return downsample_float<TextureFormat::rgba32f>(fx, fy, src_w, src, dst_w, dst_h, dst);
     }
+}
+
+// 32-bit words of storage for `width * height` texels of `format`.
+size_t level_words(TextureFormat format, int width, int height) {
+    return size_t(width) * size_t(height) * (texel_bytes(format) / 4);
+}
+
+bool format_known(TextureFormat format) {
+    return format == TextureFormat::rgba8 || format == TextureFormat::r32f ||
+           format == TextureFormat::rgba16f || format == TextureFormat::rgba32f;
 }
 
 int mip_count(int width, int height) {
@@ -153,9 +221,9 @@ Texture::~Texture() { detail::wait_for_work_in_flight(); }
 
 Result<Texture> Texture::create(TextureFormat format, int width, int height, const void* texels,
                                 bool build_mips) {
-    if (format != TextureFormat::rgba8 && format != TextureFormat::r32f) {
-        return {ErrorCode::invalid_argument,
-                "texture format " + std::to_string(int(format)) + " is neither rgba8 nor r32f"};
+    if (!format_known(format)) {
+        return {ErrorCode::invalid_argument, "texture format " + std::to_string(int(format)) +
+                                                 " is none of rgba8, r32f, rgba16f, rgba32f"};
     }
     if (Status s = check_image_size(width, height, "texture"); !s.ok()) return s;
     if (texels == nullptr) {
@@ -166,13 +234,13 @@ Result<Texture> Texture::create(TextureFormat format, int width, int height, con
     texture.format_ = format;
     try {
         Level level{width, height, {}};
-        level.texels.resize(size_t(width) * size_t(height));
+        level.texels.resize(level_words(format, width, height));
         std::memcpy(level.texels.data(), texels, level.texels.size() * sizeof(uint32_t));
         texture.levels_.push_back(std::move(level));
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory,
                 "cannot allocate a " + size_text(width, height) + " texture (" +
-                    std::to_string(size_t(width) * size_t(height) * 4) + " bytes)"};
+                    std::to_string(level_words(format, width, height) * 4) + " bytes)"};
     }
     if (build_mips) {
         texture.build_mips();
@@ -189,6 +257,14 @@ Result<Texture> Texture::from_image(const ColorImage& image, bool build_mips) {
         return {ErrorCode::invalid_argument, "cannot make a texture from an empty colour image"};
     }
     return create(TextureFormat::rgba8, image.width(), image.height(), image.pixels().data(),
+                  build_mips);
+}
+
+Result<Texture> Texture::from_image(const FloatImage& image, bool build_mips) {
+    if (image.empty()) {
+        return {ErrorCode::invalid_argument, "cannot make a texture from an empty float image"};
+    }
+    return create(image.as_texture().format, image.width(), image.height(), image.data(),
                   build_mips);
 }
 
@@ -224,7 +300,7 @@ void Texture::build_mips() {
         const uint32_t* src = levels_[0].texels.data();
         while (w > 1 || h > 1) {
             const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
-            Level level{dw, dh, std::vector<uint32_t>(size_t(dw) * size_t(dh))};
+            Level level{dw, dh, std::vector<uint32_t>(level_words(format_, dw, dh))};
             downsample(format_, w, h, src, dw, dh, level.texels.data());
             mips.push_back(std::move(level));
             src = mips.back().texels.data();

@@ -37,6 +37,23 @@ inline ColorMode blend_color_mode(const BlendState& b) {
     return source_alpha ? ColorMode::blend_by_source_alpha : ColorMode::blend;
 }
 
+// The same for a shader's colour outputs (several targets, or float ones): a plain write when no
+// target blends (an RGBA8 one as above; a float one only when disabled, as one/zero/add still
+// turns an infinite destination into a NaN there), else the general blend, which applies each
+// target's own state.
+inline ColorMode blend_color_mode(const ColorOutputs& outputs, const DrawState& state) {
+    if (outputs.count == 1 && outputs.formats[0] == ColorFormat::rgba8)
+        return blend_color_mode(state.blend);
+    for (int t = 0; t < outputs.count; ++t) {
+        const BlendState& b = state.blend_of(t);
+        const bool blends = outputs.formats[size_t(t)] == ColorFormat::rgba8
+                                ? blend_color_mode(b) != ColorMode::write
+                                : b.enabled;
+        if (blends) return ColorMode::blend;
+    }
+    return ColorMode::write;
+}
+
 // Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
 inline namespace TESSERA_KERNEL_NAMESPACE {
 

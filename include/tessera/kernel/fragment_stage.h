@@ -18,6 +18,7 @@
 
 #include "tessera/image.h"
 #include "tessera/kernel/blend.h"
+#include "tessera/kernel/color_targets.h"
 #include "tessera/kernel/face_shading.h"
 #include "tessera/kernel/fragment_queue.h"
 #include "tessera/kernel/stage_io.h"
@@ -55,18 +56,6 @@ struct DepthTest {
     }
 };
 
-// RGBA8 packed as one int per pixel: round(clamp(c, 0, 1) * 255) per channel, ties away from
-// zero, NaN as 0, the same arithmetic as to_rgba8.
-template <int N>
-inline Int<N> pack_rgba8(const Vec4<Float<N>>& c) {
-    Int<N> packed(0);
-    for (int i = 0; i < 4; ++i) {
-        const Float<N> unit = min(max(c[i], Float<N>(0.0f)), Float<N>(1.0f));
-        packed = packed | (round_half_away_to_int_nonnegative(unit * Float<N>(255.0f)) << (8 * i));
-    }
-    return packed;
-}
-
 template <int N>
 struct LaneOffsets {
     Float<N> x, y;  // each lane's pixel position within its group
@@ -96,20 +85,34 @@ class TileShader {
     static constexpr int K = S::varying_count;
     static constexpr bool kBlends =
         Color == ColorMode::blend_by_source_alpha || Color == ColorMode::blend;
+    // The shader's colour outputs. One RGBA8 target (a shader that declares none) has its own
+    // path, packed ints a group; other declarations write through color_targets.h.
+    static constexpr auto kFormats = color_formats_of<S>();
+    static constexpr int T = int(kFormats.size());
+    static constexpr bool kOneRgba8 = T == 1 && kFormats[0] == ColorFormat::rgba8;
+    static_assert(kOneRgba8 || Color != ColorMode::blend_by_source_alpha);
     using F = Float<N>;
     using G = simd::PixelGroup<N>;
+    using Output = FragmentOutputOf<S, N>;
 
     TileShader(const S& shader, const TileJob& job)
         : shader_(shader),
           job_(job),
           target_(*job.target),
           depth_test_(job.depth_func),
-          blender_(*job.blend),
+          blender_(*job.blend[0]),
+          target_blenders_(job.blend),
           stencil_(job.stencil),
           depth_min_(job.fragment_depth.min),
           depth_max_(job.fragment_depth.max),
           tile_mask_(job.tile_size - 1),
           queued_pixels_(job.tile_size) {
+        const ColorTarget first = target_.color_target(0);
+        color_width_ = first.width();
+        color_plane_ = ptrdiff_t(first.width()) * first.height();
+        for (int t = 0; t < T; ++t) target_texels_[size_t(t)] = target_.color_target(t).data();
+        for (int l = 0; l < N; ++l)
+            group_offsets_[l] = int32_t((l / G::width) * color_width_ + l % G::width);
         if constexpr (Samples > 1) {
             // Depths at the centre: no offsets.
             const float at = job.depth_at_samples ? 1.0f / kSubPixelScale : 0.0f;
@@ -118,8 +121,8 @@ class TileShader {
                 sample_x_[s] = F(float(kSamplePositions[s].x - kPixelCentre) * at);
                 sample_y_[s] = F(float(kSamplePositions[s].y - kPixelCentre) * at);
             }
-            plane_ = ptrdiff_t(target_.depth ? target_.depth->width() * target_.depth->height()
-                                             : target_.color->width() * target_.color->height());
+            plane_ = target_.depth ? ptrdiff_t(target_.depth->width()) * target_.depth->height()
+                                   : color_plane_;
         }
     }
 
@@ -215,12 +218,16 @@ class TileShader {
         return nullptr;
     }
     int32_t* color_at(int x, int y) const {
-        if constexpr (Color != ColorMode::none)
-            return reinterpret_cast<int32_t*>(target_.color->row(y) + x);
+        if constexpr (Color != ColorMode::none && kOneRgba8)
+            return reinterpret_cast<int32_t*>(target_texels_[0]) + y * color_width_ + x;
         return nullptr;
     }
     ptrdiff_t depth_stride() const { return target_.depth ? target_.depth->width() : 0; }
-    ptrdiff_t color_stride() const { return target_.color ? target_.color->width() : 0; }
+    ptrdiff_t color_stride() const { return color_width_; }
+    // The texel of pixel (x, y) in sample plane s of every colour target, counted from texel 0.
+    size_t texel_index(int s, int x, int y) const {
+        return size_t(s) * size_t(color_plane_) + size_t(y) * size_t(color_width_) + size_t(x);
+    }
 
     // Depth at the first pixel of the block at (bx, by), from the double-precision plane.
     static float block_depth(const FaceShading<K>& face, int bx, int by) {
@@ -250,8 +257,7 @@ class TileShader {
     }
 
     // The shader on the lanes of in.active, counted; returns the lanes to write (not discarded).
-    Mask<N> run_shader(const FragmentInput<N, K>& in, FragmentOutput<N>& out,
-                       ShadeCounters& counters) const {
+    Mask<N> run_shader(const FragmentInput<N, K>& in, Output& out, ShadeCounters& counters) const {
         shader_.template fragment<N>(in, out);
         counters.fragments += uint64_t(popcount(in.active));
         counters.discarded += uint64_t(popcount(in.active & out.discarded));
@@ -278,10 +284,10 @@ class TileShader {
         }
 
         const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z, pass);
-        FragmentOutput<N> out;
+        Output out;
         const Mask<N> write = run_shader(in, out, counters);
         if constexpr (DepthWrite) simd::store_group<N>(depth, depth_stride(), write, z);
-        write_color(color, write, out.color);
+        write_group(color, x, y, 0, write, out);
     }
 
     // The shader's input for the lanes `active` of a pixel group at (lx, ly) in the block at
@@ -297,6 +303,39 @@ class TileShader {
         in.front_facing = face.front_facing;
         in.active = active;
         return in;
+    }
+
+    // The colours of a pixel group at (x, y) of sample plane s (color: the one RGBA8 target's
+    // pixel there) into the lanes `write`.
+    void write_group(int32_t* color, int x, int y, int s, Mask<N> write, const Output& out) const {
+        if constexpr (Color != ColorMode::none) {
+            if constexpr (kOneRgba8)
+                write_color(color, write, out.color);
+            else
+                write_targets(texel_index(s, x, y), group_offsets_, write.bits(), out);
+        }
+    }
+
+    // Every target's colour of the lanes `lanes`, lane l's at texel first + offsets[l].
+    void write_targets(size_t first, const int32_t* offsets, uint32_t lanes,
+                       const Output& out) const {
+        [&]<size_t... I>(std::index_sequence<I...>) {
+            (write_target<I>(first, offsets, lanes, out.target(int(I))), ...);
+        }
+        (std::make_index_sequence<size_t(T)>{});
+    }
+    template <size_t I>
+    void write_target(size_t first, const int32_t* offsets, uint32_t lanes,
+                      const Vec4<F>& c) const {
+        using Texels = TargetTexels<N, kFormats[I]>;
+        std::byte* const texels = target_texels_[I] + first * Texels::kBytes;
+        if constexpr (kBlends) {
+            const auto& blender = target_blenders_.template get<I>();
+            Texels::store(texels, offsets, lanes,
+                          blender.blend(c, Texels::load(texels, offsets, lanes)));
+        } else {
+            Texels::store(texels, offsets, lanes, Texels::from_colour(c));
+        }
     }
 
     void write_color(int32_t* color, Mask<N> write, const Vec4<F>& c) const {
@@ -359,18 +398,21 @@ class TileShader {
 
         const F z_centre = lane_depth(face, bx, by, lx, ly, z_block);
         const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z_centre, any);
-        FragmentOutput<N> out;
+        Output out;
         const Mask<N> write = run_shader(in, out, counters);
         int32_t* const color = color_at(x, y);
         [[maybe_unused]] Int<N> packed;
-        if constexpr (Color == ColorMode::write) packed = pack_rgba8(out.color);
+        if constexpr (Color == ColorMode::write && kOneRgba8) packed = pack_rgba8(out.color);
         for (int s = 0; s < Samples; ++s) {
             const Mask<N> w = pass[s] & write;
             if constexpr (DepthWrite)
                 simd::store_group<N>(depth + s * plane_, depth_stride(), w, z[s]);
-            if constexpr (Color == ColorMode::write)
+            if constexpr (!kOneRgba8)
+                write_group(color, x, y, s, w, out);
+            else if constexpr (Color == ColorMode::write)
                 simd::store_group<N>(color + s * plane_, color_stride(), w, packed);
-            if constexpr (Color == ColorMode::blend) write_color(color + s * plane_, w, out.color);
+            else if constexpr (Color == ColorMode::blend)
+                write_color(color + s * plane_, w, out.color);
         }
     }
 
@@ -438,12 +480,12 @@ class TileShader {
         if (none(run)) return;
 
         const FragmentInput<N, K> in = group_input(face, bx, by, lx, ly, z, run);
-        FragmentOutput<N> out;
+        Output out;
         const Mask<N> kept = run_shader(in, out, counters);
         store_stencil<N>(stencil, stencil_stride, kept, st.update(stored, stencil_passed, passed));
         const Mask<N> write = kept & passed;
         if (depth && job_.depth_write) simd::store_group<N>(depth, depth_stride(), write, z);
-        write_color(color_at(x, y), write, out.color);
+        write_group(color_at(x, y), x, y, 0, write, out);
     }
 
     // The pixels `bits` (at most N) of a face in the block at (bx, by): early depth test and
@@ -540,7 +582,7 @@ class TileShader {
         in.front_facing = queue_.front_facing;
         in.active = Mask<N>::from_bits(queue_.active);
 
-        FragmentOutput<N> out;
+        Output out;
         const Mask<N> write = run_shader(in, out, counters);
         if constexpr (Samples == 1) {
             write_queue(write, out);
@@ -555,7 +597,7 @@ class TileShader {
     // The queue's writes on a one-sample target, one pixel at a time. (Kept apart from
     // write_queue_samples: with one loop for both, GCC stopped inlining the shader into
     // shade_queue, 6% slower on a million small triangles.)
-    void write_queue(Mask<N> write, const FragmentOutput<N>& out) {
+    void write_queue(Mask<N> write, const Output& out) {
         if constexpr (DepthWrite) {
             float* const depth = depth_at(tile_x_, tile_y_);
             for (uint32_t b = write.bits(); b != 0; b &= b - 1) {
@@ -563,7 +605,10 @@ class TileShader {
                 depth[queue_.depth_offset[l]] = queue_.depth[l];
             }
         }
-        if constexpr (Color != ColorMode::none) {
+        if constexpr (Color != ColorMode::none && !kOneRgba8) {
+            // The queued pixels are distinct, so each blends over what the faces before it left.
+            write_targets(texel_index(0, tile_x_, tile_y_), queue_.color_offset, write.bits(), out);
+        } else if constexpr (Color != ColorMode::none) {
             int32_t* const color = color_at(tile_x_, tile_y_);
             alignas(64) int32_t packed[N];
             if constexpr (Color == ColorMode::write) {
@@ -586,9 +631,9 @@ class TileShader {
     }
 
     // The same on a multisampled target: each sample plane's lanes whose sample passed.
-    void write_queue_samples(Mask<N> write, const FragmentOutput<N>& out) {
+    void write_queue_samples(Mask<N> write, const Output& out) {
         alignas(64) int32_t packed[N];
-        if constexpr (Color == ColorMode::write) pack_rgba8(out.color).store(packed);
+        if constexpr (Color == ColorMode::write && kOneRgba8) pack_rgba8(out.color).store(packed);
         for (int s = 0; s < Samples; ++s) {
             const uint32_t lanes = write.bits() & sample_queue_.active[s];
             const float* const z = sample_queue_.depth[s];
@@ -599,7 +644,9 @@ class TileShader {
                     depth[queue_.depth_offset[l]] = z[l];
                 }
             }
-            if constexpr (Color != ColorMode::none) {
+            if constexpr (Color != ColorMode::none && !kOneRgba8) {
+                write_targets(texel_index(s, tile_x_, tile_y_), queue_.color_offset, lanes, out);
+            } else if constexpr (Color != ColorMode::none) {
                 int32_t* const color = color_at(tile_x_, tile_y_) + s * plane_;
                 if constexpr (kBlends) {
                     // The queued pixels are distinct: each reads what the faces before it left.
@@ -647,7 +694,13 @@ class TileShader {
     struct NoBlender {
         explicit NoBlender(const BlendState&) {}
     };
-    [[no_unique_address]] std::conditional_t<kBlends, Blender<N>, NoBlender> blender_;
+    [[no_unique_address]] std::conditional_t<kBlends && kOneRgba8, Blender<N>, NoBlender> blender_;
+    struct NoTargetBlenders {
+        explicit NoTargetBlenders(const std::array<const BlendState*, kMaxColorTargets>&) {}
+    };
+    [[no_unique_address]] std::conditional_t<kBlends && !kOneRgba8, TargetBlenders<N, kFormats>,
+                                             NoTargetBlenders>
+        target_blenders_;
     struct NoStencil {
         explicit NoStencil(const StencilState*) {}
     };
@@ -659,6 +712,11 @@ class TileShader {
     LaneOffsets<N> lanes_;
     const F depth_min_, depth_max_;
     const int tile_mask_;
+    // The colour targets' texel 0, their width (the row stride) and one sample plane's texels;
+    // each lane's texel from its group's first (PixelGroup's layout).
+    std::array<std::byte*, kMaxColorTargets> target_texels_{};
+    ptrdiff_t color_width_ = 0, color_plane_ = 0;
+    alignas(64) int32_t group_offsets_[N];
     // Multisampled targets: the samples DrawState::sample_mask keeps (all bits or none), where
     // each sample's depth is taken (its offset from the pixel centre, or 0: TileJob), and the
     // distance between two sample planes.

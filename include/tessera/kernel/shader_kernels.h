@@ -22,6 +22,7 @@ struct ShaderKernels {
                                 std::span<const CoverageSpan> tile_masks, ShadeCounters& counters);
 
     int varying_count;
+    ColorOutputs color_outputs;        // the shader's colour targets' formats
     size_t shading_stride;             // bytes per face in FaceBuffer::shading
     VertexKernel shade_vertices;       // a triangle draw's
     VertexKernel shade_line_vertices;  // a line or point draw's
@@ -50,12 +51,17 @@ struct ShaderKernels {
 // Compiled once per lane width (lanes.h): each width's kernels are distinct functions.
 inline namespace TESSERA_KERNEL_NAMESPACE {
 
-// One depth state's kernels, by ColorMode.
+// One depth state's kernels, by ColorMode. A shader with other outputs than one RGBA8 target
+// blends every way through the general kernel (choose_tile_kernel never asks it for the other).
 template <Shader S, DepthMode Depth, bool DepthWrite>
 constexpr ShaderKernels::ColorKernels tile_kernels() {
+    constexpr bool one_rgba8 =
+        color_outputs_of<S>().count == 1 && color_outputs_of<S>().formats[0] == ColorFormat::rgba8;
+    constexpr ColorMode by_source_alpha =
+        one_rgba8 ? ColorMode::blend_by_source_alpha : ColorMode::blend;
     return {&shade_tile<S, Depth, DepthWrite, ColorMode::none>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::write>,
-            &shade_tile<S, Depth, DepthWrite, ColorMode::blend_by_source_alpha>,
+            &shade_tile<S, Depth, DepthWrite, by_source_alpha>,
             &shade_tile<S, Depth, DepthWrite, ColorMode::blend>};
 }
 
@@ -71,6 +77,7 @@ constexpr ShaderKernels::MultisampleColorKernels multisample_tile_kernels() {
 template <Shader S>
 inline constexpr ShaderKernels kShaderKernels = {
     S::varying_count,
+    color_outputs_of<S>(),
     shading_stride<S::varying_count>(),
     &shade_vertices<S>,
     &shade_line_vertices<S>,

@@ -4,6 +4,7 @@
 // the tile queue) stays private to it.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -12,6 +13,7 @@
 #include "tessera/draw.h"
 #include "tessera/image.h"
 #include "tessera/kernel/primitive_setup.h"
+#include "tessera/shader.h"
 
 namespace tessera::detail {
 
@@ -118,13 +120,30 @@ enum class DepthMode { none, less, any, stencil };
 // chooses.
 enum class ColorMode { none, write, blend_by_source_alpha, blend };
 
+// The formats of a shader's colour outputs (Shader's color_formats, shader.h), as the library
+// sees them: it checks a draw's colour targets against them.
+struct ColorOutputs {
+    int count = 1;
+    std::array<ColorFormat, kMaxColorTargets> formats{};
+};
+
+template <class S>
+constexpr ColorOutputs color_outputs_of() {
+    ColorOutputs outputs;
+    constexpr auto formats = color_formats_of<S>();
+    outputs.count = int(formats.size());
+    for (size_t i = 0; i < formats.size(); ++i) outputs.formats[i] = formats[i];
+    return outputs;
+}
+
 // What the fragment stage needs to shade the tiles of one batch.
 struct TileJob {
     const FaceBuffer* const* faces;  // per chunk, indexed by a mask's face >> kFaceIndexBits
     int tile_size;
     const Framebuffer* target;
     DepthFunc depth_func;
-    const BlendState* blend;      // read by ColorMode::blend
+    // Each colour target's blending (DrawState::blend_of), read by the blending ColorModes.
+    std::array<const BlendState*, kMaxColorTargets> blend;
     DepthBounds fragment_depth;   // TargetShape::fragment_depth
     const StencilState* stencil;  // read by DepthMode::stencil
     bool depth_write;             // read by DepthMode::stencil (the others have it compiled in)
