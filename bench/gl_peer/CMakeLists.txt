@@ -26,3 +26,10 @@ target_compile_definitions(tessera-gl-render PRIVATE GL_GLEXT_PROTOTYPES)
 target_include_directories(tessera-gl-render PRIVATE ${TESSERA_RENDER_DIR})
 target_link_libraries(tessera-gl-render PRIVATE tessera_cli OpenGL::OpenGL OpenGL::EGL)
 target_compile_options(tessera-gl-render PRIVATE ${TESSERA_WARNINGS})
+
+# tessera-gl-targets: four colour targets (RGBA8, R32F, RGBA16F, RGBA32F) drawn and blended by
+# llvmpipe and by Tessera, compared texel by texel.
+add_executable(tessera-gl-targets targets_check.cpp gl_context.cpp)
+target_compile_definitions(tessera-gl-targets PRIVATE GL_GLEXT_PROTOTYPES)
+target_link_libraries(tessera-gl-targets PRIVATE tessera tessera_native OpenGL::OpenGL OpenGL::EGL)
+target_compile_options(tessera-gl-targets PRIVATE ${TESSERA_WARNINGS})

@@ -714,7 +714,8 @@ TEST(ColorTargets, FloatTargetsAreSampledByLaterDraws) {
         FloatImage written = FloatImage::create(w, h, format).value();
         const int slot = format == ColorFormat::r32f ? 1 : format == ColorFormat::rgba16f ? 2 : 3;
         f.colors[size_t(slot)] = &written;
-        ASSERT_TRUE(p->submit(GBufferShader{}, vertices, Indices(quad.indices), state, f).ok());
+        const GBufferShader gbuffer;  // (a submitted draw's shader lives until finish())
+        ASSERT_TRUE(p->submit(gbuffer, vertices, Indices(quad.indices), state, f).ok());
         // Pass 2, recorded behind it: each pixel samples its texel (nearest) into RGBA32F.
         FloatImage copy = FloatImage::create(w, h, ColorFormat::rgba32f).value();
         FloatCopyShader shader;

@@ -18,6 +18,7 @@
 #include "tessera/kernel/blend.h"
 #include "tessera/math/half.h"
 #include "tessera/math/vec.h"
+#include "tessera/simd/pixel_group.h"
 
 namespace tessera::detail {
 
@@ -110,6 +111,39 @@ struct TargetTexels {
         store_words(texels, offsets, lanes, words);
     }
 };
+
+// A pixel group's lanes (simd::PixelGroup: lane l at offsets[l], rows `stride` texels apart):
+// one masked vector load or store for the 4-byte formats, lane by lane for the wider ones.
+template <int N, ColorFormat Format>
+typename TargetTexels<N, Format>::Stored load_group_texels(const std::byte* texels,
+                                                           ptrdiff_t stride, const int32_t* offsets,
+                                                           Mask<N> lanes) {
+    using Texels = TargetTexels<N, Format>;
+    if constexpr (Texels::kBytes == 4) {
+        // (Through int32_t: the targets hold Rgba8 and uint32_t words.)
+        const Int<N> words =
+            simd::load_group<N>(reinterpret_cast<const int32_t*>(texels), stride, lanes);
+        if constexpr (Format == ColorFormat::rgba8)
+            return words;
+        else
+            return {bit_cast_to_float(words), Float<N>(0.0f), Float<N>(0.0f), Float<N>(1.0f)};
+    } else {
+        return Texels::load(texels, offsets, lanes.bits());
+    }
+}
+
+template <int N, ColorFormat Format>
+void store_group_texels(std::byte* texels, ptrdiff_t stride, const int32_t* offsets, Mask<N> lanes,
+                        const typename TargetTexels<N, Format>::Stored& value) {
+    using Texels = TargetTexels<N, Format>;
+    if constexpr (Format == ColorFormat::rgba8)
+        simd::store_group<N>(reinterpret_cast<int32_t*>(texels), stride, lanes, value);
+    else if constexpr (Format == ColorFormat::r32f)
+        simd::store_group<N>(reinterpret_cast<int32_t*>(texels), stride, lanes,
+                             bit_cast_to_int(value.x));
+    else
+        Texels::store(texels, offsets, lanes.bits(), value);
+}
 
 // Blending into a float target (BlendState, draw.h): nothing clamped, every factor and op picked
 // by lane masks made once a tile, so that an infinite or NaN colour gives exactly what the

@@ -312,30 +312,41 @@ class TileShader {
             if constexpr (kOneRgba8)
                 write_color(color, write, out.color);
             else
-                write_targets(texel_index(s, x, y), group_offsets_, write.bits(), out);
+                write_targets<true>(texel_index(s, x, y), group_offsets_, write, out);
         }
     }
 
-    // Every target's colour of the lanes `lanes`, lane l's at texel first + offsets[l].
-    void write_targets(size_t first, const int32_t* offsets, uint32_t lanes,
+    // Every target's colour of the lanes `lanes`, lane l's at texel first + offsets[l]; with
+    // Group, the lanes are a pixel group (offsets: group_offsets_).
+    template <bool Group>
+    void write_targets(size_t first, const int32_t* offsets, Mask<N> lanes,
                        const Output& out) const {
         [&]<size_t... I>(std::index_sequence<I...>) {
-            (write_target<I>(first, offsets, lanes, out.target(int(I))), ...);
+            (write_target<Group, I>(first, offsets, lanes, out.target(int(I))), ...);
         }
         (std::make_index_sequence<size_t(T)>{});
     }
-    template <size_t I>
-    void write_target(size_t first, const int32_t* offsets, uint32_t lanes,
-                      const Vec4<F>& c) const {
-        using Texels = TargetTexels<N, kFormats[I]>;
+    template <bool Group, size_t I>
+    void write_target(size_t first, const int32_t* offsets, Mask<N> lanes, const Vec4<F>& c) const {
+        constexpr ColorFormat format = kFormats[I];
+        using Texels = TargetTexels<N, format>;
         std::byte* const texels = target_texels_[I] + first * Texels::kBytes;
-        if constexpr (kBlends) {
-            const auto& blender = target_blenders_.template get<I>();
-            Texels::store(texels, offsets, lanes,
-                          blender.blend(c, Texels::load(texels, offsets, lanes)));
-        } else {
-            Texels::store(texels, offsets, lanes, Texels::from_colour(c));
-        }
+        const auto load = [&] {
+            if constexpr (Group)
+                return load_group_texels<N, format>(texels, color_width_, offsets, lanes);
+            else
+                return Texels::load(texels, offsets, lanes.bits());
+        };
+        const auto store = [&](const typename Texels::Stored& value) {
+            if constexpr (Group)
+                store_group_texels<N, format>(texels, color_width_, offsets, lanes, value);
+            else
+                Texels::store(texels, offsets, lanes.bits(), value);
+        };
+        if constexpr (kBlends)
+            store(target_blenders_.template get<I>().blend(c, load()));
+        else
+            store(Texels::from_colour(c));
     }
 
     void write_color(int32_t* color, Mask<N> write, const Vec4<F>& c) const {
@@ -607,7 +618,7 @@ class TileShader {
         }
         if constexpr (Color != ColorMode::none && !kOneRgba8) {
             // The queued pixels are distinct, so each blends over what the faces before it left.
-            write_targets(texel_index(0, tile_x_, tile_y_), queue_.color_offset, write.bits(), out);
+            write_targets<false>(texel_index(0, tile_x_, tile_y_), queue_.color_offset, write, out);
         } else if constexpr (Color != ColorMode::none) {
             int32_t* const color = color_at(tile_x_, tile_y_);
             alignas(64) int32_t packed[N];
@@ -645,7 +656,8 @@ class TileShader {
                 }
             }
             if constexpr (Color != ColorMode::none && !kOneRgba8) {
-                write_targets(texel_index(s, tile_x_, tile_y_), queue_.color_offset, lanes, out);
+                write_targets<false>(texel_index(s, tile_x_, tile_y_), queue_.color_offset,
+                                     Mask<N>::from_bits(lanes), out);
             } else if constexpr (Color != ColorMode::none) {
                 int32_t* const color = color_at(tile_x_, tile_y_) + s * plane_;
                 if constexpr (kBlends) {
