@@ -128,6 +128,24 @@ inline float blend_factor(BlendFactor f, int channel, const vec4& s, const vec4&
     return 0.0f;
 }
 
+// The op on the weighted source ws and destination wd (min and max on the unweighted s and d:
+// d when d < s, else s, and d when s < d, else s, as std::min and std::max).
+inline float blend_op_result(BlendOp op, float ws, float wd, float s, float d) {
+    switch (op) {
+        case BlendOp::add:
+            return ws + wd;
+        case BlendOp::subtract:
+            return ws - wd;
+        case BlendOp::reverse_subtract:
+            return wd - ws;
+        case BlendOp::min:
+            return d < s ? d : s;
+        case BlendOp::max:
+            return s < d ? d : s;
+    }
+    return ws + wd;
+}
+
 // The colour stored when `colour` is blended over `stored` (BlendState, draw.h).
 inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) {
     const vec4 stored_unit =
@@ -142,23 +160,7 @@ inline Rgba8 blend_rgba8(const BlendState& b, const vec4& colour, Rgba8 stored) 
         const bool alpha = i == 3;
         const float ws = s[i] * blend_factor(alpha ? b.src_alpha : b.src_color, i, s, d, constant);
         const float wd = d[i] * blend_factor(alpha ? b.dst_alpha : b.dst_color, i, s, d, constant);
-        switch (alpha ? b.alpha_op : b.color_op) {
-            case BlendOp::add:
-                result[i] = ws + wd;
-                break;
-            case BlendOp::subtract:
-                result[i] = ws - wd;
-                break;
-            case BlendOp::reverse_subtract:
-                result[i] = wd - ws;
-                break;
-            case BlendOp::min:
-                result[i] = std::min(s[i], d[i]);
-                break;
-            case BlendOp::max:
-                result[i] = std::max(s[i], d[i]);
-                break;
-        }
+        result[i] = blend_op_result(alpha ? b.alpha_op : b.color_op, ws, wd, s[i], d[i]);
     }
     return to_rgba8(result);
 }
@@ -176,23 +178,7 @@ inline vec4 blend_float(const BlendState& b, const vec4& colour, const vec4& sto
             s[i] * blend_factor(alpha ? b.src_alpha : b.src_color, i, s, d, b.constant);
         const float wd =
             d[i] * blend_factor(alpha ? b.dst_alpha : b.dst_color, i, s, d, b.constant);
-        switch (alpha ? b.alpha_op : b.color_op) {
-            case BlendOp::add:
-                result[i] = ws + wd;
-                break;
-            case BlendOp::subtract:
-                result[i] = ws - wd;
-                break;
-            case BlendOp::reverse_subtract:
-                result[i] = wd - ws;
-                break;
-            case BlendOp::min:
-                result[i] = d[i] < s[i] ? d[i] : s[i];
-                break;
-            case BlendOp::max:
-                result[i] = s[i] < d[i] ? d[i] : s[i];
-                break;
-        }
+        result[i] = blend_op_result(alpha ? b.alpha_op : b.color_op, ws, wd, s[i], d[i]);
     }
     return result;
 }

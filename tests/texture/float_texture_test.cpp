@@ -29,6 +29,12 @@ using I1 = simd::Int<1>;
 using test::Colour;
 using test::operator+;
 using test::operator*;
+using test::fetch1;
+using test::Inputs;
+using test::kSpecials;
+using test::random_inputs;
+using test::sample1;
+using test::sample_lod1;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -141,22 +147,6 @@ WideTexels random_texels(std::mt19937& rng, TextureFormat format, int w, int h) 
 
 Result<Texture> make_texture(const WideTexels& t, bool mips) {
     return Texture::create(t.format, t.width, t.height, t.words.data(), mips);
-}
-
-vec4 sample1(const TextureView& t, const Sampler& s, float u, float v, vec2 dx = {0, 0},
-             vec2 dy = {0, 0}) {
-    const Vec4<F1> r = sample(t, s, Vec2<F1>(u, v), Vec2<F1>(dx.x, dx.y), Vec2<F1>(dy.x, dy.y));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
-}
-
-vec4 sample_lod1(const TextureView& t, const Sampler& s, float u, float v, float lod) {
-    const Vec4<F1> r = sample_lod(t, s, Vec2<F1>(u, v), F1(lod));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
-}
-
-vec4 fetch1(const TextureView& t, int level, int x, int y) {
-    const Vec4<F1> r = fetch(t, level, I1(x), I1(y));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
 }
 
 Sampler make_sampler(Filter f, Wrap u, Wrap v) {
@@ -674,45 +664,6 @@ TEST(FloatTextureSampling, MatchesReferenceModel) {
 
 // ---------------------------------------------------------------------------------------------
 // Lanes: every width against width 1, and hostile inputs against guarded memory
-
-const std::vector<float> kSpecials = {
-    kNaN,       kInf,        -kInf,       1e30f,  -1e30f, FLT_MAX, -FLT_MAX,      8388607.5f,
-    8388608.0f, -8388609.0f, 16777216.0f, 3e9f,   -3e9f,  1e-45f,  -0.0f,         0.0f,
-    1.0f,       -1.0f,       0.99999994f, -1e-8f, 0.5f,   2.5e-8f, -2147483648.0f};
-
-struct Inputs {
-    float u, v, dxu, dxv, dyu, dyv, lod;
-    int x, y, level;
-};
-
-// (Unused in a build whose widest lane is 1: every width test is then skipped.)
-[[maybe_unused]] std::vector<Inputs> random_inputs(std::mt19937& rng, int count, int width,
-                                                   int height) {
-    std::uniform_real_distribution<float> coord(-4.0f, 4.0f), lambda(-3.0f, 15.0f),
-        angle(0.0f, 6.2832f), unit(0.0f, 1.0f);
-    std::uniform_int_distribution<int> special(0, int(kSpecials.size()) - 1), texel(-20, 9000),
-        level(-2, 16);
-    std::vector<Inputs> inputs;
-    for (int i = 0; i < count; ++i) {
-        Inputs in;
-        in.u = coord(rng);
-        in.v = coord(rng);
-        const float rho = std::exp2(lambda(rng)), a = angle(rng);
-        in.dxu = rho * std::cos(a) / float(width);
-        in.dxv = rho * std::sin(a) / float(height);
-        in.dyu = -in.dxv * 0.7f;
-        in.dyv = in.dxu * 0.7f;
-        in.lod = lambda(rng);
-        in.x = texel(rng);
-        in.y = texel(rng);
-        in.level = level(rng);
-        float* fields[] = {&in.u, &in.v, &in.dxu, &in.dxv, &in.dyu, &in.dyv, &in.lod};
-        for (float* f : fields)
-            if (unit(rng) < 0.04f) *f = kSpecials[size_t(special(rng))];
-        inputs.push_back(in);
-    }
-    return inputs;
-}
 
 template <int N>
 struct Lanes {

@@ -15,49 +15,10 @@
 namespace tessera {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
+using test::Inputs;
+using test::kSpecials;
+using test::random_inputs;
 
-// Coordinates and derivatives that have broken samplers before: non-finite, huge, at the edges
-// of the float-to-int conversion and of the 2^23 clamp, subnormal, signed zero, just below 1.
-const std::vector<float> kSpecials = {
-    kNaN,       kInf,        -kInf,       1e30f,  -1e30f, FLT_MAX, -FLT_MAX,      8388607.5f,
-    8388608.0f, -8388609.0f, 16777216.0f, 3e9f,   -3e9f,  1e-45f,  -0.0f,         0.0f,
-    1.0f,       -1.0f,       0.99999994f, -1e-8f, 0.5f,   2.5e-8f, -2147483648.0f};
-
-struct Inputs {
-    float u, v, dxu, dxv, dyu, dyv, lod;
-    int x, y, level;
-};
-
-std::vector<Inputs> random_inputs(std::mt19937& rng, int count, int width, int height) {
-    std::uniform_real_distribution<float> coord(-4.0f, 4.0f), lambda(-3.0f, 15.0f),
-        angle(0.0f, 6.2832f), unit(0.0f, 1.0f);
-    std::uniform_int_distribution<int> special(0, int(kSpecials.size()) - 1), texel(-20, 9000),
-        level(-2, 16);
-    std::vector<Inputs> inputs;
-    for (int i = 0; i < count; ++i) {
-        Inputs in;
-        in.u = coord(rng);
-        in.v = coord(rng);
-        // Each lane its own level of detail, so trilinear lanes read different levels.
-        const float rho = std::exp2(lambda(rng)), a = angle(rng);
-        in.dxu = rho * std::cos(a) / float(width);
-        in.dxv = rho * std::sin(a) / float(height);
-        in.dyu = -in.dxv * 0.7f;
-        in.dyv = in.dxu * 0.7f;
-        in.lod = lambda(rng);
-        in.x = texel(rng);
-        in.y = texel(rng);
-        in.level = level(rng);
-        // Now and then a hostile value in one of the float inputs.
-        float* fields[] = {&in.u, &in.v, &in.dxu, &in.dxv, &in.dyu, &in.dyv, &in.lod};
-        for (float* f : fields)
-            if (unit(rng) < 0.04f) *f = kSpecials[size_t(special(rng))];
-        inputs.push_back(in);
-    }
-    return inputs;
-}
 
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 

@@ -17,22 +17,9 @@ namespace {
 using F1 = simd::Float<1>;
 using I1 = simd::Int<1>;
 using test::Colour;
-
-vec4 sample1(const TextureView& t, const Sampler& s, float u, float v, vec2 dx = {0, 0},
-             vec2 dy = {0, 0}) {
-    const Vec4<F1> r = sample(t, s, Vec2<F1>(u, v), Vec2<F1>(dx.x, dx.y), Vec2<F1>(dy.x, dy.y));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
-}
-
-vec4 sample_lod1(const TextureView& t, const Sampler& s, float u, float v, float lod) {
-    const Vec4<F1> r = sample_lod(t, s, Vec2<F1>(u, v), F1(lod));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
-}
-
-vec4 fetch1(const TextureView& t, int level, int x, int y) {
-    const Vec4<F1> r = fetch(t, level, I1(x), I1(y));
-    return {r.x.v, r.y.v, r.z.v, r.w.v};
-}
+using test::fetch1;
+using test::sample1;
+using test::sample_lod1;
 
 float lod1(const TextureView& t, vec2 dx, vec2 dy) {
     return level_of_detail(t, Vec2<F1>(dx.x, dx.y), Vec2<F1>(dy.x, dy.y)).v;

@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -211,5 +213,87 @@ class GuardedTexture {
     TextureView view_;
     std::vector<std::unique_ptr<GuardedBuffer>> buffers_;
 };
+
+// The samplers at width 1, on plain floats.
+inline vec4 sample1(const TextureView& t, const Sampler& s, float u, float v, vec2 dx = {0, 0},
+                    vec2 dy = {0, 0}) {
+    using F1 = simd::Float<1>;
+    const Vec4<F1> r = sample(t, s, Vec2<F1>(u, v), Vec2<F1>(dx.x, dx.y), Vec2<F1>(dy.x, dy.y));
+    return {r.x.v, r.y.v, r.z.v, r.w.v};
+}
+
+inline vec4 sample_lod1(const TextureView& t, const Sampler& s, float u, float v, float lod) {
+    using F1 = simd::Float<1>;
+    const Vec4<F1> r = sample_lod(t, s, Vec2<F1>(u, v), F1(lod));
+    return {r.x.v, r.y.v, r.z.v, r.w.v};
+}
+
+inline vec4 fetch1(const TextureView& t, int level, int x, int y) {
+    using I1 = simd::Int<1>;
+    const Vec4<simd::Float<1>> r = fetch(t, level, I1(x), I1(y));
+    return {r.x.v, r.y.v, r.z.v, r.w.v};
+}
+
+// Random sampler inputs for the lane tests: coordinates, derivatives, levels of detail and texel
+// indices, with a hostile value now and then.
+// Coordinates and derivatives that have broken samplers before: non-finite, huge, at the edges
+// of the float-to-int conversion and of the 2^23 clamp, subnormal, signed zero, just below 1.
+inline const std::vector<float> kSpecials = {std::numeric_limits<float>::quiet_NaN(),
+                                             std::numeric_limits<float>::infinity(),
+                                             -std::numeric_limits<float>::infinity(),
+                                             1e30f,
+                                             -1e30f,
+                                             FLT_MAX,
+                                             -FLT_MAX,
+                                             8388607.5f,
+                                             8388608.0f,
+                                             -8388609.0f,
+                                             16777216.0f,
+                                             3e9f,
+                                             -3e9f,
+                                             1e-45f,
+                                             -0.0f,
+                                             0.0f,
+                                             1.0f,
+                                             -1.0f,
+                                             0.99999994f,
+                                             -1e-8f,
+                                             0.5f,
+                                             2.5e-8f,
+                                             -2147483648.0f};
+
+struct Inputs {
+    float u, v, dxu, dxv, dyu, dyv, lod;
+    int x, y, level;
+};
+
+inline std::vector<Inputs> random_inputs(std::mt19937& rng, int count, int width, int height) {
+    std::uniform_real_distribution<float> coord(-4.0f, 4.0f), lambda(-3.0f, 15.0f),
+        angle(0.0f, 6.2832f), unit(0.0f, 1.0f);
+    std::uniform_int_distribution<int> special(0, int(kSpecials.size()) - 1), texel(-20, 9000),
+        level(-2, 16);
+    std::vector<Inputs> inputs;
+    for (int i = 0; i < count; ++i) {
+        Inputs in;
+        in.u = coord(rng);
+        in.v = coord(rng);
+        // Each lane its own level of detail, so trilinear lanes read different levels.
+        const float rho = std::exp2(lambda(rng)), a = angle(rng);
+        in.dxu = rho * std::cos(a) / float(width);
+        in.dxv = rho * std::sin(a) / float(height);
+        in.dyu = -in.dxv * 0.7f;
+        in.dyv = in.dxu * 0.7f;
+        in.lod = lambda(rng);
+        in.x = texel(rng);
+        in.y = texel(rng);
+        in.level = level(rng);
+        // Now and then a hostile value in one of the float inputs.
+        float* fields[] = {&in.u, &in.v, &in.dxu, &in.dxv, &in.dyu, &in.dyv, &in.lod};
+        for (float* f : fields)
+            if (unit(rng) < 0.04f) *f = kSpecials[size_t(special(rng))];
+        inputs.push_back(in);
+    }
+    return inputs;
+}
 
 }  // namespace tessera::test
