@@ -19,7 +19,6 @@ using test::Inputs;
 using test::kSpecials;
 using test::random_inputs;
 
-
 uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
 
 template <int N>
