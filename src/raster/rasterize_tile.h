@@ -179,18 +179,18 @@ class MaskWriter {
     }
     // A block of a multisampled target whose pixels cover `samples[s]` (pixels covering sample
     // s); the kind of mask the fragment stage needs (MaskKind): block, partial or samples.
-    // Counted in `out`. False when it covers nothing.
-    bool emit_samples(const uint64_t (&samples)[kMultisampleCount], uint32_t face, int x, int y,
+    // Counted in `out`. Nothing when it covers nothing.
+    void emit_samples(const uint64_t (&samples)[kMultisampleCount], uint32_t face, int x, int y,
                       WorkerState& out) {
         uint64_t any = 0;
         bool same = true;
         for (const uint64_t bits : samples) any |= bits, same = same && bits == samples[0];
-        if (any == 0) return false;
+        if (any == 0) return;
         if (same) {
             const MaskKind kind = any == ~0ull ? MaskKind::block : MaskKind::partial;
             emit(any, face, x, y, kind);
             ++(kind == MaskKind::block ? out.masks_block : out.masks_partial);
-            return true;
+            return;
         }
         CoverageMask* m = buffer_.append_contiguous(1 + kMultisampleCount);
         m[0] = {any, face, uint16_t(x), uint16_t(y), MaskKind::samples};
@@ -200,7 +200,6 @@ class MaskWriter {
             spans_.push_back({m, 0});
         spans_.back().count += 1 + kMultisampleCount;
         ++out.masks_partial;
-        return true;
     }
 
   private:

@@ -102,15 +102,14 @@ struct GBufferShader {
     }
 };
 
-// One RGBA32F target: a texture's texel at the pixel (nearest), or without one 2x - y, y, x, 1.
+// One RGBA32F target: a texture's texel at the pixel (fetch: the sampled path through every filter
+// is float_texture_test's), or without one 2x - y, y, x, 1.
 struct FloatCopyShader {
     using Vertex = SceneVertex;
     static constexpr int varying_count = 6;
     static constexpr std::array<ColorFormat, 1> color_formats = {ColorFormat::rgba32f};
 
     TextureView texture;
-    Sampler sampler{Filter::nearest, Wrap::clamp_to_edge, Wrap::clamp_to_edge};
-    float width = 1.0f, height = 1.0f;
 
     VertexOutput<6> vertex(const Vertex& v) const { return {v.position, v.attr}; }
 
@@ -122,8 +121,7 @@ struct FloatCopyShader {
             out.color = {F(2.0f) * x - y, y, x, F(1.0f)};
             return;
         }
-        out.color =
-            sample(texture, sampler, Vec2<F>{x / F(width), y / F(height)}, Vec2<F>{}, Vec2<F>{});
+        out.color = fetch(texture, 0, truncate_to_int(x), truncate_to_int(y));
     }
 };
 
@@ -716,12 +714,10 @@ TEST(ColorTargets, FloatTargetsAreSampledByLaterDraws) {
         f.colors[size_t(slot)] = &written;
         const GBufferShader gbuffer;  // (a submitted draw's shader lives until finish())
         ASSERT_TRUE(p->submit(gbuffer, vertices, Indices(quad.indices), state, f).ok());
-        // Pass 2, recorded behind it: each pixel samples its texel (nearest) into RGBA32F.
+        // Pass 2, recorded behind it: each pixel reads its texel into RGBA32F.
         FloatImage copy = FloatImage::create(w, h, ColorFormat::rgba32f).value();
         FloatCopyShader shader;
         shader.texture = written.as_texture();
-        shader.width = float(w);
-        shader.height = float(h);
         Framebuffer g;
         g.colors[0] = &copy;
         ASSERT_TRUE(p->submit(shader, vertices, Indices(quad.indices), state, g).ok());

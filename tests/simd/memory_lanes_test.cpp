@@ -106,6 +106,50 @@ TYPED_TEST(MemoryLanes, GatherInt) {
     EXPECT_TRUE(lanes_match<N>([middle](auto i) { return gather(middle, i); },
                                make_cases(__LINE__, kRandomRows, indices(-size / 2, size / 2))));
 }
+// A masked gather reads the active lanes only, the others giving 0: against width 1 on random
+// masks, and with an inactive lane's index far outside the table (which the sanitizers would see
+// read).
+TYPED_TEST(MemoryLanes, GatherIntMasked) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    std::vector<int32_t> table = special_ints();
+    while (table.size() < 1021) table.push_back(random_int(rng));
+    const int32_t size = int32_t(table.size());
+    const int32_t* base = table.data();
+    EXPECT_TRUE(lanes_match<N>([base](auto m, auto i) { return gather(base, i, m); },
+                               make_cases(__LINE__, kRandomRows, bits(), indices(0, size))));
+    for (uint32_t p : mask_patterns<N>(__LINE__)) {
+        const Mask<N> m = Mask<N>::from_bits(p);
+        const Int<N> i = select(m, Int<N>::iota(), Int<N>(1 << 28));
+        const Int<N> got = gather(base, i, m);
+        for (int l = 0; l < N; ++l)
+            ASSERT_EQ(got.lane(l), (p >> l) & 1u ? table[size_t(l)] : 0) << "lane " << l;
+    }
+}
+
+// A scatter writes the active lanes' values at their own (distinct) indices and nothing else:
+// every mask pattern, lanes sent to a shuffled set of slots of a buffer of sentinels.
+TYPED_TEST(MemoryLanes, ScatterIntWritesOnlyActiveLanes) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    for (uint32_t p : mask_patterns<N>(__LINE__)) {
+        std::vector<int32_t> slots(4 * N);
+        std::iota(slots.begin(), slots.end(), 0);
+        std::shuffle(slots.begin(), slots.end(), rng);
+        int32_t index[N], values[N];
+        for (int l = 0; l < N; ++l) {
+            index[l] = slots[size_t(l)];
+            values[l] = random_int(rng);
+        }
+        std::vector<int32_t> got(4 * N), want(4 * N);
+        for (size_t s = 0; s < got.size(); ++s) got[s] = want[s] = int32_t(sentinel(s));
+        scatter(got.data(), Int<N>::load(index), Mask<N>::from_bits(p), Int<N>::load(values));
+        for (int l = 0; l < N; ++l)
+            if ((p >> l) & 1u) want[size_t(index[l])] = values[l];
+        ASSERT_EQ(got, want) << "pattern 0x" << std::hex << p;
+    }
+}
+
 // gather_pair reads each lane's slot and the one after it, with negative indices too; the last
 // slot of the table is only ever read as a second word, so a read past the pair would be seen
 // by the sanitizers.

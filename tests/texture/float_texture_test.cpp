@@ -29,9 +29,12 @@ using I1 = simd::Int<1>;
 using test::Colour;
 using test::operator+;
 using test::operator*;
+using test::compare_with_width1;
 using test::fetch1;
 using test::Inputs;
 using test::kSpecials;
+using test::Lanes;
+using test::load_lanes;
 using test::random_inputs;
 using test::sample1;
 using test::sample_lod1;
@@ -664,78 +667,6 @@ TEST(FloatTextureSampling, MatchesReferenceModel) {
 
 // ---------------------------------------------------------------------------------------------
 // Lanes: every width against width 1, and hostile inputs against guarded memory
-
-template <int N>
-struct Lanes {
-    simd::Float<N> u, v, dxu, dxv, dyu, dyv, lod;
-    simd::Int<N> x, y;
-};
-
-template <int N>
-Lanes<N> load_lanes(const Inputs* in) {
-    float f[7][N];
-    int32_t i[2][N];
-    for (int l = 0; l < N; ++l) {
-        const float values[7] = {in[l].u,   in[l].v,   in[l].dxu, in[l].dxv,
-                                 in[l].dyu, in[l].dyv, in[l].lod};
-        for (int k = 0; k < 7; ++k) f[k][l] = values[k];
-        i[0][l] = in[l].x;
-        i[1][l] = in[l].y;
-    }
-    using F = simd::Float<N>;
-    using I = simd::Int<N>;
-    return {F::load(f[0]), F::load(f[1]), F::load(f[2]), F::load(f[3]), F::load(f[4]),
-            F::load(f[5]), F::load(f[6]), I::load(i[0]), I::load(i[1])};
-}
-
-template <int N>
-void expect_lane_equal(const Vec4<simd::Float<N>>& wide, int lane, const Vec4<F1>& narrow,
-                       const std::string& what) {
-    for (int c = 0; c < 4; ++c) {
-        ASSERT_EQ(std::bit_cast<uint32_t>(wide[c].lane(lane)), std::bit_cast<uint32_t>(narrow[c].v))
-            << what << " lane " << lane << " channel " << c << ": " << wide[c].lane(lane) << " vs "
-            << narrow[c].v;
-    }
-}
-
-template <int N>
-void compare_with_width1(const TextureView& view, const std::vector<Inputs>& inputs,
-                         const std::string& name) {
-    for (Filter f : test::kFilters) {
-        for (Wrap wu : test::kWraps) {
-            for (Wrap wv : test::kWraps) {
-                const Sampler s = make_sampler(f, wu, wv);
-                const std::string what = name + " " + test::filter_name(f) + " " +
-                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
-                for (size_t base = 0; base + N <= inputs.size(); base += N) {
-                    const Lanes<N> in = load_lanes<N>(&inputs[base]);
-                    const Vec2<simd::Float<N>> uv(in.u, in.v), dx(in.dxu, in.dxv),
-                        dy(in.dyu, in.dyv);
-                    const Vec4<simd::Float<N>> a = sample(view, s, uv, dx, dy);
-                    const Vec4<simd::Float<N>> b = sample_lod(view, s, uv, in.lod);
-                    for (int l = 0; l < N; ++l) {
-                        const Inputs& one = inputs[base + size_t(l)];
-                        const Vec2<F1> uv1(one.u, one.v), dx1(one.dxu, one.dxv),
-                            dy1(one.dyu, one.dyv);
-                        expect_lane_equal<N>(a, l, sample(view, s, uv1, dx1, dy1),
-                                             what + " sample");
-                        expect_lane_equal<N>(b, l, sample_lod(view, s, uv1, F1(one.lod)),
-                                             what + " sample_lod");
-                    }
-                }
-            }
-        }
-    }
-    for (size_t base = 0; base + N <= inputs.size(); base += N) {
-        const Lanes<N> in = load_lanes<N>(&inputs[base]);
-        const int level = inputs[base].level;
-        const Vec4<simd::Float<N>> t = fetch(view, level, in.x, in.y);
-        for (int l = 0; l < N; ++l) {
-            const Inputs& one = inputs[base + size_t(l)];
-            expect_lane_equal<N>(t, l, fetch(view, level, I1(one.x), I1(one.y)), name + " fetch");
-        }
-    }
-}
 
 template <int N>
 void check_width() {

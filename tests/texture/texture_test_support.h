@@ -1,14 +1,17 @@
 // Shared by the texture tests: a plain double-precision model of OpenGL's sampling rules, written
 // independently of the library (integer % for the wraps, the four-product bilinear formula,
-// std::log2/std::hypot for the level of detail), random textures, and memory with guard pages
-// so that a read outside a texture level faults instead of going unnoticed.
+// std::log2/std::hypot for the level of detail), random textures, memory with guard pages so
+// that a read outside a texture level faults instead of going unnoticed, and the lane tests'
+// inputs and their comparison of every width with width 1.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +20,7 @@
 #include <memory>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tessera/texture.h"
@@ -294,6 +298,93 @@ inline std::vector<Inputs> random_inputs(std::mt19937& rng, int count, int width
         inputs.push_back(in);
     }
     return inputs;
+}
+
+// Lane tests: a width-N register of Inputs, and every sampler at width N against width 1, bit for
+// bit, lane by lane.
+template <int N>
+struct Lanes {
+    simd::Float<N> u, v, dxu, dxv, dyu, dyv, lod;
+    simd::Int<N> x, y;
+};
+
+template <int N>
+Lanes<N> load_lanes(const Inputs* in) {
+    float f[7][N];
+    int32_t i[2][N];
+    for (int l = 0; l < N; ++l) {
+        f[0][l] = in[l].u;
+        f[1][l] = in[l].v;
+        f[2][l] = in[l].dxu;
+        f[3][l] = in[l].dxv;
+        f[4][l] = in[l].dyu;
+        f[5][l] = in[l].dyv;
+        f[6][l] = in[l].lod;
+        i[0][l] = in[l].x;
+        i[1][l] = in[l].y;
+    }
+    using F = simd::Float<N>;
+    using I = simd::Int<N>;
+    return {F::load(f[0]), F::load(f[1]), F::load(f[2]), F::load(f[3]), F::load(f[4]),
+            F::load(f[5]), F::load(f[6]), I::load(i[0]), I::load(i[1])};
+}
+
+template <int N>
+void expect_lane_equal(const Vec4<simd::Float<N>>& wide, int lane,
+                       const Vec4<simd::Float<1>>& narrow, const std::string& what) {
+    for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(wide[c].lane(lane)), std::bit_cast<uint32_t>(narrow[c].v))
+            << what << " lane " << lane << " channel " << c << ": " << wide[c].lane(lane) << " vs "
+            << narrow[c].v;
+    }
+}
+
+template <int N>
+void compare_with_width1(const TextureView& view, const std::vector<Inputs>& inputs,
+                         const std::string& name) {
+    using F1 = simd::Float<1>;
+    using I1 = simd::Int<1>;
+    for (Filter f : test::kFilters) {
+        for (Wrap wu : test::kWraps) {
+            for (Wrap wv : test::kWraps) {
+                Sampler s;
+                s.filter = f;
+                s.wrap_u = wu;
+                s.wrap_v = wv;
+                const std::string what = name + " " + test::filter_name(f) + " " +
+                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
+                for (size_t base = 0; base + N <= inputs.size(); base += N) {
+                    const Lanes<N> in = load_lanes<N>(&inputs[base]);
+                    const Vec2<simd::Float<N>> uv(in.u, in.v), dx(in.dxu, in.dxv),
+                        dy(in.dyu, in.dyv);
+                    const Vec4<simd::Float<N>> a = sample(view, s, uv, dx, dy);
+                    const Vec4<simd::Float<N>> b = sample_lod(view, s, uv, in.lod);
+                    const simd::Float<N> lambda = level_of_detail(view, dx, dy);
+                    for (int l = 0; l < N; ++l) {
+                        const Inputs& one = inputs[base + size_t(l)];
+                        const Vec2<F1> uv1(one.u, one.v), dx1(one.dxu, one.dxv),
+                            dy1(one.dyu, one.dyv);
+                        expect_lane_equal<N>(a, l, sample(view, s, uv1, dx1, dy1),
+                                             what + " sample");
+                        expect_lane_equal<N>(b, l, sample_lod(view, s, uv1, F1(one.lod)),
+                                             what + " sample_lod");
+                        ASSERT_EQ(std::bit_cast<uint32_t>(lambda.lane(l)),
+                                  std::bit_cast<uint32_t>(level_of_detail(view, dx1, dy1).v))
+                            << what << " level_of_detail lane " << l;
+                    }
+                }
+            }
+        }
+    }
+    for (size_t base = 0; base + N <= inputs.size(); base += N) {
+        const Lanes<N> in = load_lanes<N>(&inputs[base]);
+        const int level = inputs[base].level;
+        const Vec4<simd::Float<N>> t = fetch(view, level, in.x, in.y);
+        for (int l = 0; l < N; ++l) {
+            const Inputs& one = inputs[base + size_t(l)];
+            expect_lane_equal<N>(t, l, fetch(view, level, I1(one.x), I1(one.y)), name + " fetch");
+        }
+    }
 }
 
 }  // namespace tessera::test

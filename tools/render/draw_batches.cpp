@@ -147,12 +147,16 @@ void append_primitive(const scene::Primitive& p, const mat4& world,
 }
 
 // Which meshes flatten_scene draws instanced (see kMinInstances), and which of their primitives.
+// A mirrored instance (negative determinant) turns its triangles' winding: it is flattened, its
+// vertices placed and its triangles turned back (append_primitive).
+bool keeps_winding(const scene::Instance& inst) { return determinant(inst.world) > 0.0f; }
+
 std::vector<bool> instanced_meshes(const scene::Scene& scene, bool instancing) {
     std::vector<bool> instanced(scene.meshes.size(), false);
     if (!instancing) return instanced;
     std::vector<size_t> uses(scene.meshes.size(), 0);
     for (const scene::Instance& inst : scene.instances)
-        if (determinant(inst.world) > 0.0f) ++uses[size_t(inst.mesh)];
+        if (keeps_winding(inst)) ++uses[size_t(inst.mesh)];
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
         if (uses[m] < kMinInstances) continue;
         instanced[m] = std::none_of(
@@ -170,10 +174,14 @@ bool instanced_primitive(const scene::Primitive& p) {
            p.indices.size() / 3 >= kMinInstancedTriangles;
 }
 
+// Whether `inst` draws its mesh's shared vertices (its large triangle primitives, instanced).
+bool shares_mesh(const std::vector<bool>& instanced_mesh, const scene::Instance& inst) {
+    return instanced_mesh[size_t(inst.mesh)] && keeps_winding(inst);
+}
+
 bool instanced_here(const std::vector<bool>& instanced_mesh, const scene::Instance& inst,
                     const scene::Primitive& p) {
-    return instanced_mesh[size_t(inst.mesh)] && determinant(inst.world) > 0.0f &&
-           instanced_primitive(p);
+    return shares_mesh(instanced_mesh, inst) && instanced_primitive(p);
 }
 
 void count_elements(const scene::Primitive& p, FlatScene& flat) {
@@ -327,8 +335,7 @@ FlatSceneSize flat_scene_size(const scene::Scene& scene, bool instancing) {
                 triangles && p.normals.empty() ? p.indices.size() : p.positions.size();
             size.bytes += vertices * sizeof(RenderVertex) + p.indices.size() * sizeof(uint32_t);
         }
-        if (instanced_mesh[size_t(instance.mesh)] && determinant(instance.world) > 0.0f)
-            mesh_counted[size_t(instance.mesh)] = true;
+        if (shares_mesh(instanced_mesh, instance)) mesh_counted[size_t(instance.mesh)] = true;
     }
     size.bytes += size.bytes / 2;  // push_back's doubling leaves up to half again unused
     return size;

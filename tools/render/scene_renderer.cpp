@@ -188,12 +188,11 @@ Result<DrawStats> SceneRenderer::draw(Pipeline* pipeline, const S& shader, const
                                       const DrawState& state, const Framebuffer& target) {
     const std::span<const RenderVertex> vertices(batch.vertices);
     const std::span<const uint32_t> indices(batch.indices);
-    const S placed = placed_for(shader, batch, flat_.bounds.render_scale);
     const Instances instances = instances_of(batch);
-    if (!pipeline) return reference::draw(placed, vertices, indices, instances, state, target);
+    if (!pipeline) return reference::draw(shader, vertices, indices, instances, state, target);
     // Recorded, to run with the pass's other draws at finish_pass: a copy of the shader lives
     // until then. The stats come from finish_pass.
-    auto held = std::make_shared<const S>(placed);
+    auto held = std::make_shared<const S>(shader);
     recorded_shaders_.push_back(held);
     if (Status s = pipeline->submit(*held, vertices, indices, instances, state, target); !s.ok())
         return s;
@@ -253,14 +252,19 @@ Result<DrawStats> SceneRenderer::record_shadow_pass(Pipeline* pipeline) {
         if (batch.topology != scene::Topology::triangles ||
             batch.alpha_mode == scene::AlphaMode::blend)
             continue;
+        const float scale = flat_.bounds.render_scale;
         Result<DrawStats> s =
             batch.alpha_mode == scene::AlphaMode::mask
-                ? draw(
-                      pipeline,
-                      DepthOnlyShader<true>{light_view_projection_, base_color(batch.material), {}},
-                      batch, state, shadow_target)
-                : draw(pipeline, DepthOnlyShader<false>{light_view_projection_, {}, {}}, batch,
-                       state, shadow_target);
+                ? draw(pipeline,
+                       placed_for(
+                           DepthOnlyShader<true>{
+                               light_view_projection_, base_color(batch.material), {}},
+                           batch, scale),
+                       batch, state, shadow_target)
+                : draw(pipeline,
+                       placed_for(DepthOnlyShader<false>{light_view_projection_, {}, {}}, batch,
+                                  scale),
+                       batch, state, shadow_target);
         if (!s.ok()) return s.status();
         stats += *s;
     }

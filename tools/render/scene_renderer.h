@@ -100,7 +100,8 @@ class SceneRenderer {
 
   private:
     // With the fast pipeline, records the draw (Pipeline::submit); finish_pass runs the pass's
-    // draws together, and returns their stats (or `recorded`'s error) summed.
+    // draws together, and returns their stats (or `recorded`'s error) summed. `shader` is
+    // already placed for the batch's instances (placed_for).
     template <class S>
     Result<DrawStats> draw(Pipeline* pipeline, const S& shader, const DrawBatch& batch,
                            const DrawState& state, const Framebuffer& target);

@@ -57,58 +57,44 @@ struct TargetTexels {
             return c;
     }
 
-    // The texel words of the lanes `lanes` (others 0), word w of lane l at words[w][l].
-    static void load_words(const std::byte* texels, const int32_t* offsets, uint32_t lanes,
-                           int32_t (&words)[kWords][N]) {
-        for (int w = 0; w < kWords; ++w)
-            for (int l = 0; l < N; ++l) words[w][l] = 0;
-        for (uint32_t b = lanes; b != 0; b &= b - 1) {
-            const int l = __builtin_ctz(b);
-            const std::byte* const t = texels + size_t(offsets[l]) * kBytes;
-            for (int w = 0; w < kWords; ++w) std::memcpy(&words[w][l], t + 4 * w, 4);
-        }
-    }
-    static void store_words(std::byte* texels, const int32_t* offsets, uint32_t lanes,
-                            const int32_t (&words)[kWords][N]) {
-        for (uint32_t b = lanes; b != 0; b &= b - 1) {
-            const int l = __builtin_ctz(b);
-            std::byte* const t = texels + size_t(offsets[l]) * kBytes;
-            for (int w = 0; w < kWords; ++w) std::memcpy(t + 4 * w, &words[w][l], 4);
-        }
-    }
-
-    static Stored load(const std::byte* texels, const int32_t* offsets, uint32_t lanes) {
-        alignas(64) int32_t words[kWords][N];
-        load_words(texels, offsets, lanes, words);
+    // The texels of the lanes `lanes` (the others read as 0), lane l's at texels + offsets[l]
+    // texels: a masked gather a word. (Through int32_t: the targets hold Rgba8 and uint32_t
+    // words, which the gathers read as bytes.)
+    static Stored load(const std::byte* texels, const int32_t* offsets, Mask<N> lanes) {
+        const auto* words = reinterpret_cast<const int32_t*>(texels);
+        const I first = I::load(offsets) * I(kWords);
+        const auto word = [&](int w) { return gather(words, first + I(w), lanes); };
         if constexpr (Format == ColorFormat::rgba8) {
-            return I::load(words[0]);
+            return word(0);
         } else if constexpr (Format == ColorFormat::r32f) {
-            return {bit_cast_to_float(I::load(words[0])), F(0.0f), F(0.0f), F(1.0f)};
+            return {bit_cast_to_float(word(0)), F(0.0f), F(0.0f), F(1.0f)};
         } else if constexpr (Format == ColorFormat::rgba16f) {
-            const I low = I::load(words[0]), high = I::load(words[1]);
+            const I low = word(0), high = word(1);
             return {float_from_half(low & I(0xffff)), float_from_half(shift_right_logical(low, 16)),
                     float_from_half(high & I(0xffff)),
                     float_from_half(shift_right_logical(high, 16))};
         } else {
-            return {bit_cast_to_float(I::load(words[0])), bit_cast_to_float(I::load(words[1])),
-                    bit_cast_to_float(I::load(words[2])), bit_cast_to_float(I::load(words[3]))};
+            return {bit_cast_to_float(word(0)), bit_cast_to_float(word(1)),
+                    bit_cast_to_float(word(2)), bit_cast_to_float(word(3))};
         }
     }
 
-    static void store(std::byte* texels, const int32_t* offsets, uint32_t lanes,
+    // The lanes' texels stored a scatter a word (the lanes' offsets differ).
+    static void store(std::byte* texels, const int32_t* offsets, Mask<N> lanes,
                       const Stored& value) {
-        alignas(64) int32_t words[kWords][N];
+        auto* words = reinterpret_cast<int32_t*>(texels);
+        const I first = I::load(offsets) * I(kWords);
+        const auto put = [&](int w, I x) { scatter(words, first + I(w), lanes, x); };
         if constexpr (Format == ColorFormat::rgba8) {
-            value.store(words[0]);
+            put(0, value);
         } else if constexpr (Format == ColorFormat::r32f) {
-            bit_cast_to_int(value.x).store(words[0]);
+            put(0, bit_cast_to_int(value.x));
         } else if constexpr (Format == ColorFormat::rgba16f) {
-            (half_from_float(value.x) | (half_from_float(value.y) << 16)).store(words[0]);
-            (half_from_float(value.z) | (half_from_float(value.w) << 16)).store(words[1]);
+            put(0, half_from_float(value.x) | (half_from_float(value.y) << 16));
+            put(1, half_from_float(value.z) | (half_from_float(value.w) << 16));
         } else {
-            for (int c = 0; c < 4; ++c) bit_cast_to_int(value[c]).store(words[c]);
+            for (int c = 0; c < 4; ++c) put(c, bit_cast_to_int(value[c]));
         }
-        store_words(texels, offsets, lanes, words);
     }
 };
 
@@ -128,7 +114,7 @@ typename TargetTexels<N, Format>::Stored load_group_texels(const std::byte* texe
         else
             return {bit_cast_to_float(words), Float<N>(0.0f), Float<N>(0.0f), Float<N>(1.0f)};
     } else {
-        return Texels::load(texels, offsets, lanes.bits());
+        return Texels::load(texels, offsets, lanes);
     }
 }
 
@@ -142,7 +128,7 @@ void store_group_texels(std::byte* texels, ptrdiff_t stride, const int32_t* offs
         simd::store_group<N>(reinterpret_cast<int32_t*>(texels), stride, lanes,
                              bit_cast_to_int(value.x));
     else
-        Texels::store(texels, offsets, lanes.bits(), value);
+        Texels::store(texels, offsets, lanes, value);
 }
 
 // Blending into a float target (BlendState, draw.h): nothing clamped, every factor and op picked
@@ -168,6 +154,8 @@ class FloatBlender {
         }
     }
 
+    // The first kChannels channels blended (an R32F target stores red alone); the others are s's.
+    template <int kChannels = 4>
     Vec4<F> blend(const Vec4<F>& s, const Vec4<F>& d) const {
         alignas(64) F value[9];
         for (int i = 0; i < 4; ++i) {
@@ -176,8 +164,8 @@ class FloatBlender {
         }
         const F one_minus_da = F(1.0f) - d.w;
         value[8] = select(one_minus_da < s.w, one_minus_da, s.w);
-        Vec4<F> r;
-        for (int i = 0; i < 4; ++i) {
+        Vec4<F> r = s;
+        for (int i = 0; i < kChannels; ++i) {
             const F ws = s[i] * src_[i].of(value), wd = d[i] * dst_[i].of(value);
             const F lowest = select(d[i] < s[i], d[i], s[i]);
             const F highest = select(s[i] < d[i], d[i], s[i]);
@@ -262,7 +250,7 @@ class TargetBlender {
         if constexpr (Format == ColorFormat::rgba8)
             return blender_.template blend<false>(c, stored);
         else
-            return blender_.blend(c, stored);
+            return blender_.template blend < Format == ColorFormat::r32f ? 1 : 4 > (c, stored);
     }
 
   private:

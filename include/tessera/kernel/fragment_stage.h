@@ -335,13 +335,13 @@ class TileShader {
             if constexpr (Group)
                 return load_group_texels<N, format>(texels, color_width_, offsets, lanes);
             else
-                return Texels::load(texels, offsets, lanes.bits());
+                return Texels::load(texels, offsets, lanes);
         };
         const auto store = [&](const typename Texels::Stored& value) {
             if constexpr (Group)
                 store_group_texels<N, format>(texels, color_width_, offsets, lanes, value);
             else
-                Texels::store(texels, offsets, lanes.bits(), value);
+                Texels::store(texels, offsets, lanes, value);
         };
         if constexpr (kBlends)
             store(target_blenders_.template get<I>().blend(c, load()));

@@ -147,6 +147,20 @@ inline Int<8> select(Mask<8> m, Int<8> a, Int<8> b) {
 inline Int<8> gather(const int32_t* base, Int<8> index) {
     return Int<8>(_mm256_i32gather_epi32(base, index.v, 4));
 }
+inline Int<8> gather(const int32_t* base, Int<8> index, Mask<8> m) {
+    return Int<8>(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, index.v,
+                                              _mm256_castps_si256(m.v), 4));
+}
+// AVX2 has no scatter: the active lanes one by one.
+inline void scatter(int32_t* base, Int<8> index, Mask<8> m, Int<8> x) {
+    alignas(32) int32_t i[8], v[8];
+    index.store(i);
+    x.store(v);
+    for (uint32_t b = m.bits(); b != 0; b &= b - 1) {
+        const int l = std::countr_zero(b);
+        std::memcpy(base + i[l], &v[l], 4);
+    }
+}
 // base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
 // elements of two 32-bit gathers; then the words are sorted into the two results.
 inline void gather_pair(const int32_t* base, Int<8> index, Int<8>& first, Int<8>& second) {

@@ -161,6 +161,12 @@ inline Int<16> select(Mask<16> m, Int<16> a, Int<16> b) {
 inline Int<16> gather(const int32_t* base, Int<16> index) {
     return Int<16>(_mm512_i32gather_epi32(index.v, base, 4));
 }
+inline Int<16> gather(const int32_t* base, Int<16> index, Mask<16> m) {
+    return Int<16>(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), m.v, index.v, base, 4));
+}
+inline void scatter(int32_t* base, Int<16> index, Mask<16> m, Int<16> x) {
+    _mm512_mask_i32scatter_epi32(base, m.v, index.v, x.v, 4);
+}
 // base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
 // elements of two 32-bit gathers; then the words are sorted into the two results.
 inline void gather_pair(const int32_t* base, Int<16> index, Int<16>& first, Int<16>& second) {

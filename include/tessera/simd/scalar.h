@@ -100,6 +100,14 @@ inline void gather_pair(const int32_t* base, Int<1> index, Int<1>& first, Int<1>
 inline void store_masked(int32_t* p, Mask<1> m, Int<1> x) {
     if (m.v) p[0] = x.v;
 }
+// Only the lanes of m are read; the others are 0.
+inline Int<1> gather(const int32_t* base, Int<1> index, Mask<1> m) {
+    return m.v ? load_unaliased(base, index.v) : 0;
+}
+// base[index] = x for the lanes of m, whose indices must differ (through memcpy, as gathers read).
+inline void scatter(int32_t* base, Int<1> index, Mask<1> m, Int<1> x) {
+    if (m.v) std::memcpy(base + index.v, &x.v, 4);
+}
 
 template <>
 struct Float<1> {

@@ -137,6 +137,24 @@ inline Int<4> gather(const int32_t* base, Int<4> index) {
     return Int<4>(_mm_setr_epi32(load_unaliased(base, i[0]), load_unaliased(base, i[1]),
                                  load_unaliased(base, i[2]), load_unaliased(base, i[3])));
 }
+inline Int<4> gather(const int32_t* base, Int<4> index, Mask<4> m) {
+    alignas(16) int32_t i[4], r[4] = {};
+    index.store(i);
+    for (uint32_t b = m.bits(); b != 0; b &= b - 1) {
+        const int l = std::countr_zero(b);
+        r[l] = load_unaliased(base, i[l]);
+    }
+    return Int<4>::load(r);
+}
+inline void scatter(int32_t* base, Int<4> index, Mask<4> m, Int<4> x) {
+    alignas(16) int32_t i[4], v[4];
+    index.store(i);
+    x.store(v);
+    for (uint32_t b = m.bits(); b != 0; b &= b - 1) {
+        const int l = std::countr_zero(b);
+        std::memcpy(base + i[l], &v[l], 4);
+    }
+}
 // base[index] and base[index + 1] of every lane: one 64-bit load a lane.
 inline void gather_pair(const int32_t* base, Int<4> index, Int<4>& first, Int<4>& second) {
     alignas(16) int32_t i[4];
