@@ -9,10 +9,12 @@ asan_build=build/asan
 asan_packages=(cmake make clang-14 libclang-rt-14-dev libgtest-dev libspng-dev libjpeg62-turbo-dev libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev
     libtinyobjloader-dev)
 
-# The tools' shader kernels for two instruction sets, not four (cmake/TesseraShaders.cmake): what
-# the sanitizers check is the same code at every width, and those compiles were a third of this
-# build. The library's own kernels and the tests' shaders keep every width.
-shader_isas=(-DTESSERA_SHADER_ISAS="scalar;avx2")
+# The shader kernels of tessera_add_shaders (the tools' and the tests' SceneShader) at width 1
+# only (cmake/TesseraShaders.cmake), as in the TSan build: the same lane code runs here in each
+# test file's own shaders, compiled for the machine's lanes (TESSERA_SIMD), while the kernels
+# for a second ISA were 200 s of this build's 1,200 s of compiling. The library's own kernels
+# (rasterizer, binning) keep every width.
+shader_isas=(-DTESSERA_SHADER_ISAS=scalar)
 
 configure_asan_build() {
     local flags="-O1 -gline-tables-only -fno-omit-frame-pointer -fsanitize=address,undefined"

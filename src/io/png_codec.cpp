@@ -3,10 +3,12 @@
 // buffer, so a refused file never leaves a half-filled image behind.
 #include <spng.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <new>
+#include <string>
 
 #include "image_codecs.h"
 
@@ -33,6 +35,17 @@ std::string reason(int error) {
 Status failure(int error, const std::string& what) {
     return {error == SPNG_EMEM ? ErrorCode::out_of_memory : ErrorCode::bad_format,
             what + ": " + reason(error)};
+}
+
+// Deflate codes at most 258 bytes in 2 bits (a length and a distance code of one bit each), so
+// a zlib stream never expands more than 1032 times. The image's pixel bits (without the filter
+// bytes and row padding, interlaced or not) cannot come out of a file smaller than that: such a
+// file is refused before its pixels are allocated, and a header claiming a huge image in a few
+// bytes costs nothing.
+uint64_t least_png_bytes(const spng_ihdr& ihdr) {
+    static constexpr uint64_t kChannels[7] = {1, 0, 3, 1, 2, 0, 4};  // by colour type
+    const uint64_t bits = ihdr.color_type < 7 ? kChannels[ihdr.color_type] * ihdr.bit_depth : 0;
+    return uint64_t(ihdr.width) * ihdr.height * bits / 8 / 1032;
 }
 
 }  // namespace
@@ -67,6 +80,13 @@ Result<ColorImage> decode_png(const uint8_t* data, size_t size, const std::strin
     if (int e = spng_get_ihdr(ctx.get(), &ihdr)) return failure(e, corrupt);
     if (ihdr.width > uint32_t(kMaxImageSize) || ihdr.height > uint32_t(kMaxImageSize))
         return too_large(name, ihdr.width, ihdr.height);
+    if (const uint64_t least = least_png_bytes(ihdr); size < least) {
+        return {ErrorCode::bad_format,
+                corrupt + ": " + std::to_string(size) + " bytes cannot hold a " +
+                    std::to_string(ihdr.width) + "x" + std::to_string(ihdr.height) +
+                    " image (its pixels take at least " + std::to_string(least) +
+                    " compressed bytes); the file is truncated"};
+    }
 
     Result<ColorImage> image = ColorImage::create(int(ihdr.width), int(ihdr.height));
     if (!image.ok()) return image.status();

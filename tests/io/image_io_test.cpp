@@ -415,6 +415,51 @@ TEST(ImageIo, CorruptPngHeaderSaysWhatItLooksLike) {
     expect_message_has(image.status(), "'odd.png' is a corrupt PNG: ");
 }
 
+// Deflate never expands more than 1032 times, so an image's pixels cannot come out of fewer
+// than 1/1032 of their bytes: a 33-byte file claiming 8192x8192 is refused before 256 MB are
+// allocated for it, and a file cut short of that share is refused whichever part is missing.
+TEST(ImageIo, AFileTooSmallForItsPixelsIsRefusedBeforeTheyAreAllocated) {
+    const std::vector<uint8_t> header = png_header(8192, 8192, true);
+    Result<ColorImage> image = io::load_image_from_memory(header.data(), header.size(), "h.png");
+    ASSERT_FALSE(image.ok());
+    EXPECT_EQ(image.status().code(), ErrorCode::bad_format);
+    EXPECT_EQ(image.status().message(),
+              "'h.png' is a corrupt PNG: 33 bytes cannot hold a 8192x8192 image (its pixels take "
+              "at least 260111 compressed bytes); the file is truncated");
+}
+
+// The most compressible images (every sample 0) of each colour type and depth still decode: zlib
+// comes within a few per cent (and the chunks' 100 bytes) of deflate's limit on them, so this
+// holds the bound to be one.
+TEST(ImageIo, TheMostCompressibleImagesStillDecode) {
+    struct Case {
+        uint32_t width, height;
+        int bit_depth, colour_type;
+    };
+    for (const Case c : {Case{8192, 1024, 1, 0}, Case{1024, 1024, 8, 6}, Case{4096, 64, 16, 6},
+                         Case{2048, 512, 8, 2}, Case{8192, 256, 2, 3}}) {
+        testing::PngSpec spec;
+        spec.width = c.width, spec.height = c.height;
+        spec.bit_depth = c.bit_depth, spec.colour_type = c.colour_type;
+        if (c.colour_type == 3) spec.palette = {{10, 20, 30}};
+        const size_t samples =
+            size_t(c.width) * c.height * size_t(testing::png_channels(c.colour_type));
+        const std::vector<uint8_t> png = testing::write_png(spec, std::vector<uint16_t>(samples));
+        const uint64_t least = uint64_t(samples) * uint64_t(c.bit_depth) / 8 / 1032;
+        EXPECT_LT(png.size(), least + least / 10 + 100) << c.width << "x" << c.height;
+        Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), "zero.png");
+        ASSERT_TRUE(image.ok()) << image.status().message();
+        EXPECT_EQ(image->width(), int(c.width));
+        const Rgba8 first = image->pixels().front(), last = image->pixels().back();
+        EXPECT_EQ(first, last);
+        // Cut to just under the bound: refused from its size.
+        Result<ColorImage> cut = io::load_image_from_memory(png.data(), size_t(least - 1), "c.png");
+        ASSERT_FALSE(cut.ok());
+        EXPECT_NE(cut.status().message().find("the file is truncated"), std::string::npos)
+            << cut.status().message();
+    }
+}
+
 TEST(ImageIo, HeaderWithoutPixelsFailsCleanly) {
     const std::vector<uint8_t> png = png_header(16, 16, true);
     Result<ColorImage> image = io::load_image_from_memory(png.data(), png.size(), "header.png");
