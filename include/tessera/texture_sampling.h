@@ -77,6 +77,16 @@ inline int usable_levels(const TextureView& t) {
     return n;
 }
 
+// usable_levels(t) if it is below `enough`, else `enough` (>= 1): the scan stops there. A caller
+// that reads no level at or past `enough - 1`'s successor gets the same samples either way.
+inline int usable_levels_up_to(const TextureView& t, int enough) {
+    if (!format_known(t)) return 0;
+    const int count = std::min(std::min(t.level_count, kMaxMipLevels), enough);
+    int n = 0;
+    while (n < count && level_usable(t.levels[n])) ++n;
+    return n;
+}
+
 inline bool base_level_usable(const TextureView& t) {
     return format_known(t) && t.level_count >= 1 && level_usable(t.levels[0]);
 }
@@ -153,6 +163,12 @@ template <int N>
     const I i = truncate_to_int(fs);
     switch (mode) {
         case Wrap::repeat: {
+            if ((size & (size - 1)) == 0) {
+                // The low bits are inside the level already, and so is the next one's.
+                taps.i0 = i & I(size - 1);
+                taps.i1 = (i + I(1)) & I(size - 1);
+                break;
+            }
             const I r = mod_positive(i, size);
             taps.i0 = clamp_index(r, size);
             taps.i1 = clamp_index(select(r == I(size - 1), I(0), r + I(1)), size);
@@ -193,6 +209,25 @@ struct TexelWords {
     Int<N> word[texel_words<kFormat>];
 };
 
+// Channel c of v, without taking v's address (Vec4::operator[] does, and GCC then keeps a
+// lane vector's four channels in memory and copies them through integer registers).
+template <class T>
+[[gnu::always_inline]] inline const T& channel_of(const Vec4<T>& v, int c) {
+    return c == 0 ? v.x : c == 1 ? v.y : c == 2 ? v.z : v.w;
+}
+
+// (channel(0), ..., channel(3)) for the channels kFormat stores, the others as (0, 0, 0, 1) has
+// them.
+template <int N, TextureFormat kFormat, class Channel>
+[[gnu::always_inline]] inline Vec4<Float<N>> by_channel(Channel&& channel) {
+    using F = Float<N>;
+    if constexpr (channels<kFormat> == 1) {
+        return {channel(0), F(0.0f), F(0.0f), F(1.0f)};
+    } else {
+        return {channel(0), channel(1), channel(2), channel(3)};
+    }
+}
+
 // Texel values before normalisation: RGBA8 channels as 0..255, R32F as (r, 0, 0, 1), RGBA16F's
 // halves widened to float, RGBA32F's floats.
 template <int N, TextureFormat kFormat>
@@ -216,21 +251,43 @@ inline Vec4<Float<N>> unpack_raw(TexelWords<N, kFormat> texel) {
     }
 }
 
-// The texel at `index` (in texels) of every lane.
+// Channel c of unpack_raw's result (c below channels<kFormat>), on its own: bilinear_raw unpacks
+// and blends one channel at a time, so that its four texels' channels are not all live at once.
 template <int N, TextureFormat kFormat>
-inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
+[[gnu::always_inline]] inline Float<N> unpack_channel(const TexelWords<N, kFormat>& texel, int c) {
+    using I = Int<N>;
+    if constexpr (kFormat == TextureFormat::rgba8) {
+        const I t = texel.word[0];
+        return c == 0   ? to_float(t & I(0xff))
+               : c == 3 ? to_float(shift_right_logical(t, 24))
+                        : to_float(shift_right_logical(t, 8 * c) & I(0xff));
+    } else {
+        return unpack_raw<N, kFormat>(texel)[c];
+    }
+}
+
+// The words of the texel at `index` (in texels) of every lane.
+template <int N, TextureFormat kFormat>
+[[gnu::always_inline]] inline TexelWords<N, kFormat> load_words(const TextureLevel& level,
+                                                                Int<N> index) {
     const auto* words = static_cast<const int32_t*>(level.texels);
+    TexelWords<N, kFormat> t;
     if constexpr (texel_words<kFormat> == 1) {
-        return unpack_raw<N, kFormat>({{gather(words, index)}});
+        t.word[0] = gather(words, index);
     } else {
         // A texel's words are adjacent: one 64-bit read a lane for each pair.
-        TexelWords<N, kFormat> t;
         gather_pair(words, index * Int<N>(texel_words<kFormat>), t.word[0], t.word[1]);
         if constexpr (texel_words<kFormat> == 4) {
             gather_pair(words, index * Int<N>(4) + Int<N>(2), t.word[2], t.word[3]);
         }
-        return unpack_raw<N, kFormat>(t);
     }
+    return t;
+}
+
+// The texel at `index` (in texels) of every lane.
+template <int N, TextureFormat kFormat>
+inline Vec4<Float<N>> load_raw(const TextureLevel& level, Int<N> index) {
+    return unpack_raw<N, kFormat>(load_words<N, kFormat>(level, index));
 }
 
 template <int N, TextureFormat kFormat>
@@ -278,32 +335,26 @@ template <int N, TextureFormat kFormat>
     const AxisTaps<N> ty = bilinear_axis(uv.y, s.wrap_v, level.height);
     const I row0 = ty.i0 * I(level.width);
     const I row1 = ty.i1 * I(level.width);
-    Vec4<Float<N>> c00, c10, c01, c11;
+    TexelWords<N, kFormat> t00, t10, t01, t11;
     if (pair_reads<N, kFormat>(tx)) {
         // No lane wraps between its two columns: each row's pair of texels is one 64-bit read.
         const auto* texels = static_cast<const int32_t*>(level.texels);
-        TexelWords<N, kFormat> t00, t10, t01, t11;
         gather_pair(texels, row0 + tx.i0, t00.word[0], t10.word[0]);
         gather_pair(texels, row1 + tx.i0, t01.word[0], t11.word[0]);
-        c00 = unpack_raw<N, kFormat>(t00);
-        c10 = unpack_raw<N, kFormat>(t10);
-        c01 = unpack_raw<N, kFormat>(t01);
-        c11 = unpack_raw<N, kFormat>(t11);
     } else {
-        c00 = load_raw<N, kFormat>(level, row0 + tx.i0);
-        c10 = load_raw<N, kFormat>(level, row0 + tx.i1);
-        c01 = load_raw<N, kFormat>(level, row1 + tx.i0);
-        c11 = load_raw<N, kFormat>(level, row1 + tx.i1);
+        t00 = load_words<N, kFormat>(level, row0 + tx.i0);
+        t10 = load_words<N, kFormat>(level, row0 + tx.i1);
+        t01 = load_words<N, kFormat>(level, row1 + tx.i0);
+        t11 = load_words<N, kFormat>(level, row1 + tx.i1);
     }
     // Lerps rather than four products: a constant neighbourhood gives its value exactly.
-    Vec4<Float<N>> r;
-    for (int c = 0; c < channels<kFormat>; ++c) {
-        const Float<N> top = lerp_lanes(c00[c], c10[c], tx.frac);
-        const Float<N> bottom = lerp_lanes(c01[c], c11[c], tx.frac);
-        r[c] = lerp_lanes(top, bottom, ty.frac);
-    }
-    for (int c = channels<kFormat>; c < 4; ++c) r[c] = c00[c];
-    return r;
+    return by_channel<N, kFormat>([&](int c) __attribute__((always_inline)) {
+        const Float<N> top = lerp_lanes(unpack_channel<N, kFormat>(t00, c),
+                                        unpack_channel<N, kFormat>(t10, c), tx.frac);
+        const Float<N> bottom = lerp_lanes(unpack_channel<N, kFormat>(t01, c),
+                                           unpack_channel<N, kFormat>(t11, c), tx.frac);
+        return lerp_lanes(top, bottom, ty.frac);
+    });
 }
 
 template <int N, TextureFormat kFormat>
@@ -322,6 +373,17 @@ inline Vec4<Float<N>> trilinear_raw(const TextureView& t, int level_count, const
     const I l1 = select(frac > F(0.0f), min(l0 + I(1), I(last)), l0);
     const int lo = int(reduce_min(lf));
     const int hi = int(reduce_max(to_float(l1)));
+    if (hi - lo <= 1 && all(l0 == I(lo))) {
+        // The usual group: every lane's first level is lo, and its second lo or lo + 1.
+        // (Blended even when every lane's fraction is 0: an R32F texel of -0 or inf reads as
+        // the blend makes it.)
+        const Vec4<F> c0 = bilinear_raw<N, kFormat>(t.levels[lo], s, uv);
+        const Vec4<F> c1 =
+            hi == lo ? c0 : select(l1 == I(hi), bilinear_raw<N, kFormat>(t.levels[hi], s, uv), c0);
+        return by_channel<N, kFormat>([&](int c) __attribute__((always_inline)) {
+            return lerp_lanes(channel_of(c0, c), channel_of(c1, c), frac);
+        });
+    }
     Vec4<F> c0 = empty_colour<N>(), c1 = empty_colour<N>();
     for (int level = lo; level <= hi; ++level) {
         const Mask<N> in0 = l0 == I(level);
@@ -408,14 +470,28 @@ inline Float<N> level_of_detail(const TextureView& t, const Vec2<Float<N>>& duv_
     return F(0.5f) * simd::log2(max(xu * xu + xv * xv, yu * yu + yv * yv));
 }
 
+namespace texture_detail {
+
+// How many levels trilinear filtering of `lambda` may read if the view has them: up to
+// floor(the largest lambda) + 1 (NaN reads as 0, +inf as the last level). Finding fewer usable
+// than this costs a scan over all of them each call; with this many, lambda clamped to this
+// count's last level is the lambda clamped to the view's, and the samples are the same.
+template <int N>
+[[gnu::always_inline]] inline int levels_reached(Float<N> lambda) {
+    const float most = reduce_max(max(lambda, Float<N>(0.0f)));
+    return most < float(kMaxMipLevels) ? int(most) + 2 : kMaxMipLevels;
+}
+
+}  // namespace texture_detail
+
 // Samples with an explicit level of detail: only Filter::trilinear uses `lod` (as lambda; NaN
 // reads as 0, +inf as the last level); nearest and bilinear always read level 0.
 template <int N>
 inline Vec4<Float<N>> sample_lod(const TextureView& t, const Sampler& s, const Vec2<Float<N>>& uv,
                                  Float<N> lod) {
     using namespace texture_detail;
-    const int levels =
-        s.filter == Filter::trilinear ? usable_levels(t) : (base_level_usable(t) ? 1 : 0);
+    const int levels = s.filter == Filter::trilinear ? usable_levels_up_to(t, levels_reached(lod))
+                                                     : (base_level_usable(t) ? 1 : 0);
     if (levels == 0) return empty_colour<N>();
     if (wide_format(t.format)) return sample_wide<N>(t, s, levels, uv, lod);
     if (t.format == TextureFormat::r32f)
