@@ -325,7 +325,7 @@ Result<std::vector<DrawStats>> run_overlapped(PipelineContext& context,
         if (plans[d].total_bytes() > plans[largest].total_bytes()) largest = d;
     }
     DrawMemoryPlan plan = plans[largest];
-    plan.slots = batch_slots(context, batches);
+    plan.slots = batch_slots(context, batches, plan.reserved_triangles, plan.batch_triangles);
     TileStats* tile_stats = nullptr;
     if (std::optional<Status> s =
             prepare_run(context, width, height, plan, draws[0].target, tile_stats))

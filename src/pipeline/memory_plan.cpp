@@ -46,10 +46,14 @@ size_t DrawMemoryPlan::fixed_bytes() const {
            size_t(workers) * worker_fixed_bytes();
 }
 
-int batch_slots(const PipelineContext& context, size_t batches) {
+int batch_slots(const PipelineContext& context, size_t batches, size_t reserved,
+                size_t batch_triangles) {
     // Overlap needs a second worker and a second batch; a budget keeps the batches apart.
     if (context.config.memory_budget_bytes != 0 || context.workers.size() < 2) return 1;
-    return int(std::clamp<size_t>(batches, 1, kMaxBatchSlots));
+    const size_t slots =
+        std::clamp<size_t>(kFullBatchSlots * batch_triangles / std::max<size_t>(reserved, 1),
+                           kFullBatchSlots, kMaxBatchSlots);
+    return int(std::clamp<size_t>(batches, 1, slots));
 }
 
 int chunks_per_batch(int workers, size_t batch_triangles) {
@@ -68,7 +72,8 @@ DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int h
     plan.tiles = context.grid.columns_for(width) * context.grid.rows_for(height);
     plan.batch_triangles = batch;
     plan.reserved_triangles = std::min(batch, triangles);
-    plan.slots = batch_slots(context, (triangles + batch - 1) / std::max<size_t>(batch, 1));
+    plan.slots = batch_slots(context, (triangles + batch - 1) / std::max<size_t>(batch, 1),
+                             plan.reserved_triangles, batch);
     plan.chunks = chunks_per_batch(plan.workers, plan.reserved_triangles);
     plan.varying_count = varying_count;
     plan.shading_stride = shading_stride;

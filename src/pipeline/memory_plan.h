@@ -49,12 +49,16 @@ struct DrawMemoryPlan {
 DrawMemoryPlan plan_draw_memory(const PipelineContext& context, int width, int height, size_t batch,
                                 size_t triangles, int varying_count, size_t shading_stride);
 
-// Batches in flight at once when a run of draws has `batches` in all: one with one worker or
-// under a memory budget; else up to four, so that a worker another process holds up with a
-// batch's last tile leaves the others three batches to go on with (a scene of many small
-// draws, each a batch, needs that depth).
-inline constexpr size_t kMaxBatchSlots = 4;
-int batch_slots(const PipelineContext& context, size_t batches);
+// Batches in flight at once when a run of draws has `batches` in all, each holding up to
+// `reserved` of batches of `batch_triangles`: one with one worker or under a memory budget;
+// else four, so that a worker another process holds up with a batch's last tile leaves the
+// others three batches to go on with (a scene of many small draws, each a batch, needs that
+// depth). Batches smaller than the batch size (instances or draws of fewer triangles) get more
+// slots, up to kMaxBatchSlots, so that as many triangles are ahead as four full batches hold.
+inline constexpr size_t kFullBatchSlots = 4;
+inline constexpr size_t kMaxBatchSlots = 16;
+int batch_slots(const PipelineContext& context, size_t batches, size_t reserved,
+                size_t batch_triangles);
 
 // Front-end chunks of a batch: one per worker alone; with several, enough that a worker slowed
 // by another process leaves little for the others to wait for, but not so small that the
