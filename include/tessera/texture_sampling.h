@@ -68,23 +68,25 @@ inline bool wide_format(TextureFormat f) {
     return f == TextureFormat::rgba16f || f == TextureFormat::rgba32f;
 }
 
-// How many levels, from level 0 on, a sampler may read.
-inline int usable_levels(const TextureView& t) {
-    if (!format_known(t)) return 0;
-    const int count = std::min(t.level_count, kMaxMipLevels);
-    int n = 0;
-    while (n < count && level_usable(t.levels[n])) ++n;
-    return n;
-}
-
-// usable_levels(t) if it is below `enough`, else `enough` (>= 1): the scan stops there. A caller
-// that reads no level at or past `enough - 1`'s successor gets the same samples either way.
+// How many levels, from level 0 on, a sampler may read, counted no further than `enough`.
 inline int usable_levels_up_to(const TextureView& t, int enough) {
     if (!format_known(t)) return 0;
     const int count = std::min(std::min(t.level_count, kMaxMipLevels), enough);
     int n = 0;
     while (n < count && level_usable(t.levels[n])) ++n;
     return n;
+}
+
+inline int usable_levels(const TextureView& t) { return usable_levels_up_to(t, kMaxMipLevels); }
+
+// The levels trilinear filtering of `lambda` can read: up to floor(the largest lambda) + 1 (NaN
+// reads as 0, +inf as the last level). Counting only these usable levels, not the whole chain,
+// gives the same samples: with this many, lambda clamped to the last of them is lambda clamped
+// to the view's last usable level.
+template <int N>
+[[gnu::always_inline]] inline int levels_reached(Float<N> lambda) {
+    const float most = reduce_max(max(lambda, Float<N>(0.0f)));
+    return most < float(kMaxMipLevels) ? int(most) + 2 : kMaxMipLevels;
 }
 
 inline bool base_level_usable(const TextureView& t) {
@@ -469,20 +471,6 @@ inline Float<N> level_of_detail(const TextureView& t, const Vec2<Float<N>>& duv_
     // log2 of the longer squared length, halved: the same lambda without a square root.
     return F(0.5f) * simd::log2(max(xu * xu + xv * xv, yu * yu + yv * yv));
 }
-
-namespace texture_detail {
-
-// How many levels trilinear filtering of `lambda` may read if the view has them: up to
-// floor(the largest lambda) + 1 (NaN reads as 0, +inf as the last level). Finding fewer usable
-// than this costs a scan over all of them each call; with this many, lambda clamped to this
-// count's last level is the lambda clamped to the view's, and the samples are the same.
-template <int N>
-[[gnu::always_inline]] inline int levels_reached(Float<N> lambda) {
-    const float most = reduce_max(max(lambda, Float<N>(0.0f)));
-    return most < float(kMaxMipLevels) ? int(most) + 2 : kMaxMipLevels;
-}
-
-}  // namespace texture_detail
 
 // Samples with an explicit level of detail: only Filter::trilinear uses `lod` (as lambda; NaN
 // reads as 0, +inf as the last level); nearest and bilinear always read level 0.
