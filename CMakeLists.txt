@@ -12,6 +12,7 @@ endif()
 option(TESSERA_BUILD_TESTS "Build the unit tests" ON)
 option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs tessera::io)" ON)
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
+option(TESSERA_LARGE_PAGES "Map images of 1 MiB and more in 2 MiB pages (Linux; off for valgrind)" ON)
 
 include(cmake/TesseraSimd.cmake)  # sets TESSERA_SIMD_FLAGS and TESSERA_SIMD_WIDTH
 include(cmake/TesseraShaders.cmake)  # tessera_add_shaders
@@ -30,6 +31,7 @@ add_library(tessera STATIC
   src/simd/cpu_isa.cpp
   src/math/mat4.cpp
   src/image/image.cpp
+  src/image/large_pages.cpp
   src/texture/texture.cpp
   src/texture/wide_texture_sampling.cpp
   src/draw/validate_draw.cpp
@@ -62,6 +64,9 @@ target_include_directories(tessera PUBLIC
 # reference pipeline round identically.
 target_compile_options(tessera PUBLIC -ffp-contract=off PRIVATE ${TESSERA_WARNINGS})
 target_compile_features(tessera PUBLIC cxx_std_20)
+if(NOT TESSERA_LARGE_PAGES)
+  target_compile_definitions(tessera PRIVATE TESSERA_NO_LARGE_PAGES)
+endif()
 set_target_properties(tessera PROPERTIES POSITION_INDEPENDENT_CODE ON)
 find_package(Threads REQUIRED)
 target_link_libraries(tessera PUBLIC Threads::Threads)

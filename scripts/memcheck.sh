@@ -8,6 +8,8 @@
 # kernels the library picks at run time are capped at AVX2 (TESSERA_ISA). The tools' shaders are
 # compiled for scalar only (TESSERA_SHADER_ISAS; every other entry runs those): what this checks
 # is the decoders' and loaders' memory, not the shaders' lanes, which the ASan build checks.
+# Images come from operator new here, not from their own mappings (TESSERA_LARGE_PAGES=OFF),
+# so that memcheck knows where each one ends.
 # Usage: scripts/memcheck.sh [ctest args]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +19,8 @@ ensure_packages cmake make g++ valgrind libgtest-dev libspng-dev libjpeg62-turbo
 
 build=build/memcheck
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
-    -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS=scalar >/dev/null
+    -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS=scalar \
+    -DTESSERA_LARGE_PAGES=OFF >/dev/null
 cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_gltf replay_fuzz_obj \
     test_io
 TESSERA_ISA=avx2 ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tessera/color_format.h"
+#include "tessera/large_page_allocator.h"
 #include "tessera/math/vec.h"
 #include "tessera/status.h"
 
@@ -94,7 +95,7 @@ class ColorImage {
     size_t plane_size() const { return size_t(width_) * size_t(height_); }
 
     int width_ = 0, height_ = 0, samples_ = 1;
-    std::vector<Rgba8> pixels_;
+    std::vector<Rgba8, detail::LargePageAllocator<Rgba8>> pixels_;
 };
 
 // A float colour target (ColorFormat r32f, rgba16f or rgba32f): HDR colour, G-buffers, data a
@@ -148,7 +149,7 @@ class FloatImage {
 
     int width_ = 0, height_ = 0, samples_ = 1;
     ColorFormat format_ = ColorFormat::r32f;
-    std::vector<uint32_t> words_;  // 1, 2 or 4 a texel
+    std::vector<uint32_t, detail::LargePageAllocator<uint32_t>> words_;  // 1, 2 or 4 a texel
 };
 
 // One colour target of a Framebuffer: an RGBA8 ColorImage, a FloatImage, or none.
@@ -231,7 +232,7 @@ class DepthImage {
     size_t plane_size() const { return size_t(width_) * size_t(height_); }
 
     int width_ = 0, height_ = 0, samples_ = 1;
-    std::vector<float> depths_;
+    std::vector<float, detail::LargePageAllocator<float>> depths_;
 };
 
 // An 8-bit stencil image (StencilState, draw.h).
@@ -261,7 +262,7 @@ class StencilImage {
 
   private:
     int width_ = 0, height_ = 0;
-    std::vector<uint8_t> values_;
+    std::vector<uint8_t, detail::LargePageAllocator<uint8_t>> values_;
 };
 
 // What a draw writes to: colour targets, a depth and a stencil image, any of them (none is an

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tessera/image.h"
+#include "tessera/large_page_allocator.h"
 #include "tessera/math/vec.h"
 #include "tessera/status.h"
 
@@ -108,7 +109,8 @@ class Texture {
     bool has_level(int level) const { return level >= 0 && level < int(levels_.size()); }
     struct Level {
         int width, height;
-        std::vector<uint32_t> texels;  // texel_bytes(format) / 4 words a texel
+        // texel_bytes(format) / 4 words a texel
+        std::vector<uint32_t, detail::LargePageAllocator<uint32_t>> texels;
     };
     TextureFormat format_ = TextureFormat::rgba8;
     std::vector<Level> levels_;

@@ -23,9 +23,9 @@ uint8_t to_unorm8(float c) {
     return uint8_t(std::lround(c * 255.0f));  // ties away from zero, as the lanes' stores
 }
 
-template <class Pixel>
-Status allocate(std::vector<Pixel>& storage, int width, int height, int samples, const char* what,
-                Pixel initial = Pixel{}, size_t per_pixel = 1) {
+template <class Storage>
+Status allocate(Storage& storage, int width, int height, int samples, const char* what,
+                typename Storage::value_type initial = {}, size_t per_pixel = 1) {
     if (Status s = check_image_size(width, height, what); !s.ok()) return s;
     if (Status s = check_sample_count(samples, what); !s.ok()) return s;
     const size_t count = size_t(width) * size_t(height) * size_t(samples) * per_pixel;
@@ -36,7 +36,7 @@ Status allocate(std::vector<Pixel>& storage, int width, int height, int samples,
                 std::string("cannot allocate ") + what + " of " + std::to_string(width) + "x" +
                     std::to_string(height) +
                     (samples > 1 ? " x " + std::to_string(samples) + " samples" : "") + " (" +
-                    std::to_string(count * sizeof(Pixel)) + " bytes)"};
+                    std::to_string(count * sizeof(typename Storage::value_type)) + " bytes)"};
     }
     return Status::success();
 }

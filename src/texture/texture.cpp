@@ -300,7 +300,7 @@ void Texture::build_mips() {
         const uint32_t* src = levels_[0].texels.data();
         while (w > 1 || h > 1) {
             const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
-            Level level{dw, dh, std::vector<uint32_t>(level_words(format_, dw, dh))};
+            Level level{dw, dh, decltype(Level::texels)(level_words(format_, dw, dh))};
             downsample(format_, w, h, src, dw, dh, level.texels.data());
             mips.push_back(std::move(level));
             src = mips.back().texels.data();

@@ -110,6 +110,7 @@ std::string stats_json(const RunInfo& run, const FrameTimes& t) {
         .integer("shadow_map",
                  uint64_t(o.render.shading == render::Shading::lit ? o.render.shadow_map_size : 0))
         .real("load_ms", run.load_ms)
+        .real("encode_ms", run.encode_ms)
         .integer("peak_rss_kib", peak_rss_kib())
         .field("frame_ms", all_frames);
     if (t.turntable) {

@@ -39,6 +39,7 @@ struct RunInfo {
     simd::Isa isa = simd::Isa::scalar;  // the fast pipeline's kernels (Pipeline::isa)
     uint64_t triangles_in = 0;  // main pass, after strip/fan expansion, culled ones included
     double load_ms = 0;
+    double encode_ms = 0;       // --out's PNG encoded and staged (not --turntable's, which overlap)
     std::string pipeline_name;  // empty: "fast" or "reference" from the options
 };
 

@@ -152,6 +152,7 @@ int run(const cli::Options& o) {
         pipeline.emplace(std::move(p.value()));
     }
     cli::FrameTimes times;
+    double encode_ms = 0;
     Pipeline* drawing = pipeline ? &*pipeline : nullptr;
     if (o.turntable > 0) {
         if (Status s = render_turntable(o, *renderer, drawing, outputs, times); !s.ok())
@@ -159,7 +160,9 @@ int run(const cli::Options& o) {
     } else {
         if (Status s = render_frames(o, *renderer, drawing, times); !s.ok())
             return fail(s.message());
+        const Clock::time_point encode_start = Clock::now();
         if (Status s = outputs.stage_image(o, renderer->color()); !s.ok()) return fail(s.message());
+        encode_ms = o.out.empty() ? 0.0 : ms_since(encode_start);
     }
     cli::RunInfo info;
     info.options = &o;
@@ -168,6 +171,7 @@ int run(const cli::Options& o) {
     info.isa = pipeline ? pipeline->isa() : simd::Isa::scalar;
     info.triangles_in = renderer->triangle_count();
     info.load_ms = load_ms;
+    info.encode_ms = encode_ms;
     std::fputs(cli::summary(info, times).c_str(), stderr);
     if (Status s = outputs.stage_stats(o, info, times); !s.ok()) return fail(s.message());
     if (Status s = outputs.commit(*scene, "tessera-render"); !s.ok()) return fail(s.message());
