@@ -12,7 +12,7 @@ endif()
 option(TESSERA_BUILD_TESTS "Build the unit tests" ON)
 option(TESSERA_BUILD_TOOLS "Build tessera-render and the other tools (needs tessera::io)" ON)
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
-option(TESSERA_LARGE_PAGES "Map images of 1 MiB and more in 2 MiB pages (Linux; off for valgrind)" ON)
+option(TESSERA_LARGE_PAGES "Map images of 2 MiB and more in 2 MiB pages (Linux; off for valgrind)" ON)
 
 include(cmake/TesseraSimd.cmake)  # sets TESSERA_SIMD_FLAGS and TESSERA_SIMD_WIDTH
 include(cmake/TesseraShaders.cmake)  # tessera_add_shaders

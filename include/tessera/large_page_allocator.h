@@ -1,11 +1,13 @@
-// The allocator of images' and textures' storage: buffers of 1 MiB and more are mapped on their
-// own in 2 MiB pages where the system offers them (Linux's transparent huge pages on request,
-// madvise(MADV_HUGEPAGE)); smaller ones come from operator new.
+// The allocator of images' and textures' storage: buffers of 2 MiB and more are mapped on their
+// own, aligned to 2 MiB, and asked to be served in 2 MiB pages where the system offers them
+// (Linux's transparent huge pages on request, madvise(MADV_HUGEPAGE)); smaller ones, which could
+// not hold one, come from operator new.
 //
 // Why: a frame's targets are first touched by the draw that clears them, and on a virtual
 // machine every 4 KiB page first touched costs a fault of several microseconds; a 1080p colour
 // and depth target alone are 4,000 of them (docs/performance.md, "Large pages"). One fault a
-// 2 MiB page takes most of that away. The memory a buffer holds grows by at most one large page.
+// 2 MiB page takes most of that away. A buffer holds at most half a large page more memory than in
+// small pages (src/image/large_pages.cpp).
 #pragma once
 
 #include <cstddef>
@@ -14,7 +16,7 @@
 namespace tessera::detail {
 
 // Buffers this large or larger get their own mapping.
-inline constexpr size_t kLargeBufferBytes = size_t(1) << 20;
+inline constexpr size_t kLargeBufferBytes = size_t(2) << 20;
 
 // Throws std::bad_alloc when the memory cannot be had; free_large_buffer takes the same size.
 void* allocate_large_buffer(size_t bytes);

@@ -15,6 +15,7 @@
 #if defined(__linux__) && !defined(TESSERA_UNDER_ASAN) && !defined(TESSERA_NO_LARGE_PAGES)
 #define TESSERA_MAP_LARGE_BUFFERS 1
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace tessera::detail {
@@ -24,7 +25,16 @@ namespace {
 
 constexpr size_t kLargePage = size_t(2) << 20;
 
-size_t mapped_bytes(size_t bytes) { return (bytes + kLargePage - 1) & ~(kLargePage - 1); }
+// The buffer's mapping. The kernel backs only whole aligned 2 MiB ranges with a large page, so
+// the last, partly filled one is mapped whole when the buffer fills at least half of it (a 1080p
+// RGBA8 image fills 95% of its fourth), and otherwise left to small pages: no buffer holds more
+// than half a large page beyond what it would in small ones.
+size_t mapped_bytes(size_t bytes) {
+    static const size_t page = size_t(sysconf(_SC_PAGESIZE));
+    const size_t whole = bytes / kLargePage * kLargePage;
+    if (bytes - whole >= kLargePage / 2) return whole + kLargePage;
+    return (bytes + page - 1) / page * page;
+}
 
 }  // namespace
 
@@ -33,9 +43,8 @@ bool large_buffers_are_mapped() { return true; }
 void* allocate_large_buffer(size_t bytes) {
     if (bytes < kLargeBufferBytes) return ::operator new(bytes);
     if (bytes > size_t(-1) - 2 * kLargePage) throw std::bad_alloc();
-    // Map one large page more than the buffer needs, then unmap what lies before the first 2 MiB
-    // boundary and after the buffer's last large page: the kernel backs only aligned 2 MiB
-    // ranges with one page.
+    // Map a large page more than the buffer needs, then unmap what lies before the first 2 MiB
+    // boundary and after the buffer, so that its large pages are aligned.
     const size_t size = mapped_bytes(bytes);
     void* const mapped = mmap(nullptr, size + kLargePage, PROT_READ | PROT_WRITE,
                               MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);

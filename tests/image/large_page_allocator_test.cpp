@@ -1,4 +1,4 @@
-// Images' storage (tessera/large_page_allocator.h): buffers of 1 MiB and more in their own
+// Images' storage (tessera/large_page_allocator.h): buffers of 2 MiB and more in their own
 // mappings, aligned to 2 MiB and advised for large pages; smaller ones from the heap. What is
 // checked here is what the kernel reports about this process's own mappings (/proc/self/smaps),
 // not whether the system had large pages to give, which depends on the machine.
@@ -74,9 +74,9 @@ TEST(LargePageAllocator, ALargeBufferIsItsOwnMappingAlignedAndAdvisedForLargePag
     EXPECT_EQ(at % kLargePage, 0u);
     const std::optional<Mapping> m = mapping_of(bytes.data());
     if (!m) GTEST_SKIP() << "/proc/self/smaps cannot be read";
-    // Its own mapping (neighbours may merge with it, so at least), rounded up to large pages.
+    // Its own mapping (neighbours may merge with it, so at least).
     EXPECT_LE(m->begin, at);
-    EXPECT_GE(m->end, at + 6 * kLargePage);
+    EXPECT_GE(m->end, at + n);
     EXPECT_NE(m->flags.find(" hg "), std::string::npos) << "VmFlags:" << m->flags;
 }
 
