@@ -718,58 +718,6 @@ class GuardedWideTexture {
     std::vector<std::unique_ptr<test::GuardedBuffer>> buffers_;
 };
 
-// Hostile coordinates, derivatives, levels of detail and texel indices: no read outside a level
-// (which would fault), and every channel finite and within the texels' range [-4, 4].
-template <int N>
-void hostile_inputs(const TextureView& view, const std::string& name) {
-    using F = simd::Float<N>;
-    std::vector<Inputs> inputs;
-    for (float u : kSpecials) {
-        for (float v : kSpecials) {
-            Inputs in{};
-            in.u = u;
-            in.v = v;
-            inputs.push_back(in);
-        }
-    }
-    const auto check = [&](const Vec4<F>& r, const std::string& what) {
-        for (int c = 0; c < 4; ++c) {
-            for (int l = 0; l < N; ++l) {
-                const float x = r[c].lane(l);
-                ASSERT_TRUE(std::isfinite(x)) << what << " channel " << c;
-                ASSERT_GE(x, -4.0f) << what << " channel " << c;
-                ASSERT_LE(x, 4.0f) << what << " channel " << c;
-            }
-        }
-    };
-    for (Filter f : test::kFilters) {
-        for (Wrap wu : test::kWraps) {
-            for (Wrap wv : test::kWraps) {
-                const Sampler s = make_sampler(f, wu, wv);
-                const std::string what = name + " " + test::filter_name(f) + " " +
-                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
-                const size_t derivatives = f == Filter::trilinear ? kSpecials.size() : 1;
-                for (size_t d = 0; d < derivatives; ++d) {
-                    const float g = kSpecials[d];
-                    for (size_t base = 0; base + N <= inputs.size(); base += N) {
-                        const Lanes<N> in = load_lanes<N>(&inputs[base]);
-                        const Vec2<F> uv(in.u, in.v);
-                        check(sample(view, s, uv, Vec2<F>(F(g), F(0.0f)), Vec2<F>(F(0.0f), F(g))),
-                              what + " sample");
-                        check(sample_lod(view, s, uv, F(g)), what + " sample_lod");
-                        if (::testing::Test::HasFatalFailure()) return;
-                    }
-                }
-            }
-        }
-    }
-    const int32_t ints[] = {INT32_MIN, -1, 0, 1, 8191, 8192, INT32_MAX};
-    for (int level : {-1000, -1, 0, 1, 13, 14, 1000})
-        for (int32_t x : ints)
-            for (int32_t y : ints)
-                check(fetch(view, level, simd::Int<N>(x), simd::Int<N>(y)), name + " fetch");
-}
-
 template <int N>
 void hostile_inputs_all_textures() {
     std::mt19937 rng(78);
@@ -780,9 +728,10 @@ void hostile_inputs_all_textures() {
             ASSERT_TRUE(t.ok());
             for (bool at_end : {true, false}) {
                 const GuardedWideTexture guarded(t->view(), at_end);
-                hostile_inputs<N>(guarded.view(), std::string(format_name(format)) + " " +
-                                                      std::to_string(w) + "x" + std::to_string(h) +
-                                                      (at_end ? " guard after" : " guard before"));
+                test::expect_hostile_inputs_bounded<N>(
+                    guarded.view(), vec4(-4.0f), vec4(4.0f),
+                    std::string(format_name(format)) + " " + std::to_string(w) + "x" +
+                        std::to_string(h) + (at_end ? " guard after" : " guard before"));
                 if (::testing::Test::HasFatalFailure()) return;
             }
         }

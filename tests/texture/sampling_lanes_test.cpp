@@ -92,60 +92,7 @@ TEST(SamplingLanes, Width16MatchesWidth1) { check_width<16>(); }
 
 // Hostile inputs against texture levels that end (or start) right at an inaccessible page: a
 // single texel read outside a level crashes the test. The results must also stay finite and
-// within the texel range.
-template <int N>
-void hostile_inputs(const TextureView& view, float lo, float hi, const std::string& name) {
-    using F = simd::Float<N>;
-    std::vector<Inputs> inputs;
-    for (float u : kSpecials) {
-        for (float v : kSpecials) {
-            Inputs in{};
-            in.u = u;
-            in.v = v;
-            inputs.push_back(in);
-        }
-    }
-    const auto check = [&](const Vec4<F>& r, const std::string& what) {
-        for (int c = 0; c < 4; ++c) {
-            for (int l = 0; l < N; ++l) {
-                const float x = r[c].lane(l);
-                ASSERT_TRUE(std::isfinite(x)) << what << " channel " << c;
-                ASSERT_GE(x, c == 0 ? lo : 0.0f) << what << " channel " << c;
-                ASSERT_LE(x, c == 0 ? hi : 1.0f) << what << " channel " << c;
-            }
-        }
-    };
-    for (Filter f : test::kFilters) {
-        for (Wrap wu : test::kWraps) {
-            for (Wrap wv : test::kWraps) {
-                Sampler s;
-                s.filter = f;
-                s.wrap_u = wu;
-                s.wrap_v = wv;
-                const std::string what = name + " " + test::filter_name(f) + " " +
-                                         test::wrap_name(wu) + "/" + test::wrap_name(wv);
-                const size_t derivatives = f == Filter::trilinear ? kSpecials.size() : 1;
-                for (size_t d = 0; d < derivatives; ++d) {
-                    const float g = kSpecials[d];
-                    for (size_t base = 0; base + N <= inputs.size(); base += N) {
-                        Lanes<N> in = load_lanes<N>(&inputs[base]);
-                        const Vec2<F> uv(in.u, in.v);
-                        check(sample(view, s, uv, Vec2<F>(F(g), F(0.0f)), Vec2<F>(F(0.0f), F(g))),
-                              what + " sample");
-                        check(sample_lod(view, s, uv, F(g)), what + " sample_lod");
-                        if (::testing::Test::HasFatalFailure()) return;
-                    }
-                }
-            }
-        }
-    }
-    const int32_t ints[] = {INT32_MIN, -1, 0, 1, 8191, 8192, INT32_MAX};
-    for (int level : {-1000, -1, 0, 1, 13, 14, 1000})
-        for (int32_t x : ints)
-            for (int32_t y : ints)
-                check(fetch(view, level, simd::Int<N>(x), simd::Int<N>(y)), name + " fetch");
-}
-
+// within the texel range (test::expect_hostile_inputs_bounded).
 template <int N>
 void hostile_inputs_all_textures() {
     std::mt19937 rng(77);
@@ -164,13 +111,15 @@ void hostile_inputs_all_textures() {
             c.format == TextureFormat::rgba8 ? static_cast<const void*>(rgba.data()) : depth.data();
         Result<Texture> t = Texture::create(c.format, c.w, c.h, texels, true);
         ASSERT_TRUE(t.ok());
+        // R32F reads (r, 0, 0, 1): its red channel holds the texels' range, the rest 0 to 1.
         const float lo = c.format == TextureFormat::rgba8 ? 0.0f : -4.0f;
         const float hi = c.format == TextureFormat::rgba8 ? 1.0f : 4.0f;
         for (bool at_end : {true, false}) {
             const test::GuardedTexture guarded(t->view(), at_end);
-            hostile_inputs<N>(guarded.view(), lo, hi,
-                              std::to_string(c.w) + "x" + std::to_string(c.h) +
-                                  (at_end ? " guard after" : " guard before"));
+            test::expect_hostile_inputs_bounded<N>(guarded.view(), vec4(lo, 0.0f, 0.0f, 0.0f),
+                                                   vec4(hi, 1.0f, 1.0f, 1.0f),
+                                                   std::to_string(c.w) + "x" + std::to_string(c.h) +
+                                                       (at_end ? " guard after" : " guard before"));
             if (::testing::Test::HasFatalFailure()) return;
         }
     }

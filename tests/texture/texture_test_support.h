@@ -387,4 +387,62 @@ void compare_with_width1(const TextureView& view, const std::vector<Inputs>& inp
     }
 }
 
+// Hostile coordinates, derivatives and levels of detail (kSpecials) through every sampler, and
+// fetches at hostile levels and texel indices, on `view`: every channel c of every result finite
+// and within [lo[c], hi[c]]. The callers give levels that end or start at an inaccessible page,
+// so that a read outside a level faults.
+template <int N>
+void expect_hostile_inputs_bounded(const TextureView& view, const vec4& lo, const vec4& hi,
+                                   const std::string& name) {
+    using F = simd::Float<N>;
+    std::vector<Inputs> inputs;
+    for (float u : kSpecials) {
+        for (float v : kSpecials) {
+            Inputs in{};
+            in.u = u;
+            in.v = v;
+            inputs.push_back(in);
+        }
+    }
+    const auto check = [&](const Vec4<F>& r, const std::string& what) {
+        for (int c = 0; c < 4; ++c) {
+            for (int l = 0; l < N; ++l) {
+                const float x = r[c].lane(l);
+                ASSERT_TRUE(std::isfinite(x)) << what << " channel " << c;
+                ASSERT_GE(x, lo[c]) << what << " channel " << c;
+                ASSERT_LE(x, hi[c]) << what << " channel " << c;
+            }
+        }
+    };
+    for (Filter f : kFilters) {
+        for (Wrap wu : kWraps) {
+            for (Wrap wv : kWraps) {
+                Sampler s;
+                s.filter = f;
+                s.wrap_u = wu;
+                s.wrap_v = wv;
+                const std::string what =
+                    name + " " + filter_name(f) + " " + wrap_name(wu) + "/" + wrap_name(wv);
+                const size_t derivatives = f == Filter::trilinear ? kSpecials.size() : 1;
+                for (size_t d = 0; d < derivatives; ++d) {
+                    const float g = kSpecials[d];
+                    for (size_t base = 0; base + N <= inputs.size(); base += N) {
+                        Lanes<N> in = load_lanes<N>(&inputs[base]);
+                        const Vec2<F> uv(in.u, in.v);
+                        check(sample(view, s, uv, Vec2<F>(F(g), F(0.0f)), Vec2<F>(F(0.0f), F(g))),
+                              what + " sample");
+                        check(sample_lod(view, s, uv, F(g)), what + " sample_lod");
+                        if (::testing::Test::HasFatalFailure()) return;
+                    }
+                }
+            }
+        }
+    }
+    const int32_t ints[] = {INT32_MIN, -1, 0, 1, 8191, 8192, INT32_MAX};
+    for (int level : {-1000, -1, 0, 1, 13, 14, 1000})
+        for (int32_t x : ints)
+            for (int32_t y : ints)
+                check(fetch(view, level, simd::Int<N>(x), simd::Int<N>(y)), name + " fetch");
+}
+
 }  // namespace tessera::test
