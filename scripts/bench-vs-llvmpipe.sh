@@ -14,6 +14,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
+source scripts/lib/bench_build.sh
 
 quick=0
 contended=()
@@ -39,8 +40,7 @@ ensure_packages cmake make g++ libspng-dev libjpeg62-turbo-dev libtinygltf-dev n
 
 build=${BENCH_BUILD_DIR:-build/bench-llvmpipe}
 echo "== Building (Release) into $build ==" >&2
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DTESSERA_BUILD_TESTS=OFF \
-    -DTESSERA_BUILD_BENCHMARKS=ON >"$build.cmake.log" 2>&1 || { cat "$build.cmake.log" >&2; exit 1; }
+configure_bench_build "$build"
 cmake --build "$build" -j"$(jobs)" --target tessera-render tessera-bench-scene >/dev/null
 render=$build/tools/tessera-render/tessera-render
 scene_tool=$build/bench/scenes/tessera-bench-scene
