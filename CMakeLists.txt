@@ -84,7 +84,8 @@ find_path(ZLIB_INCLUDE_DIR NAMES zlib.h)
 if(SPNG_LIBRARY AND SPNG_INCLUDE_DIR AND JPEG_TURBO_LIBRARY AND JPEG_TURBO_INCLUDE_DIR AND
    ZLIB_LIBRARY AND ZLIB_INCLUDE_DIR)
   add_library(tessera_io STATIC src/io/files.cpp src/io/image_io.cpp src/io/png_codec.cpp
-              src/io/png_writer.cpp src/io/jpeg_codec.cpp)
+              src/io/png_writer.cpp src/io/deflate_encoder.cpp src/io/huffman_code.cpp
+              src/io/jpeg_codec.cpp)
   add_library(tessera::io ALIAS tessera_io)
   target_link_libraries(tessera_io PUBLIC tessera PRIVATE ${SPNG_LIBRARY} ${JPEG_TURBO_LIBRARY}
                         ${ZLIB_LIBRARY})

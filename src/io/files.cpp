@@ -262,6 +262,11 @@ void OutputFiles::discard(Output& o) {
 
 Status OutputFiles::stage(const std::string& path, std::span<const uint8_t> bytes,
                           const std::string& what) {
+    const std::span<const uint8_t> whole[1] = {bytes};
+    return stage(path, FilePieces(whole), what);
+}
+
+Status OutputFiles::stage(const std::string& path, FilePieces pieces, const std::string& what) {
     namespace fs = std::filesystem;
     Output o;
     o.path = path;
@@ -286,7 +291,8 @@ Status OutputFiles::stage(const std::string& path, std::span<const uint8_t> byte
         if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
             o.through = true;
             try {
-                o.through_bytes.assign(bytes.begin(), bytes.end());
+                for (const std::span<const uint8_t> piece : pieces)
+                    o.through_bytes.insert(o.through_bytes.end(), piece.begin(), piece.end());
             } catch (const std::bad_alloc&) {
                 return refused(ErrorCode::out_of_memory, "out of memory");
             }
@@ -353,12 +359,14 @@ Status OutputFiles::stage(const std::string& path, std::span<const uint8_t> byte
     // mkstemp makes the file 0600; give it the permissions a plain open() would have.
     if (::fchmod(fd.get(), mode) != 0)
         return fail("cannot set the permissions of " + in_quotes(temp), errno);
-    if (Status s =
-            write_all(fd.get(), bytes.data(), bytes.size(), "cannot write " + in_quotes(temp));
-        !s.ok()) {
-        fd.close();
-        discard(o);
-        return refused(ErrorCode::io_error, s.message());
+    for (const std::span<const uint8_t> piece : pieces) {
+        if (Status s =
+                write_all(fd.get(), piece.data(), piece.size(), "cannot write " + in_quotes(temp));
+            !s.ok()) {
+            fd.close();
+            discard(o);
+            return refused(ErrorCode::io_error, s.message());
+        }
     }
     if (::fsync(fd.get()) != 0) return fail("cannot flush " + in_quotes(temp), errno);
     if (fd.close() != 0) return fail("cannot close " + in_quotes(temp), errno);
@@ -425,8 +433,13 @@ Status OutputFiles::commit() {
 }
 
 Status write_file(const std::string& path, std::span<const uint8_t> bytes) {
+    const std::span<const uint8_t> whole[1] = {bytes};
+    return write_file(path, FilePieces(whole));
+}
+
+Status write_file(const std::string& path, FilePieces pieces) {
     OutputFiles out;
-    if (Status s = out.stage(path, bytes); !s.ok()) return s;
+    if (Status s = out.stage(path, pieces); !s.ok()) return s;
     return out.commit();
 }
 

@@ -1,8 +1,8 @@
 // The decoders and the encoder behind image_io.h, one file each, each wrapping a Debian library
 // made for hostile input: libspng for PNG (png_codec.cpp), libjpeg-turbo for JPEG
-// (jpeg_codec.cpp); PNG out is deflated by zlib over several threads (png_writer.cpp). Each decodes
-// into a ColorImage that it allocates itself and fills in full, or refuses the data: no pixel of a
-// returned image is left undefined.
+// (jpeg_codec.cpp); PNG out is deflated over several threads (png_writer.cpp), by Tessera's own
+// encoder (deflate_encoder.h) or zlib. Each decodes into a ColorImage that it allocates itself and
+// fills in full, or refuses the data: no pixel of a returned image is left undefined.
 #pragma once
 
 #include <cstddef>
@@ -28,8 +28,8 @@ Result<ColorImage> decode_jpeg(const uint8_t* data, size_t size, const std::stri
 Result<ImageSize> png_size(const uint8_t* data, size_t size, const std::string& name);
 Result<ImageSize> jpeg_size(const uint8_t* data, size_t size, const std::string& name);
 
-// png_writer.cpp: zlib, in parallel.
-Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options);
+// png_writer.cpp: in parallel.
+Result<EncodedPng> encode_png(const ColorImage& image, const PngOptions& options);
 
 // 'name', for messages.
 inline std::string in_quotes(const std::string& name) { return "'" + name + "'"; }

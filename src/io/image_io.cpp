@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <new>
 
 #include "image_codecs.h"
 
@@ -71,18 +72,37 @@ Result<ColorImage> load_image(const std::string& path) {
     return load_image_from_memory(bytes->data(), bytes->size(), path);
 }
 
-Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options) {
+Result<EncodedPng> encode_png_pieces(const ColorImage& image, const PngOptions& options) {
     if (image.empty()) return {ErrorCode::invalid_argument, "cannot encode an empty image as PNG"};
     return detail::encode_png(image, options);
 }
 
+Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options) {
+    Result<EncodedPng> png = encode_png_pieces(image, options);
+    if (!png.ok()) return png.status();
+    return png->join();
+}
+
+Result<std::vector<uint8_t>> EncodedPng::join() const {
+    try {
+        std::vector<uint8_t> bytes;
+        bytes.reserve(size_);
+        for (const std::span<const uint8_t> piece : pieces_)
+            bytes.insert(bytes.end(), piece.begin(), piece.end());
+        return bytes;
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory,
+                "cannot join a PNG's " + std::to_string(size_) + " bytes: out of memory"};
+    }
+}
+
 Status save_png(const ColorImage& image, const std::string& path, const PngOptions& options) {
     if (path.empty()) return {ErrorCode::invalid_argument, "cannot save a PNG to an empty path"};
-    Result<std::vector<uint8_t>> png = encode_png(image, options);
+    Result<EncodedPng> png = encode_png_pieces(image, options);
     if (!png.ok())
         return {png.status().code(),
                 "cannot save " + in_quotes(path) + ": " + png.status().message()};
-    return write_file(path, *png);
+    return write_file(path, png->pieces());
 }
 
 }  // namespace tessera::io

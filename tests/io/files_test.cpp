@@ -177,11 +177,27 @@ TEST(OutputFiles, FifoIsWrittenThroughToItsReader) {
         return text;
     });
     opened.get_future().wait();
-    ASSERT_TRUE(io::write_file(fifo, bytes_of("through the pipe")).ok());
+    // In pieces, as PNGs are staged: joined on the way through.
+    const std::string through = "through", none, rest = " the pipe";
+    const std::span<const uint8_t> pieces[] = {bytes_of(through), bytes_of(none), bytes_of(rest)};
+    ASSERT_TRUE(io::write_file(fifo, io::FilePieces(pieces)).ok());
     EXPECT_EQ(got.get(), "through the pipe");
     struct stat st;
     ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
     EXPECT_TRUE(S_ISFIFO(st.st_mode));
+}
+
+TEST(OutputFiles, PiecesAreWrittenInOrderAsOneFile) {
+    const fs::path dir = scratch_dir();
+    std::string big(300000, 'x');
+    for (size_t i = 0; i < big.size(); ++i) big[i] = char('a' + i % 26);
+    const std::string head = "head ", none, tail = " tail";
+    const std::span<const uint8_t> pieces[] = {bytes_of(head), bytes_of(none), bytes_of(big),
+                                               bytes_of(tail)};
+    ASSERT_TRUE(io::write_file(dir / "pieces.bin", io::FilePieces(pieces)).ok());
+    EXPECT_EQ(read_text(dir / "pieces.bin"), "head " + big + " tail");
+    ASSERT_TRUE(io::write_file(dir / "none.bin", io::FilePieces()).ok());
+    EXPECT_EQ(read_text(dir / "none.bin"), "");
 }
 
 TEST(OutputFiles, SymbolicLinkIsFollowedAndKept) {

@@ -168,6 +168,24 @@ TEST(PngWriter, HigherLevelsAreNotLarger) {
     }
 }
 
+TEST(PngWriter, PiecesAreTheFileInOrder) {
+    const ColorImage frame = test_frame(700, 900, 5);  // several strips at every level
+    for (int level : {0, 1, 6}) {
+        io::PngOptions options;
+        options.level = level;
+        const std::vector<uint8_t> joined = io::encode_png(frame, options).value();
+        const io::EncodedPng png = io::encode_png_pieces(frame, options).value();
+        std::vector<uint8_t> concatenated;
+        for (const std::span<const uint8_t> piece : png.pieces())
+            concatenated.insert(concatenated.end(), piece.begin(), piece.end());
+        EXPECT_EQ(png.size(), joined.size());
+        EXPECT_TRUE(concatenated == joined) << "level " << level;
+        // Signature and IHDR, then each strip's data between framing pieces, then IEND.
+        EXPECT_GT(png.pieces().size(), 4u) << "level " << level;
+        EXPECT_TRUE(same_pixels(decode_independently(concatenated), frame));
+    }
+}
+
 TEST(PngWriter, LevelsOutsideZeroToNineAreRefused) {
     const ColorImage frame = test_frame(4, 4, 1);
     for (int level : {-1, 10, 100}) {

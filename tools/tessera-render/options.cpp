@@ -264,7 +264,7 @@ constexpr const char* kHelp =
     "  --size WxH               output size in pixels (default 1920x1080)\n"
     "  --out FILE.png           write the last frame as a PNG (default: no file)\n"
     "  --png-level N            PNG compression, 0 (none, fastest) to 9 (smallest);\n"
-    "                           default 1, the fastest that compresses\n"
+    "                           default 1, the fastest that compresses (2-9: zlib's)\n"
     "  --eye x,y,z              camera position (default: the glTF camera, else the\n"
     "                           automatic camera framing the scene)\n"
     "  --target x,y,z           point looked at (default: the scene's centre)\n"

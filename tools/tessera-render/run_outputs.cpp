@@ -22,9 +22,9 @@ Status RunOutputs::stage_png(const Options& o, const std::string& path, const Co
     io::PngOptions png_options;
     png_options.level = o.png_level;
     png_options.threads = o.threads;  // 0: the machine's, as for drawing
-    Result<std::vector<uint8_t>> png = io::encode_png(image, png_options);
+    Result<io::EncodedPng> png = io::encode_png_pieces(image, png_options);
     if (!png.ok()) return {png.status().code(), "--out '" + path + "': " + png.status().message()};
-    if (Status s = files_.stage(path, *png, "--out"); !s.ok()) return s;
+    if (Status s = files_.stage(path, png->pieces(), "--out"); !s.ok()) return s;
     written_.push_back(path);
     return Status::success();
 }

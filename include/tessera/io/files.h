@@ -16,6 +16,10 @@
 
 namespace tessera::io {
 
+// A file's bytes given in pieces, in order (the parts an encoder made on separate threads, say),
+// written one after another without being joined first.
+using FilePieces = std::span<const std::span<const uint8_t>>;
+
 // Largest file read_file reads: 2 GiB.
 inline constexpr uint64_t kMaxReadBytes = (uint64_t(1) << 31) - 1;
 
@@ -55,6 +59,7 @@ class OutputFiles {
     // are written through (two outputs to /dev/null).
     Status stage(const std::string& path, std::span<const uint8_t> bytes,
                  const std::string& what = "");
+    Status stage(const std::string& path, FilePieces pieces, const std::string& what = "");
 
     // invalid_argument when `input` (a file the run has read) is the same file as a staged
     // output: writing it would destroy the run's own input. `what` names the input.
@@ -86,5 +91,6 @@ class OutputFiles {
 
 // Writes `bytes` as the file `path`, whole or not at all: OutputFiles with one file.
 Status write_file(const std::string& path, std::span<const uint8_t> bytes);
+Status write_file(const std::string& path, FilePieces pieces);
 
 }  // namespace tessera::io

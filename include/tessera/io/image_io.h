@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -44,11 +45,33 @@ Result<ImageSize> read_image_size(const void* data, size_t size, const std::stri
 // loaders read); nullptr otherwise.
 const char* image_mime_type(std::span<const uint8_t> bytes);
 
-// How PNGs are written. The default level is 1 (zlib's fastest that compresses): the demo frame
-// in a third of level 6's time for a file 14% larger (docs/performance.md, "PNG writing").
+// How PNGs are written. The default level is 1, Tessera's own deflate encoder made for pixel
+// rows: the demo frame in an eighth of zlib level 6's time for a file 18% larger
+// (docs/performance.md, "PNG writing").
 struct PngOptions {
-    int level = 1;    // zlib's 0 (stored) to 9 (smallest)
+    int level = 1;    // 0 (stored), 1 (Tessera's encoder), 2-9 (zlib's levels; 9 smallest)
     int threads = 0;  // deflating in parallel; 0: the machine's hardware threads, at most 8
+};
+
+namespace detail {
+struct EncodedPngBuilder;
+}
+
+// A PNG as the encoder made it: the file's bytes in pieces, in order (the strips deflated on
+// separate threads, and the chunk framing between them), which OutputFiles::stage and
+// write_file write as they are, without the copy that joining them costs.
+class EncodedPng {
+  public:
+    FilePieces pieces() const { return pieces_; }
+    size_t size() const { return size_; }
+    // The whole file in one buffer; out_of_memory.
+    Result<std::vector<uint8_t>> join() const;
+
+  private:
+    friend struct detail::EncodedPngBuilder;
+    std::vector<std::unique_ptr<uint8_t[]>> buffers_;  // what the pieces point into
+    std::vector<std::span<const uint8_t>> pieces_;
+    size_t size_ = 0;
 };
 
 // Writes `image` as an RGBA8 PNG, whole or not at all, as write_file does (files.h: where it
@@ -58,5 +81,8 @@ Status save_png(const ColorImage& image, const std::string& path, const PngOptio
 // The bytes of an RGBA8 PNG of `image`; the same bytes for every thread count.
 // invalid_argument for an empty image or a level outside 0-9.
 Result<std::vector<uint8_t>> encode_png(const ColorImage& image, const PngOptions& options = {});
+
+// The same bytes as encode_png, in pieces.
+Result<EncodedPng> encode_png_pieces(const ColorImage& image, const PngOptions& options = {});
 
 }  // namespace tessera::io
