@@ -1,5 +1,5 @@
-# The fuzz targets: the scene loaders (glTF, OBJ/MTL), the image loader and the pipeline (fast
-# against reference).
+# The fuzz targets: the scene loaders (glTF, OBJ/MTL), the image loader, the PNG writer's deflate
+# encoder and the pipeline (fast against reference).
 #
 # Every build replays the committed inputs: each target is also linked with replay_main.cpp as
 # replay_<target>, and the test suite runs it on fuzz/corpus/<target>/ and on every file of
@@ -16,6 +16,9 @@ if(TESSERA_HAVE_IO)
   list(APPEND TESSERA_FUZZ_TARGETS fuzz_image)
   set(TESSERA_FUZZ_LIBS_fuzz_image tessera_io)
   set(TESSERA_FUZZ_VARIANTS_fuzz_image 1000)
+  list(APPEND TESSERA_FUZZ_TARGETS fuzz_deflate)
+  set(TESSERA_FUZZ_LIBS_fuzz_deflate tessera_io ${ZLIB_LIBRARY})
+  set(TESSERA_FUZZ_VARIANTS_fuzz_deflate 3000)
 endif()
 if(TARGET tessera_scene_render)
   list(APPEND TESSERA_FUZZ_TARGETS fuzz_gltf fuzz_obj)
@@ -62,13 +65,16 @@ foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
   set(libs ${TESSERA_FUZZ_LIBS_${name}} tessera_native)  # shaders on the build machine's lanes
   add_executable(replay_${name} ${name}.cpp replay_main.cpp)
   target_link_libraries(replay_${name} PRIVATE ${libs})
-  target_include_directories(replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fdp_dir})
+  # src/ for fuzz_deflate, which drives an encoder inside tessera_io.
+  target_include_directories(replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fdp_dir}
+                             ${PROJECT_SOURCE_DIR}/src ${ZLIB_INCLUDE_DIR})
   target_compile_options(replay_${name} PRIVATE ${TESSERA_WARNINGS})
 
   if(TESSERA_BUILD_FUZZERS)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE ${libs})
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                               ${PROJECT_SOURCE_DIR}/src ${ZLIB_INCLUDE_DIR})
     target_compile_options(${name} PRIVATE ${TESSERA_FUZZ_FLAGS} ${TESSERA_WARNINGS})
     target_link_options(${name} PRIVATE ${TESSERA_FUZZ_FLAGS})
   endif()

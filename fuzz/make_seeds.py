@@ -327,7 +327,33 @@ def pipeline_seeds():
     put("fuzz_pipeline", "ones_256", b"\xff" * 256)
 
 
+# ----------------------------------------------------------------------------------------------
+# Deflate: four header bytes (row length - 1, little-endian; two cuts out of 255), then data:
+# rows as the PNG writer filters them, runs, repeats far apart, noise.
+
+
+def deflate_seeds():
+    rng = random.Random(7)
+
+    def header(line, cut1, cut2):
+        return bytes([(line - 1) & 255, (line - 1) >> 8, cut1, cut2])
+
+    rows = bytearray()
+    for y in range(12):
+        rows.append(1 + y % 2)
+        for x in range(40):
+            pixel = bytes(rng.randrange(4) for _ in range(4)) if rng.random() < 0.5 else rows[-4:]
+            rows += pixel if len(pixel) == 4 else bytes(4)
+    put("fuzz_deflate", "png_rows_161", header(161, 85, 170) + bytes(rows))
+    put("fuzz_deflate", "zeros_3000", header(7681, 100, 200) + bytes(3000))
+    block = bytes(rng.randrange(256) for _ in range(300))
+    put("fuzz_deflate", "repeats_far", header(301, 128, 255) + block + bytes(500) + block * 3)
+    put("fuzz_deflate", "noise_700", header(13, 0, 128) + bytes(rng.randrange(256) for _ in range(700)))
+    put("fuzz_deflate", "tiny", header(1, 255, 0) + b"ab")
+
+
 if __name__ == "__main__":
+    deflate_seeds()
     image_seeds()
     gltf_seeds()
     obj_seeds()

@@ -9,7 +9,7 @@
 # and seeded variants of them instead (fuzz/CMakeLists.txt, label "fuzz").
 #
 # Usage: scripts/fuzz.sh [--merge] [seconds-per-target (default 60)] [target...]
-#   targets: fuzz_gltf fuzz_obj fuzz_image fuzz_pipeline (default: all of them)
+#   targets: fuzz_gltf fuzz_obj fuzz_image fuzz_deflate fuzz_pipeline (default: all of them)
 #   --merge: afterwards, add the new inputs that reach new code to fuzz/corpus/<target>/
 #            (minimised by libFuzzer's -merge=1); without it the repository is not touched.
 # Up to $FUZZ_PARALLEL targets (default: the number of cores, at most 2) run at a time. The
@@ -31,7 +31,7 @@ if [[ "${1:-}" =~ ^[0-9]+$ ]]; then
     seconds=$1
     shift
 fi
-all_targets=(fuzz_gltf fuzz_obj fuzz_image fuzz_pipeline)
+all_targets=(fuzz_gltf fuzz_obj fuzz_image fuzz_deflate fuzz_pipeline)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 for t in "${targets[@]}"; do
