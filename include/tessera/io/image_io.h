@@ -46,7 +46,7 @@ Result<ImageSize> read_image_size(const void* data, size_t size, const std::stri
 const char* image_mime_type(std::span<const uint8_t> bytes);
 
 // How PNGs are written. The default level is 1, Tessera's own deflate encoder made for pixel
-// rows: the demo frame in an eighth of zlib level 6's time for a file 18% larger
+// rows: the demo frame in a seventh of zlib level 6's time for a file 18% larger
 // (docs/performance.md, "PNG writing").
 struct PngOptions {
     int level = 1;    // 0 (stored), 1 (Tessera's encoder), 2-9 (zlib's levels; 9 smallest)
