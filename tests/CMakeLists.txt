@@ -102,6 +102,8 @@ if(TARGET tessera-render AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
 endif()
 
 if(TARGET test_tools)
+  # The tools' operator new, tested here as the tools use it (large_page_new_test.cpp).
+  target_link_libraries(test_tools PRIVATE tessera_large_page_new)
   target_compile_definitions(test_tools PRIVATE TESSERA_RENDER_PATH="$<TARGET_FILE:tessera-render>")
   add_dependencies(test_tools tessera-render)
 endif()

@@ -5,13 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <fstream>
 #include <numeric>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "image/process_mappings.h"
 #include "tessera/image.h"
 #include "tessera/large_page_allocator.h"
 
@@ -20,33 +19,9 @@ namespace {
 
 using detail::LargePageAllocator;
 using Bytes = std::vector<uint8_t, LargePageAllocator<uint8_t>>;
+using test::Mapping;
+using test::mapping_of;
 constexpr uintptr_t kLargePage = uintptr_t(2) << 20;
-
-struct Mapping {
-    uintptr_t begin = 0, end = 0;
-    std::string flags;  // VmFlags
-};
-
-// The mapping of /proc/self/smaps that holds `address`, if any.
-std::optional<Mapping> mapping_of(const void* address) {
-    std::ifstream smaps("/proc/self/smaps");
-    const uintptr_t a = reinterpret_cast<uintptr_t>(address);
-    std::optional<Mapping> found;
-    for (std::string line; std::getline(smaps, line);) {
-        unsigned long long lo = 0, hi = 0;
-        char dash = 0;
-        std::istringstream head(line);
-        if (line.find(':') > line.find(' ') && (head >> std::hex >> lo >> dash >> hi) &&
-            dash == '-') {
-            if (found && !found->flags.empty()) return found;
-            found.reset();
-            if (a >= lo && a < hi) found = Mapping{uintptr_t(lo), uintptr_t(hi), ""};
-        } else if (found && line.rfind("VmFlags:", 0) == 0) {
-            found->flags = line.substr(8) + " ";
-        }
-    }
-    return found;
-}
 
 TEST(LargePageAllocator, BuffersOfEverySizeHoldWhatIsWrittenThroughCopiesMovesAndGrowth) {
     for (size_t n : {size_t(1), size_t(4095), detail::kLargeBufferBytes - 1,

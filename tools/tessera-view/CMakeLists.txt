@@ -18,6 +18,6 @@ if(NOT SDL2_FOUND OR NOT TARGET SDL2::SDL2)
 endif()
 
 add_executable(tessera-view main.cpp viewer.cpp)
-target_link_libraries(tessera-view PRIVATE tessera_view_core SDL2::SDL2)
+target_link_libraries(tessera-view PRIVATE tessera_view_core tessera_large_page_new SDL2::SDL2)
 target_compile_options(tessera-view PRIVATE ${TESSERA_WARNINGS})
 install(TARGETS tessera-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
