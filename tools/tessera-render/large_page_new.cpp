@@ -27,12 +27,12 @@ using tessera::detail::kLargeBufferBytes;
 
 // A large block starts a little way into its mapping, which allocate_large_buffer aligns to
 // 2 MiB, after a header saying so: by a multiple of 64 bytes under 64 KiB that changes from one
-// block to the next, since blocks that all start at the same offset from 2 MiB fall into the
-// same cache sets and evict each other when a loop walks several of them (the scene's vertex
-// arrays: a frame 18% slower with every block at 64 bytes in). A pointer that is not that far
-// past a 2 MiB boundary came from malloc; one that is, and whose header (the 16 bytes before
-// it, which for a malloc'd block are its chunk's own header, so reading them is safe) holds its
-// address mixed with kMagic, came from here.
+// block to the next, so that blocks a loop walks together (a mesh's vertex arrays) do not all
+// start in the same cache sets. (A precaution: on the scenes measured it made no difference
+// that could be told from noise.) A pointer that is not that far past a 2 MiB boundary came
+// from malloc; one that is, and whose header (the 16 bytes before it, which for a malloc'd block
+// are its chunk's own header, so reading them is safe) holds its address mixed with kMagic, came
+// from here.
 constexpr uintptr_t kMaxOffset = 64 * 1024;
 constexpr uint64_t kMagic = 0x7e55e7a1a29e5b1dULL;
 
