@@ -92,6 +92,7 @@ class ColorImage {
     TextureView as_texture() const;
 
   private:
+    friend class Texture;  // Texture::from_image(ColorImage&&) takes pixels_ over
     size_t plane_size() const { return size_t(width_) * size_t(height_); }
 
     int width_ = 0, height_ = 0, samples_ = 1;

@@ -87,6 +87,10 @@ class Texture {
     static Result<Texture> create(TextureFormat format, int width, int height, const void* texels,
                                   bool build_mips);
     static Result<Texture> from_image(const ColorImage& image, bool build_mips);
+    // The same texture, with the image's pixels taken over as level 0 instead of copied (a
+    // 4096x4096 image: 64 MB neither copied nor touched again); `image` is left empty. A
+    // multisampled image is copied (its sample plane 0), as by the overload above.
+    static Result<Texture> from_image(ColorImage&& image, bool build_mips);
     static Result<Texture> from_depth(const DepthImage& image, bool build_mips);
     // A float colour target's sample plane 0, in its format (R32F, RGBA16F or RGBA32F).
     static Result<Texture> from_image(const FloatImage& image, bool build_mips);
@@ -111,6 +115,11 @@ class Texture {
         int width, height;
         // texel_bytes(format) / 4 words a texel
         std::vector<uint32_t, detail::LargePageAllocator<uint32_t>> texels;
+        // Or, for an RGBA8 level 0 taken over from a ColorImage, its pixels.
+        std::vector<Rgba8, detail::LargePageAllocator<Rgba8>> pixels;
+        const void* data() const {
+            return pixels.empty() ? static_cast<const void*>(texels.data()) : pixels.data();
+        }
     };
     TextureFormat format_ = TextureFormat::rgba8;
     std::vector<Level> levels_;

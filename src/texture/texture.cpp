@@ -5,6 +5,7 @@
 #include <cstring>
 #include <new>
 #include <string>
+#include <utility>
 
 #include "pipeline/work_in_flight.h"
 #include "tessera/math/half.h"
@@ -233,7 +234,7 @@ Result<Texture> Texture::create(TextureFormat format, int width, int height, con
     Texture texture;
     texture.format_ = format;
     try {
-        Level level{width, height, {}};
+        Level level{width, height, {}, {}};
         level.texels.resize(level_words(format, width, height));
         std::memcpy(level.texels.data(), texels, level.texels.size() * sizeof(uint32_t));
         texture.levels_.push_back(std::move(level));
@@ -268,6 +269,30 @@ Result<Texture> Texture::from_image(const FloatImage& image, bool build_mips) {
                   build_mips);
 }
 
+Result<Texture> Texture::from_image(ColorImage&& image, bool build_mips) {
+    if (image.empty() || image.samples() != 1) return from_image(std::as_const(image), build_mips);
+    detail::wait_for_work_in_flight();  // no draw is writing the image as a target any more
+    Texture texture;
+    texture.format_ = TextureFormat::rgba8;
+    try {
+        texture.levels_.push_back(Level{image.width(), image.height(), {}, {}});
+    } catch (const std::bad_alloc&) {
+        return {ErrorCode::out_of_memory, "cannot make a texture from a colour image"};
+    }
+    const int width = image.width(), height = image.height();
+    texture.levels_[0].pixels = std::move(image.pixels_);
+    image.pixels_.clear();
+    image.width_ = image.height_ = 0;
+    if (build_mips) {
+        texture.build_mips();
+        if (texture.level_count() != mip_count(width, height)) {
+            return {ErrorCode::out_of_memory,
+                    "cannot allocate the mip chain of a " + size_text(width, height) + " texture"};
+        }
+    }
+    return texture;
+}
+
 Result<Texture> Texture::from_depth(const DepthImage& image, bool build_mips) {
     if (image.empty()) {
         return {ErrorCode::invalid_argument, "cannot make a texture from an empty depth image"};
@@ -281,7 +306,7 @@ TextureView Texture::view() const {
     view.format = format_;
     view.level_count = std::min(int(levels_.size()), kMaxMipLevels);
     for (int i = 0; i < view.level_count; ++i) {
-        view.levels[i] = {levels_[i].width, levels_[i].height, levels_[i].texels.data()};
+        view.levels[i] = {levels_[i].width, levels_[i].height, levels_[i].data()};
     }
     return view;
 }
@@ -297,10 +322,12 @@ void Texture::build_mips() {
         std::vector<Level> mips;
         mips.reserve(size_t(count - 1));
         int w = levels_[0].width, h = levels_[0].height;
-        const uint32_t* src = levels_[0].texels.data();
+        // Level 0's words: an adopted image's Rgba8 pixels are read as the words they are in
+        // memory, as the samplers read every RGBA8 level.
+        const uint32_t* src = static_cast<const uint32_t*>(levels_[0].data());
         while (w > 1 || h > 1) {
             const int dw = std::max(1, w / 2), dh = std::max(1, h / 2);
-            Level level{dw, dh, decltype(Level::texels)(level_words(format_, dw, dh))};
+            Level level{dw, dh, decltype(Level::texels)(level_words(format_, dw, dh)), {}};
             downsample(format_, w, h, src, dw, dh, level.texels.data());
             mips.push_back(std::move(level));
             src = mips.back().texels.data();

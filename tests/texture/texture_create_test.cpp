@@ -1,6 +1,7 @@
 // Texture creation, argument checks and the mip chain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <utility>
@@ -120,6 +121,52 @@ TEST(TextureCreate, FromImageAndDepth) {
     EXPECT_EQ(d->level_count(), 1);
     for (int y = 0; y < 2; ++y)
         for (int x = 0; x < 4; ++x) EXPECT_EQ(texel_r32f(d->view(), 0, x, y), depth->at(x, y));
+}
+
+// A texture that takes an image over is the texture that copies it, level for level and texel
+// for texel, without the copy: level 0 is the image's own storage, and the image is left empty.
+TEST(TextureCreate, FromAnImageTakenOverIsTheCopiedTexture) {
+    std::mt19937 rng(41);
+    for (const auto& [w, h] : {std::pair{37, 23}, std::pair{64, 64}, std::pair{1, 9}}) {
+        ColorImage image = ColorImage::create(w, h).value();
+        const std::vector<Rgba8> texels = random_rgba8(rng, w * h);
+        std::copy(texels.begin(), texels.end(), image.pixels().begin());
+        const Texture copied = Texture::from_image(image, true).value();
+        const Rgba8* storage = image.pixels().data();
+        const Texture taken = Texture::from_image(std::move(image), true).value();
+        EXPECT_TRUE(image.empty());
+        EXPECT_EQ(image.width(), 0);
+        EXPECT_EQ(taken.view().levels[0].texels, static_cast<const void*>(storage)) << "copied";
+        ASSERT_EQ(level_sizes(taken), level_sizes(copied));
+        const TextureView a = taken.view(), b = copied.view();
+        for (int l = 0; l < taken.level_count(); ++l)
+            EXPECT_EQ(0, std::memcmp(a.levels[l].texels, b.levels[l].texels,
+                                     4 * size_t(a.levels[l].width) * size_t(a.levels[l].height)))
+                << w << "x" << h << " level " << l;
+        // Copies and moves of the texture keep their texels.
+        Texture again = taken;
+        EXPECT_EQ(0, std::memcmp(again.view().levels[0].texels, texels.data(), 4 * texels.size()));
+        const Texture moved = std::move(again);
+        EXPECT_EQ(texel_rgba8(moved.view(), 0, w - 1, h - 1), texels.back());
+        // Rebuilding the chain from the taken-over level gives the same chain.
+        Texture rebuilt = taken;
+        rebuilt.build_mips();
+        ASSERT_EQ(level_sizes(rebuilt), level_sizes(copied));
+        const int last = rebuilt.level_count() - 1;
+        EXPECT_EQ(texel_rgba8(rebuilt.view(), last, 0, 0), texel_rgba8(b, last, 0, 0));
+    }
+}
+
+TEST(TextureCreate, AMultisampledOrEmptyImageIsNotTakenOver) {
+    ColorImage msaa = ColorImage::create(4, 4, 4).value();
+    msaa.clear(Rgba8{1, 2, 3, 4});
+    const Texture t = Texture::from_image(std::move(msaa), false).value();
+    EXPECT_FALSE(msaa.empty()) << "a multisampled image is copied, not taken";
+    EXPECT_EQ(texel_rgba8(t.view(), 0, 3, 3), (Rgba8{1, 2, 3, 4}));
+    ColorImage empty;
+    const Result<Texture> none = Texture::from_image(std::move(empty), false);
+    ASSERT_FALSE(none.ok());
+    EXPECT_EQ(none.status().code(), ErrorCode::invalid_argument);
 }
 
 TEST(TextureCreate, DefaultTextureHasAnEmptyView) {

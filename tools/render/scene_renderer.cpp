@@ -65,6 +65,17 @@ const char* shading_name(Shading s) {
 
 Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
                                             const RenderSettings& settings) {
+    return build(scene, nullptr, settings);
+}
+
+Result<SceneRenderer> SceneRenderer::create_taking_images(scene::Scene& scene,
+                                                          const RenderSettings& settings) {
+    return build(scene, &scene, settings);
+}
+
+Result<SceneRenderer> SceneRenderer::build(const scene::Scene& scene,
+                                           scene::Scene* take_images_from,
+                                           const RenderSettings& settings) {
     if (Status s = check_settings(settings); !s.ok()) return s;
     if (Status s = check_memory(scene, settings); !s.ok()) return s;
     SceneRenderer r;
@@ -77,7 +88,10 @@ Result<SceneRenderer> SceneRenderer::create(const scene::Scene& scene,
         std::vector<std::optional<Result<Texture>>> textures(scene.images.size());
         scene::parallel_for(textures.size(), settings.threads, [&](size_t i) {
             try {
-                textures[i] = Texture::from_image(scene.images[i].pixels, true);
+                textures[i] =
+                    take_images_from
+                        ? Texture::from_image(std::move(take_images_from->images[i].pixels), true)
+                        : Texture::from_image(scene.images[i].pixels, true);
             } catch (const std::bad_alloc&) {
                 textures[i].reset();
             }

@@ -52,6 +52,11 @@ class SceneRenderer {
     // The scene must pass scene::validate. Errors: invalid_argument for settings the contract
     // rejects (sizes, zero light direction, camera errors), out_of_memory.
     static Result<SceneRenderer> create(const scene::Scene& scene, const RenderSettings& settings);
+    // As create, but the textures take the scene's decoded images over instead of copying them
+    // (Texture::from_image(ColorImage&&)), leaving those images empty: for a scene that is not
+    // drawn or saved again (tessera-render, once it has staged --save-scene).
+    static Result<SceneRenderer> create_taking_images(scene::Scene& scene,
+                                                      const RenderSettings& settings);
 
     // pipeline == nullptr draws with the reference pipeline. A frame is the shadow pass (lit
     // shading with a shadow map only) and then the main pass.
@@ -99,6 +104,9 @@ class SceneRenderer {
     const RenderSettings& settings() const { return settings_; }
 
   private:
+    // create and create_taking_images: `take_images_from` is the scene itself, or nullptr.
+    static Result<SceneRenderer> build(const scene::Scene& scene, scene::Scene* take_images_from,
+                                       const RenderSettings& settings);
     // With the fast pipeline, records the draw (Pipeline::submit); finish_pass runs the pass's
     // draws together, and returns their stats (or `recorded`'s error) summed. `shader` is
     // already placed for the batch's instances (placed_for).

@@ -136,7 +136,7 @@ int run(const cli::Options& o) {
 
     Result<render::SceneRenderer> renderer = [&] {
         const cli::SlowStepNotice notice("preparing the scene for drawing");
-        return render::SceneRenderer::create(*scene, o.render);
+        return render::SceneRenderer::create_taking_images(*scene, o.render);
     }();
     // The renderer knows sizes, not files: the message says which scene does not fit.
     if (!renderer.ok()) return fail(cli::scene_error_message(o, renderer.status(), false));
