@@ -2,6 +2,7 @@
 // of its images and the first error reported are the same for every thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -65,6 +66,36 @@ TEST(ParallelImages, TheFirstBadImageIsReportedForEveryThreadCount) {
         ASSERT_FALSE(scene.ok());
         EXPECT_NE(scene.status().message().find("image 2"), std::string::npos)
             << threads << " threads: " << scene.status().message();
+    }
+}
+
+// Without keep_encoded_images the pixels are the same and the files' bytes are not kept; with
+// it (the default) each image keeps its file's bytes, a PNG that decodes to its pixels.
+TEST(ParallelImages, TheFilesBytesAreKeptOnlyWhenAskedFor) {
+    const fs::path dir = gltf_test::scratch_dir();
+    const fs::path gltf = scene_test::write_eight_images_scene(dir, {});
+    write_distinct_images(dir);
+    LoadOptions options;
+    const Result<Scene> kept = load_gltf(gltf.string(), options);
+    options.keep_encoded_images = false;
+    const Result<Scene> dropped = load_gltf(gltf.string(), options);
+    ASSERT_TRUE(kept.ok()) << kept.status().message();
+    ASSERT_TRUE(dropped.ok()) << dropped.status().message();
+    ASSERT_EQ(kept->images.size(), dropped->images.size());
+    for (size_t i = 0; i < kept->images.size(); ++i) {
+        const SceneImage &a = kept->images[i], &b = dropped->images[i];
+        EXPECT_TRUE(b.encoded.empty()) << i;
+        EXPECT_EQ(a.mime_type, b.mime_type) << i;
+        ASSERT_EQ(a.pixels.width(), b.pixels.width()) << i;
+        EXPECT_TRUE(std::equal(a.pixels.pixels().begin(), a.pixels.pixels().end(),
+                               b.pixels.pixels().begin()))
+            << i;
+        const Result<ColorImage> decoded =
+            io::load_image_from_memory(a.encoded.data(), a.encoded.size(), "kept");
+        ASSERT_TRUE(decoded.ok()) << i;
+        EXPECT_TRUE(std::equal(a.pixels.pixels().begin(), a.pixels.pixels().end(),
+                               decoded->pixels().begin()))
+            << i;
     }
 }
 

@@ -150,13 +150,15 @@ std::optional<Wrap> wrap_mode(int gl_wrap) {
 class SceneBuilder {
   public:
     SceneBuilder(const std::string& path, const std::string& base_dir, const tinygltf::Model& model,
-                 const ImageStash& stash, MemoryBudget& budget, int threads, Scene& scene)
+                 const ImageStash& stash, MemoryBudget& budget, const LoadOptions& options,
+                 Scene& scene)
         : path_(path),
           base_dir_(base_dir),
           model_(model),
           stash_(stash),
           budget_(budget),
-          threads_(threads),
+          threads_(options.threads),
+          keep_encoded_images_(options.keep_encoded_images),
           scene_(scene) {}
 
     Status build() {
@@ -571,7 +573,7 @@ class SceneBuilder {
         if (!pixels.ok()) return with_path(pixels.status());
         SceneImage out;
         out.pixels = std::move(*pixels);
-        out.encoded.assign(bytes->begin(), bytes->end());
+        if (keep_encoded_images_) out.encoded.assign(bytes->begin(), bytes->end());
         out.mime_type = mime;
         out.name = name;
         return out;
@@ -583,6 +585,7 @@ class SceneBuilder {
     const ImageStash& stash_;
     MemoryBudget& budget_;
     int threads_;
+    bool keep_encoded_images_;
     Scene& scene_;
 };
 
@@ -676,8 +679,7 @@ Result<Scene> load_gltf_file(const std::string& path, const LoadOptions& options
         return s;
     file->clear();
     file->shrink_to_fit();
-    if (Status s =
-            SceneBuilder(path, base_dir, model, stash, budget, options.threads, scene).build();
+    if (Status s = SceneBuilder(path, base_dir, model, stash, budget, options, scene).build();
         !s.ok())
         return s;
     return scene;

@@ -105,7 +105,8 @@ class ObjLoader {
     ObjLoader(const std::string& path, const LoadOptions& options)
         : path_(path),
           folder_(path, options.allow_outside_paths),
-          budget_(options.memory_budget_bytes) {}
+          budget_(options.memory_budget_bytes),
+          keep_encoded_images_(options.keep_encoded_images) {}
 
     Result<Scene> load() {
         std::string reason;
@@ -459,7 +460,7 @@ class ObjLoader {
         SceneImage image;
         image.pixels = std::move(*pixels);
         image.mime_type = io::image_mime_type(*bytes);  // load_image reads nothing else
-        image.encoded = std::move(*bytes);
+        if (keep_encoded_images_) image.encoded = std::move(*bytes);
         image.name = name;
         const int index = int(scene_.images.size());
         scene_.images.push_back(std::move(image));
@@ -470,6 +471,7 @@ class ObjLoader {
     std::string path_;
     ResourceFolder folder_;
     MemoryBudget budget_;
+    bool keep_encoded_images_;
     fs::path obj_dir_;
     Scene scene_;
     std::map<std::string, int> image_of_;

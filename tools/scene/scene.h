@@ -18,7 +18,7 @@ namespace tessera::scene {
 // A texture image: decoded pixels for drawing, and the file it came from for --save-scene.
 struct SceneImage {
     ColorImage pixels;
-    std::vector<uint8_t> encoded;  // the PNG or JPEG file's bytes
+    std::vector<uint8_t> encoded;  // the PNG or JPEG file's bytes; empty unless kept (LoadOptions)
     std::string mime_type;         // "image/png" or "image/jpeg"
     std::string name;
 };

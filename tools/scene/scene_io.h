@@ -23,6 +23,11 @@ struct LoadOptions {
     // Threads that decode a glTF's images, one image each at a time; 0: the machine's hardware
     // threads. The scene is the same for every count.
     int threads = 0;
+    // Whether each image keeps its file's bytes (SceneImage::encoded) beside its pixels, so that
+    // saving the scene writes the image as it came; without them saving encodes the pixels
+    // again. Off for a run that draws and does not save (tessera-render without --save-scene):
+    // a 24 MB PNG texture is 24 MB less to copy and to touch.
+    bool keep_encoded_images = true;
 };
 
 // What a loaded image costs: its RGBA8 pixels and the file's bytes.

@@ -39,7 +39,9 @@ Result<scene::Scene> load(const cli::Options& o) {
     const cli::SlowStepNotice notice(o.scene.empty() ? "building the demo scene"
                                                      : "loading " + o.scene);
     if (o.scene.empty()) return scene::make_demo_scene();
-    return scene::load_scene(o.scene, o.load);
+    scene::LoadOptions load = o.load;
+    load.keep_encoded_images = !o.save_scene.empty();
+    return scene::load_scene(o.scene, load);
 }
 
 // Renders one frame, timed, with its own counters.
