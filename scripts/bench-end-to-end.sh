@@ -8,10 +8,14 @@
 # resident set (for F3D that of its largest process: f3d itself, not Xvfb). F3D's time includes
 # starting Xvfb, which is what it costs where there is no display (CI, containers).
 #
-# Usage: scripts/bench-end-to-end.sh [--rounds R] [--threads N] [--size WxH]
+# Usage: scripts/bench-end-to-end.sh [--rounds R] [--threads N] [--size WxH] [--settle S]
 #   --rounds R   repeats of each (program, scene) (default 5)
 #   --threads N  worker threads for all three (LP_NUM_THREADS for llvmpipe; default: all)
 #   --size WxH   picture size (default 1920x1080)
+#   --settle S   seconds of pause before each run (default 1; 0: none). A program that has just
+#                freed hundreds of MB (F3D and its Xvfb, the GL peer) leaves the machine busy
+#                for about a second after it exits; without the pause, whichever program runs
+#                next is measured in that (docs/performance.md).
 # Output: the markdown table on stdout and in build/bench-llvmpipe/end_to_end.md.
 # Environment: BENCH_BUILD_DIR overrides the build directory (default build/bench-llvmpipe).
 set -euo pipefail
@@ -22,6 +26,7 @@ source scripts/lib/bench_build.sh
 rounds=5
 threads=$(jobs)
 size=1920x1080
+settle=1
 while [ $# -gt 0 ]; do
     case "$1" in
         --rounds) rounds="$2"; shift ;;
@@ -30,7 +35,9 @@ while [ $# -gt 0 ]; do
         --threads=*) threads="${1#*=}" ;;
         --size) size="$2"; shift ;;
         --size=*) size="${1#*=}" ;;
-        -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+        --settle) settle="$2"; shift ;;
+        --settle=*) settle="${1#*=}" ;;
+        -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
         *) echo "bench-end-to-end.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
     esac
     shift
@@ -74,6 +81,7 @@ measure() {
     local program=$1 name=$2
     shift 2
     rm -f "$out/picture.png"
+    sleep "$settle"
     if ! /usr/bin/time -f "%e %M" -o "$out/time" "$@" >"$out/log" 2>&1 || [ ! -s "$out/picture.png" ]; then
         echo "NOTE: $program on $name failed:" >&2
         tail -3 "$out/log" >&2
@@ -109,9 +117,9 @@ for r in $(seq "$rounds"); do
     done
 done
 
-python3 - "$raw" "$size" "$threads" "$rounds" >"$build/end_to_end.md" <<'PY'
+python3 - "$raw" "$size" "$threads" "$rounds" "$settle" >"$build/end_to_end.md" <<'PY'
 import statistics, sys
-raw, size, threads, rounds = sys.argv[1:]
+raw, size, threads, rounds, settle = sys.argv[1:]
 runs = {}
 for line in open(raw):
     program, scene, seconds, kib = line.split()
@@ -121,8 +129,8 @@ def cell(scene, program):
     r = runs.get((scene, program))
     if not r: return None
     return statistics.median(s for s, _ in r), statistics.median(k for _, k in r) / 1024, len(r)
-print(f"Whole process to PNG, {size}, {threads} threads, medians of {rounds} rounds "
-      "(seconds; peak resident MiB):\n")
+print(f"Whole process to PNG, {size}, {threads} threads, medians of {rounds} rounds, "
+      f"{settle} s pause before each run (seconds; peak resident MiB):\n")
 print("| scene | tessera-render | GL peer (llvmpipe) | F3D 1.3 (llvmpipe, Xvfb) | GL peer / tessera | F3D / tessera |")
 print("| --- | ---: | ---: | ---: | ---: | ---: |")
 for scene in scenes:
