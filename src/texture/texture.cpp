@@ -197,6 +197,19 @@ std::string size_text(int width, int height) {
     return std::to_string(width) + "x" + std::to_string(height);
 }
 
+// The texture with its mip chain when asked for: out_of_memory when the chain could not be had
+// whole.
+Result<Texture> with_mips(Texture texture, bool build_mips) {
+    if (!build_mips) return texture;
+    const int width = texture.width(), height = texture.height();
+    texture.build_mips();
+    if (texture.level_count() != mip_count(width, height)) {
+        return {ErrorCode::out_of_memory,
+                "cannot allocate the mip chain of a " + size_text(width, height) + " texture"};
+    }
+    return texture;
+}
+
 }  // namespace
 
 Texture::Texture(Texture&& other) noexcept {
@@ -243,14 +256,7 @@ Result<Texture> Texture::create(TextureFormat format, int width, int height, con
                 "cannot allocate a " + size_text(width, height) + " texture (" +
                     std::to_string(level_words(format, width, height) * 4) + " bytes)"};
     }
-    if (build_mips) {
-        texture.build_mips();
-        if (texture.level_count() != mip_count(width, height)) {
-            return {ErrorCode::out_of_memory,
-                    "cannot allocate the mip chain of a " + size_text(width, height) + " texture"};
-        }
-    }
-    return texture;
+    return with_mips(std::move(texture), build_mips);
 }
 
 Result<Texture> Texture::from_image(const ColorImage& image, bool build_mips) {
@@ -279,18 +285,10 @@ Result<Texture> Texture::from_image(ColorImage&& image, bool build_mips) {
     } catch (const std::bad_alloc&) {
         return {ErrorCode::out_of_memory, "cannot make a texture from a colour image"};
     }
-    const int width = image.width(), height = image.height();
     texture.levels_[0].pixels = std::move(image.pixels_);
     image.pixels_.clear();
     image.width_ = image.height_ = 0;
-    if (build_mips) {
-        texture.build_mips();
-        if (texture.level_count() != mip_count(width, height)) {
-            return {ErrorCode::out_of_memory,
-                    "cannot allocate the mip chain of a " + size_text(width, height) + " texture"};
-        }
-    }
-    return texture;
+    return with_mips(std::move(texture), build_mips);
 }
 
 Result<Texture> Texture::from_depth(const DepthImage& image, bool build_mips) {
