@@ -3,7 +3,7 @@
 // looks for a match only where a pixel starts, and only at the last pixel of the same value (a
 // hash table of one entry a bucket, holding the pixels sent as literals and the last pixel of
 // each match); takes it if it is a pixel long at least (greedy, no lazy matching), and codes
-// blocks of up to 64K symbols with their own Huffman codes (or stored, or the fixed codes,
+// blocks of up to 16K symbols with their own Huffman codes (or stored, or the fixed codes,
 // whichever is smallest).
 //
 // Where the rows come from only changes what is found, never what is valid: any bytes deflate
@@ -29,7 +29,8 @@ class DeflateEncoder {
     // is what comes before it in the stream (matches reach into its last 32 KiB). The piece ends
     // with the stream's last block (`final`) or with a sync flush (an empty stored block), so
     // pieces deflated apart join into one stream. Returns the bytes written; out[0] is the start
-    // of a block and the last byte is the end of one.
+    // of a block and the last byte is the end of one. `to` is below 4 GiB - 64 KiB (positions are
+    // kept in 32 bits; the PNG writer's windows are a strip and 32 KiB, at most about 1 MiB).
     size_t deflate(const uint8_t* window, size_t from, size_t to, bool final, uint8_t* out);
 
   private:

@@ -259,8 +259,8 @@ struct EncodedPngBuilder {
         at = std::copy_n("IHDR", 4, at);
         at = put_u32(at, uint32_t(image.width()));
         at = put_u32(at, uint32_t(image.height()));
-        const uint8_t ihdr_rest[5] = {8, 6, 0, 0,
-                                      0};  // 8 bits, RGBA, deflate, adaptive, no interlace
+        // 8 bits a channel, RGBA, deflate, adaptive filtering, no interlace.
+        const uint8_t ihdr_rest[5] = {8, 6, 0, 0, 0};
         at = std::copy(std::begin(ihdr_rest), std::end(ihdr_rest), at);
         at = put_u32(at, uint32_t(crc32_z(0, chunk, size_t(at - chunk))));
         // One IDAT a strip, the first with the zlib header, the last with the Adler-32; the CRC
