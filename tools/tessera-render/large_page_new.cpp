@@ -30,9 +30,9 @@ using tessera::detail::kLargeBufferBytes;
 // block to the next, so that blocks a loop walks together (a mesh's vertex arrays) do not all
 // start in the same cache sets. (A precaution: on the scenes measured it made no difference
 // that could be told from noise.) A pointer that is not that far past a 2 MiB boundary came
-// from malloc; one that is, and whose header (the 16 bytes before it, which for a malloc'd block
-// are its chunk's own header, so reading them is safe) holds its address mixed with kMagic, came
-// from here.
+// from malloc; one that is, and whose header (the 16 bytes before it, which for a block from
+// glibc's malloc are its chunk's own header, so reading them is safe) holds its address mixed
+// with kMagic, came from here.
 constexpr uintptr_t kMaxOffset = 64 * 1024;
 constexpr uint64_t kMagic = 0x7e55e7a1a29e5b1dULL;
 
@@ -61,7 +61,10 @@ void* allocate_small(std::size_t n) {
 }  // namespace
 
 void* operator new(std::size_t n) {
-    if (n < kLargeBufferBytes || n > SIZE_MAX / 2) return allocate_small(n);
+    // Where the library serves large buffers from operator new itself, asking it for one would
+    // come back here.
+    static const bool large_pages = tessera::detail::large_buffers_are_mapped();
+    if (!large_pages || n < kLargeBufferBytes || n > SIZE_MAX / 2) return allocate_small(n);
     const uintptr_t offset = block_offset();
     const size_t mapped = n + offset;
     char* const base = static_cast<char*>(tessera::detail::allocate_large_buffer(mapped));
