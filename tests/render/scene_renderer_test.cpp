@@ -80,6 +80,27 @@ TEST(SceneRenderer, TextureVertexColourAndFactorMultiply) {
               0);
 }
 
+// A renderer that takes the scene's images over draws the picture the copying one draws (the
+// formula's colour above), and leaves the scene's image empty.
+TEST(SceneRenderer, TakingTheImagesOverDrawsTheSamePicture) {
+    scene::Scene s = scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain({0.5f, 1.0f, 1.0f})});
+    s.meshes[0].primitives[0].colors.assign(4, vec4(1.0f, 0.5f, 1.0f, 1.0f));
+    scene::SceneImage image;
+    image.pixels = ColorImage::create(1, 1).value();
+    image.pixels.at(0, 0) = {255, 255, 102, 255};
+    s.images.push_back(std::move(image));
+    s.materials[0].base_color_image = 0;
+    Result<render::SceneRenderer> r =
+        render::SceneRenderer::create_taking_images(s, front_view(Shading::unlit, kSize));
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_TRUE(s.images[0].pixels.empty());
+    Result<Pipeline> pipeline = Pipeline::create({2, 64, 0});
+    ASSERT_TRUE(pipeline.ok());
+    ASSERT_TRUE(r->render(&pipeline.value()).ok());
+    const uint8_t blue = to_byte(double(102 / 255.0f));
+    EXPECT_EQ(count_mismatches(r->color(), {to_byte(0.5), to_byte(0.5), blue, 255}), 0);
+}
+
 TEST(SceneRenderer, NormalShadingShowsTheWorldNormal) {
     const scene::Scene s = scene_of({rectangle(-1, 1, -1, 1, 0, 0)}, {plain({1, 1, 1})});
     EXPECT_EQ(count_mismatches(draw_picture(s, front_view(Shading::normal, kSize)),
