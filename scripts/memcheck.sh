@@ -21,6 +21,6 @@ build=build/memcheck
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
     -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS=scalar \
     -DTESSERA_LARGE_PAGES=OFF >/dev/null
-cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_gltf replay_fuzz_obj \
-    test_io
+cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_deflate replay_fuzz_gltf \
+    replay_fuzz_obj test_io
 TESSERA_ISA=avx2 ctest --test-dir "$build" -L memcheck --output-on-failure -j"$(jobs)" "$@"
