@@ -315,7 +315,7 @@ void DeflateEncoder::write_block(BitWriter& w, const uint8_t* raw, size_t raw_si
         assert(q == raw + raw_size);
         w.put(lit_codes[256], lit_bits[256]);
     }
-    sequence_count_ = symbol_count_ = 0;
+    sequence_count_ = 0;
     std::memset(literal_freq_, 0, sizeof literal_freq_);
     std::memset(length_freq_, 0, sizeof length_freq_);
     std::memset(distance_freq_, 0, sizeof distance_freq_);
@@ -327,7 +327,6 @@ size_t DeflateEncoder::deflate(const uint8_t* window, size_t from, size_t to, bo
     const SymbolTables& t = tables();
     BitWriter w{out};
     prime(window, from);
-    sequence_count_ = symbol_count_ = pending_literals_ = 0;
     std::memset(literal_freq_, 0, sizeof literal_freq_);
     std::memset(length_freq_, 0, sizeof length_freq_);
     std::memset(distance_freq_, 0, sizeof distance_freq_);
@@ -344,7 +343,6 @@ size_t DeflateEncoder::deflate(const uint8_t* window, size_t from, size_t to, bo
     };
     const auto end_block = [&](size_t p, bool last) {
         pending_literals_ = pending;
-        symbol_count_ = symbols;
         sequence_count_ = sequence_count;
         write_block(w, window + block_start, p - block_start, last);
         block_start = p;
@@ -393,9 +391,8 @@ size_t DeflateEncoder::deflate(const uint8_t* window, size_t from, size_t to, bo
         for (; p < row_end; ++p) literal(window[p]);
     }
     pending_literals_ = pending;
-    symbol_count_ = symbols;
     sequence_count_ = sequence_count;
-    if (symbol_count_) {
+    if (symbols) {
         write_block(w, window + block_start, to - block_start, final);
     } else if (final) {
         w.put(1, 1);  // an empty last block: the fixed codes' end of block, 7 zero bits

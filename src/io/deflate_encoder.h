@@ -46,8 +46,8 @@ class DeflateEncoder {
 
     size_t line_;
     std::vector<uint32_t> table_;  // hash of a pixel's bytes -> its position + kBias (0: none)
-    std::unique_ptr<Sequence[]> sequences_;  // the block's, not zero-filled
-    size_t sequence_count_ = 0, symbol_count_ = 0, pending_literals_ = 0;
+    std::unique_ptr<Sequence[]> sequences_;             // the block's, not zero-filled
+    size_t sequence_count_ = 0, pending_literals_ = 0;  // the block's, for write_block
     // Literals are counted in four histograms, one for each byte of a pixel, so that equal
     // bytes in a row do not wait on each other's increment; summed when the block is written.
     uint32_t literal_freq_[4][256] = {}, length_freq_[29] = {}, distance_freq_[30] = {};
