@@ -166,6 +166,7 @@ void prepare_draw(PipelineContext& context, int width, int height, const DrawMem
                 chunk.binned_tiles.reserve(tiles);  // a tile is listed once per batch
             }
             chunk.faces.stride = plan.shading_stride;
+            chunk.faces.shared = context.workers.size() > 1;
             chunk.faces.raster.reserve(plan.chunk(c));
             chunk.faces.shading.reserve(plan.chunk(c) * plan.shading_stride);
         }

@@ -89,8 +89,11 @@ inline constexpr uint32_t kBinAccepted = 1u << 31;
 
 // The faces of one chunk of a batch (a contiguous range of its triangles, shaded by whichever
 // worker took it) and their bins. A batch's chunks are rasterized in chunk order, which is
-// submission order.
-struct BinnedChunk {
+// submission order. Aligned so that two chunks never share a cache line (or the pair of lines
+// the processor fetches together): each face appended writes the vectors' ends, and with the
+// next chunk's vectors on the same line, written by another worker at the same time, every
+// face waited for the line to come back from that worker's core.
+struct alignas(128) BinnedChunk {
     FaceBuffer faces;
     // bins[tile]: the chunk's faces touching the tile, in submission order; the top bit marks a
     // tile the face covers entirely.

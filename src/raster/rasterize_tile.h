@@ -166,6 +166,10 @@ bool block_columns(const RasterFace& face, int by, int by1, int x0, int sample_r
 }
 
 // Collects one tile's masks as spans of the worker's segmented buffer.
+//
+// The span being written is kept here and added to the tile's list when it ends (finish): the
+// lists of neighbouring tiles, rasterized by other workers at the same time, may share cache
+// lines, and counting each mask into the list made every mask wait for the line.
 class MaskWriter {
   public:
     MaskWriter(CoverageBuffer& buffer, std::vector<CoverageSpan>& spans)
@@ -173,9 +177,12 @@ class MaskWriter {
     void emit(uint64_t bits, uint32_t face, int x, int y, MaskKind kind) {
         CoverageMask& m = buffer_.append();
         m = {bits, face, uint16_t(x), uint16_t(y), kind};
-        if (spans_.empty() || spans_.back().masks + spans_.back().count != &m)
-            spans_.push_back({&m, 0});
-        ++spans_.back().count;
+        continue_span(&m, 1);
+    }
+    // The tile's masks are all written: the last span goes into the tile's list.
+    void finish() {
+        if (open_.count != 0) spans_.push_back(open_);
+        open_ = {};
     }
     // A block of a multisampled target whose pixels cover `samples[s]` (pixels covering sample
     // s); the kind of mask the fragment stage needs (MaskKind): block, partial or samples.
@@ -196,15 +203,24 @@ class MaskWriter {
         m[0] = {any, face, uint16_t(x), uint16_t(y), MaskKind::samples};
         for (int s = 0; s < kMultisampleCount; ++s)
             m[1 + s] = {samples[s], face, uint16_t(x), uint16_t(y), MaskKind::sample};
-        if (spans_.empty() || spans_.back().masks + spans_.back().count != m)
-            spans_.push_back({m, 0});
-        spans_.back().count += 1 + kMultisampleCount;
+        continue_span(m, 1 + kMultisampleCount);
         ++out.masks_partial;
     }
 
   private:
+    // `count` masks from `first` on, appended to the buffer: the open span's next ones, or a
+    // new span (a new segment of the buffer).
+    void continue_span(const CoverageMask* first, uint32_t count) {
+        if (open_.masks + open_.count != first) {
+            finish();
+            open_.masks = first;
+        }
+        open_.count += count;
+    }
+
     CoverageBuffer& buffer_;
     std::vector<CoverageSpan>& spans_;
+    CoverageSpan open_{nullptr, 0};
 };
 
 // ExactBoxes: lines and points, whose boxes end them (LineSetup), within the drawable
@@ -338,6 +354,7 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             }
         }
     }
+    writer.finish();
 }
 
 // The rasterizer of one lane width (rasterizer.h's RasterizeTile).

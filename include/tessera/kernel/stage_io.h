@@ -38,6 +38,9 @@ struct FaceBuffer {
     std::vector<RasterFace> raster;
     std::vector<ShadingByte> shading;  // FaceShading<K> records, `stride` bytes apart
     size_t stride = 0;
+    // Other workers read these faces too (the pipeline has several): the vertex stage fetches
+    // the records it will write next for writing, ahead of its stores (append_face).
+    bool shared = false;
 
     size_t size() const { return raster.size(); }
     void clear() {

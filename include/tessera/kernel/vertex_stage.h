@@ -28,13 +28,32 @@ inline namespace TESSERA_KERNEL_NAMESPACE {
 // Appends one face to the face buffer: the edges and box the rasterizer covers, the plane
 // equations of `shading` for the fragment stage. `varyings[i]` are the varyings of
 // shading.v[i].
+//
+// With several workers the records a few faces ahead are fetched for writing first: the
+// buffer's memory was last read by the back end, often on another core, and taking each line
+// over only when a store reaches it made the stores wait for that core (at two threads the
+// vertex stage of a million small triangles took 1.9 times its one-thread time, 1.6 with this).
 template <int K>
 void append_face(const EdgeFunction (&edge)[3], const PixelRect& box, const TriangleSetup& shading,
                  const float* const (&varyings)[3], FaceBuffer& faces) {
+    constexpr size_t kAhead = 8;  // faces
     RasterFace face;
     for (int e = 0; e < 3; ++e) face.edge[e] = edge[e];
     face.min_x = box.min_x, face.min_y = box.min_y;
     face.max_x = box.max_x, face.max_y = box.max_y;
+    if (faces.shared && faces.raster.size() + kAhead < faces.raster.capacity()) {
+        const auto* ahead =
+            reinterpret_cast<const char*>(faces.raster.data() + faces.raster.size() + kAhead);
+        simd::prefetch_for_write(ahead);
+        simd::prefetch_for_write(ahead + sizeof(RasterFace) - 1);
+    }
+    if (faces.shared &&
+        faces.shading.size() + (kAhead + 1) * faces.stride <= faces.shading.capacity()) {
+        const auto* ahead = reinterpret_cast<const char*>(faces.shading.data()) +
+                            faces.shading.size() + kAhead * faces.stride;
+        for (size_t b = 0; b < faces.stride; b += 64) simd::prefetch_for_write(ahead + b);
+        simd::prefetch_for_write(ahead + faces.stride - 1);
+    }
     faces.raster.push_back(face);
     const size_t offset = faces.shading.size();
     faces.shading.resize(offset + faces.stride);

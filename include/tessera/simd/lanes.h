@@ -54,6 +54,18 @@ using MaskN = Mask<kWidth>;
 template <int N>
 inline constexpr bool kWidthAvailable = (N == 1 || N == 4 || N == 8 || N == 16) && N <= kWidth;
 
+// Fetches the cache line at `p` to be written (PREFETCHW where the kernels are AVX2 or wider:
+// every such processor has it, or runs it as a no-op), so that a line another core's cache
+// also holds is taken over before the stores reach it rather than while they wait; with
+// narrower kernels an ordinary prefetch. Never faults.
+[[gnu::always_inline]] inline void prefetch_for_write(const void* p) {
+#if TESSERA_SIMD_WIDTH >= 8
+    asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+#else
+    __builtin_prefetch(p, 1);
+#endif
+}
+
 // The nearest integer with ties away from zero (C's round(): 76.5 -> 77, -2.5 -> -3), for
 // |a| < 2^31: the rounding of an 8-bit colour store. round_to_int rounds ties to even.
 template <int N>
