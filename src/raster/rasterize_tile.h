@@ -72,6 +72,42 @@ uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by, int dx = 0
     return bits;
 }
 
+// The pixels of the block covered by every edge in `crossing` (bit i: edge i cuts the block;
+// each of those fits_32bit_lanes), all of them tested together on each group of lanes: one pass
+// over the block rather than one per edge. An edge left out is given values of 0: covered.
+template <int N>
+uint64_t crossing_edges_mask(const RasterFace& face, unsigned crossing, int bx, int by) {
+    using G = PixelGroup<N>;
+    static const GroupLanes<N> lanes;
+    Int<N> row_start[3];
+    int32_t group_step[3], row_step[3];
+    for (int i = 0; i < 3; ++i) {
+        row_start[i] = Int<N>(0), group_step[i] = row_step[i] = 0;
+        if (!(crossing & (1u << i))) continue;
+        const EdgeFunction& e = face.edge[i];
+        // As edge_block_mask_lanes: every value over the block fits 32 bits.
+        const int32_t step_x = int32_t(e.a * kSubPixelScale),
+                      step_y = int32_t(e.b * kSubPixelScale);
+        row_start[i] = Int<N>(int32_t(e.at(centre(bx), centre(by)) + e.bias)) +
+                       Int<N>(step_x) * lanes.x + Int<N>(step_y) * lanes.y;
+        group_step[i] = step_x * G::width;
+        row_step[i] = step_y * G::height;
+    }
+    uint64_t bits = 0;
+    for (int gy = 0; gy < kBlockSize; gy += G::height) {
+        Int<N> v0 = row_start[0], v1 = row_start[1], v2 = row_start[2];
+        for (int gx = 0; gx < kBlockSize; gx += G::width) {
+            const Mask<N> m = (v0 >= Int<N>(0)) & (v1 >= Int<N>(0)) & (v2 >= Int<N>(0));
+            bits |= uint64_t(m.bits()) << (gy * kBlockSize + gx);
+            v0 = v0 + Int<N>(group_step[0]);
+            v1 = v1 + Int<N>(group_step[1]);
+            v2 = v2 + Int<N>(group_step[2]);
+        }
+        for (int i = 0; i < 3; ++i) row_start[i] = row_start[i] + Int<N>(row_step[i]);
+    }
+    return bits;
+}
+
 // The same in 64-bit scalar code, for faces whose edges are too steep for 32-bit lanes.
 uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by, int dx = 0, int dy = 0) {
     uint64_t bits = 0;
@@ -296,6 +332,9 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
             const bool short_edges = has_short_edges(face);
+            const bool lane_edges = fits_32bit_lanes(face.edge[0]) &&
+                                    fits_32bit_lanes(face.edge[1]) &&
+                                    fits_32bit_lanes(face.edge[2]);
             for (int by = y0; by <= y1; by += kBlockSize) {
                 int first = x0, last = x1;
                 if (!short_edges &&
@@ -341,11 +380,15 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
                         continue;
                     }
                     uint64_t bits = inside;
-                    for (int i = 0; i < 3 && bits; ++i) {
-                        if (!(crossing & (1u << i))) continue;
-                        const EdgeFunction& e = face.edge[i];
-                        bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<N>(e, bx, by)
-                                                    : edge_block_mask_scalar(e, bx, by);
+                    if (lane_edges) {
+                        bits &= crossing_edges_mask<N>(face, crossing, bx, by);
+                    } else {
+                        for (int i = 0; i < 3 && bits; ++i) {
+                            if (!(crossing & (1u << i))) continue;
+                            const EdgeFunction& e = face.edge[i];
+                            bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<N>(e, bx, by)
+                                                        : edge_block_mask_scalar(e, bx, by);
+                        }
                     }
                     if (bits == 0) continue;  // never emit a mask of invisible pixels
                     writer.emit(bits, face_id, bx, by, MaskKind::partial);
