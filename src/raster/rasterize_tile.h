@@ -380,7 +380,9 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
                         continue;
                     }
                     uint64_t bits = inside;
-                    if (lane_edges) {
+                    // One crossing edge alone: its own pass, unless 16 lanes make the pass
+                    // over all three as short (measured on 2CylinderEngine's slivers).
+                    if (lane_edges && (N >= 16 || (crossing & (crossing - 1)) != 0)) {
                         bits &= crossing_edges_mask<N>(face, crossing, bx, by);
                     } else {
                         for (int i = 0; i < 3 && bits; ++i) {
