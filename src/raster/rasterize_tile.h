@@ -332,7 +332,7 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
             const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
             const bool short_edges = has_short_edges(face);
-            const bool lane_edges = fits_32bit_lanes(face.edge[0]) &&
+            const bool lane_edges = !short_edges && fits_32bit_lanes(face.edge[0]) &&
                                     fits_32bit_lanes(face.edge[1]) &&
                                     fits_32bit_lanes(face.edge[2]);
             for (int by = y0; by <= y1; by += kBlockSize) {
