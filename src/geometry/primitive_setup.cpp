@@ -55,11 +55,8 @@ TargetShape TargetShape::for_draw(int width, int height, const DrawState& state,
     return shape;
 }
 
-namespace {
-
-// Polygon offset (PolygonOffset, draw.h) added to the face's vertex depths: the depth planes of
-// both pipelines are made from them, so every fragment of the face moves by the same o.
-void offset_depth(const PolygonOffset& offset, TriangleSetup& t) {
+// (kernel/triangle_edges.h.) The offset o is of the plane's largest slope and the depths' size.
+void apply_polygon_offset(const PolygonOffset& offset, TriangleSetup& t) {
     if (offset.factor == 0.0f && offset.units == 0.0f) return;
     // The plane's slopes per pixel, from the edge functions (barycentric i = edge i / area).
     double dz_dx = 0, dz_dy = 0, largest = 0;
@@ -76,8 +73,6 @@ void offset_depth(const PolygonOffset& offset, TriangleSetup& t) {
     for (WindowVertex& v : t.v) v.z = window_depth(double(v.z) + o);
 }
 
-}  // namespace
-
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup) {
     if (setup_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
@@ -85,19 +80,9 @@ bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode
         ++stats.triangles_culled;
         return false;
     }
-    offset_depth(target.polygon_offset, setup);
+    apply_polygon_offset(target.polygon_offset, setup);
     ++stats.triangles_rasterized;
     return true;
-}
-
-void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
-                            int min_x, int min_y, int max_x, int max_y, const TargetShape& target,
-                            TriangleSetup& setup) {
-    orient_triangle(vertex_class[0]->window, vertex_class[1]->window, vertex_class[2]->window,
-                    signed_area, setup);
-    setup.min_x = min_x, setup.min_y = min_y;
-    setup.max_x = max_x, setup.max_y = max_y;
-    offset_depth(target.polygon_offset, setup);
 }
 
 int setup_primitive(const ClipVertex (&corner)[3], int varying_count, CullMode cull,
@@ -165,7 +150,7 @@ int setup_primitive(const ClipVertex (&corner)[3], const VertexClass* const (&ve
         if (setup_triangle(window[0], window[i], window[i + 1], cull, target.drawable, t.setup,
                            target.sample_reach) != SetupResult::ok)
             continue;
-        offset_depth(target.polygon_offset, t.setup);
+        apply_polygon_offset(target.polygon_offset, t.setup);
         const int fan[3] = {0, i, i + 1};
         for (int k = 0; k < 3; ++k) t.v[k] = poly[fan[t.setup.order[k]]];
         ++emitted;

@@ -7,19 +7,6 @@ namespace tessera::detail {
 
 namespace {
 
-EdgeFunction make_edge(const WindowVertex& from, const WindowVertex& to) {
-    const int64_t dx = int64_t(to.x) - from.x, dy = int64_t(to.y) - from.y;
-    EdgeFunction e;
-    e.a = dy;
-    e.b = -dx;
-    e.c = dx * from.y - dy * from.x;
-    // With positive area and y growing downward, the interior lies to the left of the
-    // direction of travel: left edges run downward, top edges run toward -x.
-    const bool top_left = dy > 0 || (dy == 0 && dx < 0);
-    e.bias = top_left ? 0 : -1;
-    return e;
-}
-
 // First pixel whose centre is at or after fixed-point coordinate v, and last at or before.
 int first_pixel_at_or_after(int64_t v) {
     return int((v - kPixelCentre + kSubPixelScale - 1) >> kSubPixelBits);
@@ -27,22 +14,6 @@ int first_pixel_at_or_after(int64_t v) {
 int last_pixel_at_or_before(int64_t v) { return int((v - kPixelCentre) >> kSubPixelBits); }
 
 }  // namespace
-
-void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
-                     int64_t signed_area, TriangleSetup& out) {
-    out.front_facing = signed_area > 0;
-    out.v[0] = a;
-    out.order[0] = 0;
-    if (out.front_facing) {
-        out.v[1] = b, out.v[2] = c;
-        out.order[1] = 1, out.order[2] = 2;
-    } else {
-        out.v[1] = c, out.v[2] = b;
-        out.order[1] = 2, out.order[2] = 1;
-    }
-    out.area = out.front_facing ? signed_area : -signed_area;
-    for (int i = 0; i < 3; ++i) out.edge[i] = make_edge(out.v[(i + 1) % 3], out.v[(i + 2) % 3]);
-}
 
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, int width, int height, TriangleSetup& out) {
@@ -52,7 +23,7 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
                            CullMode cull, const PixelRect& drawable, TriangleSetup& out,
                            int sample_reach) {
-    const int64_t area = make_edge(b, c).at(a.x, a.y);
+    const int64_t area = edge_through(b, c).at(a.x, a.y);
     if (area == 0) return SetupResult::degenerate;
     if ((cull == CullMode::back && area < 0) || (cull == CullMode::front && area > 0))
         return SetupResult::culled;

@@ -5,6 +5,7 @@
 
 #include "tessera/draw.h"
 #include "tessera/kernel/primitive_setup.h"
+#include "tessera/kernel/triangle_edges.h"
 #include "tessera/kernel/vertex_class.h"  // to_window
 
 namespace tessera::detail {
@@ -16,10 +17,7 @@ enum class SetupResult {
     empty,       // no pixel centre of the target inside the bounding box
 };
 
-// The part of setup_triangle after facing and culling, for a triangle of nonzero signed area
-// (edge b->c at a): the vertices in positive order, facing, area and edge functions; not the box.
-void orient_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
-                     int64_t signed_area, TriangleSetup& out);
+// (orient_triangle, the part after facing and culling: kernel/triangle_edges.h.)
 
 // The box is clamped to `drawable` (empty: no pixel centre of it inside the box). With a
 // sample reach (TargetShape::sample_reach), the box is of the pixels with a sample inside the

@@ -166,12 +166,8 @@ struct VertexClass {
 bool setup_inside_triangle(const VertexClass* const (&vertex_class)[3], CullMode cull,
                            const TargetShape& target, DrawStats& stats, TriangleSetup& setup);
 inline bool is_inside(const VertexClass& c) { return c.outcode == 0 && c.positive_w; }
-// The rest of setup_inside_triangle for a triangle whose signed area and clamped box are known
-// (cull_and_bound computed them in lanes and kept it): its vertices in order, its edge functions
-// and the box, as setup_triangle writes them.
-void finish_inside_triangle(const VertexClass* const (&vertex_class)[3], int64_t signed_area,
-                            int min_x, int min_y, int max_x, int max_y, const TargetShape& target,
-                            TriangleSetup& setup);
+// (finish_inside_triangle, kernel/triangle_edges.h: the rest of it for a triangle whose area and
+// box cull_and_bound computed in lanes.)
 
 // One triangle to rasterize: its setup, and the clip vertex (varyings included) of each
 // setup.v[i], pointing into the corners or the clipper's polygon.

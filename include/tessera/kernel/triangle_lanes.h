@@ -11,6 +11,7 @@
 #include "tessera/draw.h"
 #include "tessera/kernel/primitive_setup.h"
 #include "tessera/kernel/stage_io.h"
+#include "tessera/kernel/triangle_edges.h"
 #include "tessera/simd/lanes.h"
 
 namespace tessera::detail {
