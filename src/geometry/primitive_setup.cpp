@@ -55,7 +55,8 @@ TargetShape TargetShape::for_draw(int width, int height, const DrawState& state,
     return shape;
 }
 
-// (kernel/triangle_edges.h.) The offset o is of the plane's largest slope and the depths' size.
+// Declared in kernel/triangle_edges.h. o = m * factor + r * units: m the depth plane's largest
+// slope, r the float resolution at the largest corner depth.
 void apply_polygon_offset(const PolygonOffset& offset, TriangleSetup& t) {
     if (offset.factor == 0.0f && offset.units == 0.0f) return;
     // The plane's slopes per pixel, from the edge functions (barycentric i = edge i / area).

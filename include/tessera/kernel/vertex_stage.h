@@ -31,8 +31,8 @@ inline namespace TESSERA_KERNEL_NAMESPACE {
 //
 // With several workers the records a few faces ahead are fetched for writing first: the
 // buffer's memory was last read by the back end, often on another core, and taking each line
-// over only when a store reaches it made the stores wait for that core (at two threads the
-// vertex stage of a million small triangles took 1.9 times its one-thread time, 1.6 with this).
+// over only when a store reaches it made the stores wait for that core (a million small
+// triangles' vertex stage at two threads on cores that share no cache: 84.5 -> 70.9 ms a worker).
 template <int K>
 void append_face(const EdgeFunction (&edge)[3], const PixelRect& box, const TriangleSetup& shading,
                  const float* const (&varyings)[3], FaceBuffer& faces) {

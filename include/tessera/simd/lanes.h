@@ -54,8 +54,8 @@ using MaskN = Mask<kWidth>;
 template <int N>
 inline constexpr bool kWidthAvailable = (N == 1 || N == 4 || N == 8 || N == 16) && N <= kWidth;
 
-// Fetches the cache line at `p` to be written (PREFETCHW where the kernels are AVX2 or wider:
-// every such processor has it, or runs it as a no-op), so that a line another core's cache
+// Fetches the cache line at `p` to be written (PREFETCHW where the kernels are AVX2 or wider;
+// x86-64 processors without it run it as a no-op), so that a line another core's cache
 // also holds is taken over before the stores reach it rather than while they wait; with
 // narrower kernels an ordinary prefetch. Never faults.
 [[gnu::always_inline]] inline void prefetch_for_write(const void* p) {
