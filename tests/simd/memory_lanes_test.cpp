@@ -191,6 +191,38 @@ TYPED_TEST(MemoryLanes, GatherPairReadsTwoNeighbours) {
         EXPECT_EQ(b.lane(i), table[size_t(N - i)]);
     }
 }
+// gather_quad reads each lane's slot and the three after it, bits unchanged (NaN payloads
+// included), with negative indices too; the last three slots of the table are only ever read as
+// later words, so a read past the four would be seen by the sanitizers.
+TYPED_TEST(MemoryLanes, GatherQuadReadsFourNeighbours) {
+    constexpr int N = TypeParam::value;
+    std::mt19937 rng(__LINE__);
+    std::vector<float> table;
+    for (int32_t i : special_ints()) table.push_back(from_bits_as<float>(uint32_t(i)));
+    while (table.size() < 1021) table.push_back(random_float(rng));
+    const int32_t size = int32_t(table.size());
+    for (int k = 0; k < 4; ++k) {
+        const auto word = [k](const float* base) {
+            return [base, k](auto i) {
+                Float<decltype(i)::lanes> out[4];
+                gather_quad(base, i, out);
+                return out[k];
+            };
+        };
+        const auto rows = make_cases(__LINE__ + k, kRandomRows, indices(0, size - 4));
+        EXPECT_TRUE(lanes_match<N>(word(table.data()), rows)) << "word " << k;
+        const auto around = make_cases(__LINE__ + k, kRandomRows, indices(-size / 2, size / 2 - 4));
+        EXPECT_TRUE(lanes_match<N>(word(table.data() + size / 2), around)) << "word " << k;
+    }
+    // Lane by lane against the table itself, not only against width 1.
+    const Int<N> reversed = Int<N>(N - 1) - Int<N>::iota();
+    Float<N> out[4];
+    gather_quad(table.data() + 3, reversed, out);
+    for (int i = 0; i < N; ++i)
+        for (int k = 0; k < 4; ++k)
+            EXPECT_EQ(bits_as(out[k].lane(i)), bits_as(table[size_t(N - 1 - i + 3 + k)]))
+                << "lane " << i << " word " << k;
+}
 TYPED_TEST(MemoryLanes, GatherLanesIndependently) {
     constexpr int N = TypeParam::value;
     float table[N];

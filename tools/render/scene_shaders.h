@@ -241,26 +241,40 @@ struct LitShader {
         // The map's row 0 is the light's +y side: v counts rows from the bottom.
         const I column = truncate_to_int(floor(u * F(float(size))));
         const I row = I(size - 1) - truncate_to_int(floor(v * F(float(size))));
-        // The three columns and rows around p's texel, clamped into the map for reading (the
-        // gathers stay inside it) and marked where they leave it (those texels count as lit).
-        const I last(size - 1);
         const float* texels = static_cast<const float*>(shadow_map.levels[0].texels);
-        I columns[3], row_starts[3];
-        Mask<N> column_off[3], row_off[3];
-        for (int k = 0; k < 3; ++k) {
-            const I x = column + I(k - 1), y = row + I(k - 1);
-            column_off[k] = (x < I(0)) | (x > last);
-            row_off[k] = (y < I(0)) | (y > last);
-            columns[k] = min(max(x, I(0)), last);
-            row_starts[k] = min(max(y, I(0)), last) * I(size);
-        }
         F lit(0.0f);
-        for (int j = 0; j < 3; ++j)
-            for (int i = 0; i < 3; ++i) {
-                const F stored = gather(texels, row_starts[j] + columns[i]);
-                const Mask<N> reached = row_off[j] | column_off[i] | (biased <= stored);
-                lit = lit + select(reached, F(1.0f), F(0.0f));
+        if (size >= 4 && all((column >= I(1)) & (column <= I(size - 3)) & (row >= I(1)) &
+                             (row <= I(size - 2)))) {
+            // Nearly every group: no lane's 3x3 texels leave the map, so each row's three are the
+            // first of four read together (gather_quad: one 128-bit load a lane instead of three
+            // gathers). The texels, and so the result, are those of the general case below.
+            const I first = (row - I(1)) * I(size) + column - I(1);
+            for (int j = 0; j < 3; ++j) {
+                F stored[4];
+                gather_quad(texels, first + I(j * size), stored);
+                for (int i = 0; i < 3; ++i)
+                    lit = lit + select(biased <= stored[i], F(1.0f), F(0.0f));
             }
+        } else {
+            // The three columns and rows around p's texel, clamped into the map for reading (the
+            // gathers stay inside it) and marked where they leave it (those texels count as lit).
+            const I last(size - 1);
+            I columns[3], row_starts[3];
+            Mask<N> column_off[3], row_off[3];
+            for (int k = 0; k < 3; ++k) {
+                const I x = column + I(k - 1), y = row + I(k - 1);
+                column_off[k] = (x < I(0)) | (x > last);
+                row_off[k] = (y < I(0)) | (y > last);
+                columns[k] = min(max(x, I(0)), last);
+                row_starts[k] = min(max(y, I(0)), last) * I(size);
+            }
+            for (int j = 0; j < 3; ++j)
+                for (int i = 0; i < 3; ++i) {
+                    const F stored = gather(texels, row_starts[j] + columns[i]);
+                    const Mask<N> reached = row_off[j] | column_off[i] | (biased <= stored);
+                    lit = lit + select(reached, F(1.0f), F(0.0f));
+                }
+        }
         const Mask<N> outside = (u < F(0.0f)) | (u >= F(1.0f)) | (v < F(0.0f)) | (v >= F(1.0f));
         return select(outside, F(1.0f), lit / F(9.0f));
     }

@@ -151,6 +151,10 @@ inline Float<1> round(Float<1> a) { return std::nearbyint(a.v); }  // to nearest
 inline Float<1> fma(Float<1> a, Float<1> b, Float<1> c) { return std::fma(a.v, b.v, c.v); }
 inline Float<1> select(Mask<1> m, Float<1> a, Float<1> b) { return m.v ? a : b; }
 inline Float<1> gather(const float* base, Int<1> index) { return base[index.v]; }
+// out[k] = base[index + k] for k = 0..3 (on wider lanes, one 128-bit read a lane).
+inline void gather_quad(const float* base, Int<1> index, Float<1> (&out)[4]) {
+    for (int k = 0; k < 4; ++k) out[k] = base[index.v + k];
+}
 // Only the lanes of m are read; the others are 0.
 inline Float<1> gather(const float* base, Int<1> index, Mask<1> m) {
     return m.v ? base[index.v] : 0.0f;

@@ -279,6 +279,19 @@ inline Float<4> gather(const float* base, Int<4> index) {
     index.store(i);
     return Float<4>(_mm_setr_ps(base[i[0]], base[i[1]], base[i[2]], base[i[3]]));
 }
+// out[k] = base[index + k] for k = 0..3, in every lane: one 128-bit load a lane, transposed.
+[[gnu::always_inline]] inline void gather_quad(const float* base, Int<4> index,
+                                               Float<4> (&out)[4]) {
+    alignas(16) int32_t i[4];
+    index.store(i);
+    __m128 r0 = _mm_loadu_ps(base + i[0]), r1 = _mm_loadu_ps(base + i[1]);
+    __m128 r2 = _mm_loadu_ps(base + i[2]), r3 = _mm_loadu_ps(base + i[3]);
+    _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+    out[0] = Float<4>(r0);
+    out[1] = Float<4>(r1);
+    out[2] = Float<4>(r2);
+    out[3] = Float<4>(r3);
+}
 // Only the lanes of m are read; the others are 0.
 inline Float<4> gather(const float* base, Int<4> index, Mask<4> m) {
     alignas(16) int32_t i[4];
