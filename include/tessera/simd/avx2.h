@@ -161,32 +161,19 @@ inline void scatter(int32_t* base, Int<8> index, Mask<8> m, Int<8> x) {
         std::memcpy(base + i[l], &v[l], 4);
     }
 }
-// base[index] and base[index + 1] of every lane: one 64-bit load a lane, then the words sorted
-// into the two results. Eight loads beat two 64-bit gathers (vpgatherqq) on Zen 5 by 1.5x (a
-// loop of pairs near one another in a 1 MB table: 3.9 against 5.8 ns for the eight lanes).
+// base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
+// elements of two 32-bit gathers; then the words are sorted into the two results. (Eight 64-bit
+// loads were faster in a loop of nothing but pairs, and 4% slower on the demo's frame.)
 [[gnu::always_inline]] inline void gather_pair(const int32_t* base, Int<8> index, Int<8>& first,
                                                Int<8>& second) {
-    alignas(32) int32_t i[8];
-    index.store(i);
-    const auto pair = [base](int32_t at) {
-        return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + at));
-    };
-    const auto pair_above = [base](__m128i low, int32_t at) {
-        return _mm_castpd_si128(
-            _mm_loadh_pd(_mm_castsi128_pd(low), reinterpret_cast<const double*>(base + at)));
-    };
-    // Lane l's pair in 64-bit slot: q0 = (0, 4), q1 = (1, 5), q2 = (2, 6), q3 = (3, 7).
-    const __m128i q0 = pair_above(pair(i[0]), i[4]), q1 = pair_above(pair(i[1]), i[5]);
-    const __m128i q2 = pair_above(pair(i[2]), i[6]), q3 = pair_above(pair(i[3]), i[7]);
-    const __m256i a = _mm256_set_m128i(q2, q0);       // f0 s0 f4 s4 | f2 s2 f6 s6
-    const __m256i b = _mm256_set_m128i(q3, q1);       // f1 s1 f5 s5 | f3 s3 f7 s7
-    const __m256i lo = _mm256_unpacklo_epi32(a, b);   // f0 f1 s0 s1 | f2 f3 s2 s3
-    const __m256i hi = _mm256_unpackhi_epi32(a, b);   // f4 f5 s4 s5 | f6 f7 s6 s7
-    const __m256i f = _mm256_unpacklo_epi64(lo, hi);  // f0 f1 f4 f5 | f2 f3 f6 f7
-    const __m256i s = _mm256_unpackhi_epi64(lo, hi);  // s0 s1 s4 s5 | s2 s3 s6 s7
-    const __m256i order = _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7);
-    first = Int<8>(_mm256_permutevar8x32_epi32(f, order));
-    second = Int<8>(_mm256_permutevar8x32_epi32(s, order));
+    const auto* b = reinterpret_cast<const long long*>(base);
+    const __m256i lo = _mm256_i32gather_epi64(b, _mm256_castsi256_si128(index.v), 4);
+    const __m256i hi = _mm256_i32gather_epi64(b, _mm256_extracti128_si256(index.v, 1), 4);
+    const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+    const __m256i a = _mm256_permutevar8x32_epi32(lo, order);  // firsts 0-3, seconds 0-3
+    const __m256i c = _mm256_permutevar8x32_epi32(hi, order);  // firsts 4-7, seconds 4-7
+    first = Int<8>(_mm256_permute2x128_si256(a, c, 0x20));
+    second = Int<8>(_mm256_permute2x128_si256(a, c, 0x31));
 }
 inline void store_masked(int32_t* p, Mask<8> m, Int<8> x) {
     _mm256_maskstore_epi32(p, _mm256_castps_si256(m.v), x.v);

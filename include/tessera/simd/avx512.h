@@ -169,7 +169,8 @@ inline void scatter(int32_t* base, Int<16> index, Mask<16> m, Int<16> x) {
 }
 // base[index] and base[index + 1] of every lane: one 64-bit element a lane, so half the
 // elements of two 32-bit gathers; then the words are sorted into the two results.
-inline void gather_pair(const int32_t* base, Int<16> index, Int<16>& first, Int<16>& second) {
+[[gnu::always_inline]] inline void gather_pair(const int32_t* base, Int<16> index, Int<16>& first,
+                                               Int<16>& second) {
     const __m512i lo = _mm512_i32gather_epi64(_mm512_castsi512_si256(index.v), base, 4);
     const __m512i hi = _mm512_i32gather_epi64(_mm512_extracti64x4_epi64(index.v, 1), base, 4);
     const __m512i even =

@@ -156,7 +156,8 @@ inline void scatter(int32_t* base, Int<4> index, Mask<4> m, Int<4> x) {
     }
 }
 // base[index] and base[index + 1] of every lane: one 64-bit load a lane.
-inline void gather_pair(const int32_t* base, Int<4> index, Int<4>& first, Int<4>& second) {
+[[gnu::always_inline]] inline void gather_pair(const int32_t* base, Int<4> index, Int<4>& first,
+                                               Int<4>& second) {
     alignas(16) int32_t i[4];
     index.store(i);
     const __m128i lo =
