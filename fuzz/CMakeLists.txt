@@ -61,21 +61,28 @@ if(TESSERA_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "TESSERA_BUILD_FUZZERS needs clang for libFuzzer (CXX=clang++-14)")
 endif()
 
+# With libFuzzer, the target's source is compiled once (with the coverage instrumentation
+# libFuzzer needs, which the replay program carries harmlessly) and linked into both programs:
+# fuzz_pipeline.cpp alone takes 20 s to compile under ASan.
+set(TESSERA_FUZZ_COMPILE_FLAGS -fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
   set(libs ${TESSERA_FUZZ_LIBS_${name}} tessera_native)  # shaders on the build machine's lanes
-  add_executable(replay_${name} ${name}.cpp replay_main.cpp)
-  target_link_libraries(replay_${name} PRIVATE ${libs})
+  add_library(${name}_target OBJECT ${name}.cpp)
+  target_link_libraries(${name}_target PRIVATE ${libs})
   # src/ for fuzz_deflate, which drives an encoder inside tessera_io.
-  target_include_directories(replay_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fdp_dir}
+  target_include_directories(${name}_target PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${fdp_dir}
                              ${PROJECT_SOURCE_DIR}/src ${ZLIB_INCLUDE_DIR})
+  target_compile_options(${name}_target PRIVATE ${TESSERA_WARNINGS})
+  add_executable(replay_${name} $<TARGET_OBJECTS:${name}_target> replay_main.cpp)
+  target_link_libraries(replay_${name} PRIVATE ${libs})
   target_compile_options(replay_${name} PRIVATE ${TESSERA_WARNINGS})
 
   if(TESSERA_BUILD_FUZZERS)
-    add_executable(${name} ${name}.cpp)
+    target_compile_options(${name}_target PRIVATE ${TESSERA_FUZZ_COMPILE_FLAGS})
+    target_link_options(replay_${name} PRIVATE -fsanitize=address,undefined)
+    add_executable(${name} $<TARGET_OBJECTS:${name}_target>)
     target_link_libraries(${name} PRIVATE ${libs})
-    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                               ${PROJECT_SOURCE_DIR}/src ${ZLIB_INCLUDE_DIR})
-    target_compile_options(${name} PRIVATE ${TESSERA_FUZZ_FLAGS} ${TESSERA_WARNINGS})
     target_link_options(${name} PRIVATE ${TESSERA_FUZZ_FLAGS})
   endif()
 

@@ -18,7 +18,9 @@ ensure_packages cmake make g++ valgrind libgtest-dev libspng-dev libjpeg62-turbo
     libturbojpeg0-dev libtinygltf-dev nlohmann-json3-dev libtinyobjloader-dev
 
 build=build/memcheck
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTESSERA_SIMD=scalar \
+# Line tables only (-g1), as in the plain suite: valgrind's reports still name file and line.
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+    -DTESSERA_SIMD=scalar \
     -DTESSERA_MEMCHECK=ON -DTESSERA_WERROR=ON -DTESSERA_SHADER_ISAS=scalar \
     -DTESSERA_LARGE_PAGES=OFF >/dev/null
 cmake --build "$build" -j"$(jobs)" --target replay_fuzz_image replay_fuzz_deflate replay_fuzz_gltf \
