@@ -256,9 +256,12 @@ TEST(AllocationFailure, ADrawThatCannotAllocateReportsOutOfMemoryAndThePipelineG
     TESSERA_SKIP_UNDER_SANITIZERS();
     for (int threads : {1, 3}) {
         SCOPED_TRACE(threads);
-        // A batch of 2^20 triangles reserves about 2^20 x (face + shading) bytes: hundreds of MiB.
-        const PipelineConfig config{threads, 64, 1 << 20};
-        const std::vector<uint32_t> indices(size_t(3) << 20, 0);  // 2^20 degenerate triangles
+        // The largest batch, 2^21 triangles, reserves about 2^21 x (face + shading) bytes: half a
+        // GiB, three times the child's margin. The margin is wide because a thread's first
+        // allocation may reserve a malloc arena (64 MiB of address space, 128 transiently).
+        const size_t margin = size_t(160) << 20;
+        const PipelineConfig config{threads, 64, 1 << 21};
+        const std::vector<uint32_t> indices(size_t(3) << 21, 0);  // 2^21 degenerate triangles
         const Mesh small = soup_2d(7, 64, 64, 30);
         Targets expected(64, 64), t(64, 64);
         {
@@ -266,7 +269,12 @@ TEST(AllocationFailure, ADrawThatCannotAllocateReportsOutOfMemoryAndThePipelineG
             ASSERT_TRUE(open);
             ASSERT_TRUE(draw_mesh(*open, small, expected).ok());
         }
-        expect_in_limited_child(64 << 20, [&]() -> std::string {
+        {
+            std::optional<Pipeline> sizing = make_pipeline(config);
+            ASSERT_TRUE(sizing);
+            ASSERT_GT(required(*sizing, 64, 64, indices.size() / 3), 3 * margin);
+        }
+        expect_in_limited_child(margin, [&]() -> std::string {
             // Made in the child: a forked child has none of its parent's pool threads.
             Result<Pipeline> p = Pipeline::create(config);
             if (!p.ok()) return "create: " + p.status().message();
@@ -280,7 +288,8 @@ TEST(AllocationFailure, ADrawThatCannotAllocateReportsOutOfMemoryAndThePipelineG
                 return "the buffers were not released: " +
                        std::to_string(p->internal_memory_bytes());
             Targets again(64, 64);
-            if (!draw_mesh(*p, small, again).ok()) return "the next draw failed";
+            const Result<DrawStats> next = draw_mesh(*p, small, again);
+            if (!next.ok()) return "the next draw failed: " + next.status().message();
             if (!(picture_of(again) == picture_of(expected))) return "the next draw differs";
             return "";
         });

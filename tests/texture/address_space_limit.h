@@ -8,6 +8,9 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -54,6 +57,12 @@ inline void expect_in_limited_child(size_t margin_bytes,
     ASSERT_GE(pid, 0);
     if (pid == 0) {
         close(pipe_fds[0]);
+#if defined(__GLIBC__)
+        // Threads started in the child share the arenas it inherited instead of reserving new
+        // ones (64 MiB of address space each): whether one would is a race between its threads,
+        // and it made the margin too small now and then.
+        mallopt(M_ARENA_MAX, 1);
+#endif
         const rlimit limit{mapped_bytes() + margin_bytes, mapped_bytes() + margin_bytes};
         std::string verdict = setrlimit(RLIMIT_AS, &limit) == 0 ? check() : "setrlimit failed";
         if (write(pipe_fds[1], verdict.data(), verdict.size()) < 0) verdict = "write failed";
