@@ -328,35 +328,57 @@ template <int N, TextureFormat kFormat>
     }
 }
 
+// A bilinear footprint: its four texels' words (t00 and t10 on the first row) and the weights
+// of the second column and row.
 template <int N, TextureFormat kFormat>
-[[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level,
-                                                          const Sampler& s,
-                                                          const Vec2<Float<N>>& uv) {
+struct BilinearTexels {
+    TexelWords<N, kFormat> t00, t10, t01, t11;
+    Float<N> frac_x, frac_y;
+
+    // Channel c blended. Lerps rather than four products: a constant neighbourhood gives its
+    // value exactly.
+    [[gnu::always_inline]] Float<N> channel(int c) const {
+        const Float<N> top = lerp_lanes(unpack_channel<N, kFormat>(t00, c),
+                                        unpack_channel<N, kFormat>(t10, c), frac_x);
+        const Float<N> bottom = lerp_lanes(unpack_channel<N, kFormat>(t01, c),
+                                           unpack_channel<N, kFormat>(t11, c), frac_x);
+        return lerp_lanes(top, bottom, frac_y);
+    }
+};
+
+template <int N, TextureFormat kFormat>
+[[gnu::always_inline]] inline BilinearTexels<N, kFormat> bilinear_texels(const TextureLevel& level,
+                                                                         const Sampler& s,
+                                                                         const Vec2<Float<N>>& uv) {
     using I = Int<N>;
     const AxisTaps<N> tx = bilinear_axis(uv.x, s.wrap_u, level.width);
     const AxisTaps<N> ty = bilinear_axis(uv.y, s.wrap_v, level.height);
     const I row0 = ty.i0 * I(level.width);
     const I row1 = ty.i1 * I(level.width);
-    TexelWords<N, kFormat> t00, t10, t01, t11;
+    BilinearTexels<N, kFormat> b;
+    b.frac_x = tx.frac;
+    b.frac_y = ty.frac;
     if (pair_reads<N, kFormat>(tx)) {
         // No lane wraps between its two columns: each row's pair of texels is one 64-bit read.
         const auto* texels = static_cast<const int32_t*>(level.texels);
-        gather_pair(texels, row0 + tx.i0, t00.word[0], t10.word[0]);
-        gather_pair(texels, row1 + tx.i0, t01.word[0], t11.word[0]);
+        gather_pair(texels, row0 + tx.i0, b.t00.word[0], b.t10.word[0]);
+        gather_pair(texels, row1 + tx.i0, b.t01.word[0], b.t11.word[0]);
     } else {
-        t00 = load_words<N, kFormat>(level, row0 + tx.i0);
-        t10 = load_words<N, kFormat>(level, row0 + tx.i1);
-        t01 = load_words<N, kFormat>(level, row1 + tx.i0);
-        t11 = load_words<N, kFormat>(level, row1 + tx.i1);
+        b.t00 = load_words<N, kFormat>(level, row0 + tx.i0);
+        b.t10 = load_words<N, kFormat>(level, row0 + tx.i1);
+        b.t01 = load_words<N, kFormat>(level, row1 + tx.i0);
+        b.t11 = load_words<N, kFormat>(level, row1 + tx.i1);
     }
-    // Lerps rather than four products: a constant neighbourhood gives its value exactly.
-    return by_channel<N, kFormat>([&](int c) __attribute__((always_inline)) {
-        const Float<N> top = lerp_lanes(unpack_channel<N, kFormat>(t00, c),
-                                        unpack_channel<N, kFormat>(t10, c), tx.frac);
-        const Float<N> bottom = lerp_lanes(unpack_channel<N, kFormat>(t01, c),
-                                           unpack_channel<N, kFormat>(t11, c), tx.frac);
-        return lerp_lanes(top, bottom, ty.frac);
-    });
+    return b;
+}
+
+template <int N, TextureFormat kFormat>
+[[gnu::always_inline]] inline Vec4<Float<N>> bilinear_raw(const TextureLevel& level,
+                                                          const Sampler& s,
+                                                          const Vec2<Float<N>>& uv) {
+    const BilinearTexels<N, kFormat> b = bilinear_texels<N, kFormat>(level, s, uv);
+    return by_channel<N, kFormat>([&](int c)
+                                      __attribute__((always_inline)) { return b.channel(c); });
 }
 
 template <int N, TextureFormat kFormat>
@@ -379,11 +401,20 @@ inline Vec4<Float<N>> trilinear_raw(const TextureView& t, int level_count, const
         // The usual group: every lane's first level is lo, and its second lo or lo + 1.
         // (Blended even when every lane's fraction is 0: an R32F texel of -0 or inf reads as
         // the blend makes it.)
-        const Vec4<F> c0 = bilinear_raw<N, kFormat>(t.levels[lo], s, uv);
-        const Vec4<F> c1 =
-            hi == lo ? c0 : select(l1 == I(hi), bilinear_raw<N, kFormat>(t.levels[hi], s, uv), c0);
+        const BilinearTexels<N, kFormat> first = bilinear_texels<N, kFormat>(t.levels[lo], s, uv);
+        if (hi == lo) {
+            return by_channel<N, kFormat>([&](int c) __attribute__((always_inline)) {
+                const F v = first.channel(c);
+                return lerp_lanes(v, v, frac);
+            });
+        }
+        // Both levels' texels first, then one channel of both at a time: with 16 registers
+        // (AVX2) the two levels' blended colours are not all live at once.
+        const BilinearTexels<N, kFormat> second = bilinear_texels<N, kFormat>(t.levels[hi], s, uv);
+        const Mask<N> reads_second = l1 == I(hi);
         return by_channel<N, kFormat>([&](int c) __attribute__((always_inline)) {
-            return lerp_lanes(channel_of(c0, c), channel_of(c1, c), frac);
+            const F v0 = first.channel(c);
+            return lerp_lanes(v0, select(reads_second, second.channel(c), v0), frac);
         });
     }
     Vec4<F> c0 = empty_colour<N>(), c1 = empty_colour<N>();
