@@ -353,8 +353,9 @@ template <int N, TextureFormat kFormat>
     using I = Int<N>;
     const AxisTaps<N> tx = bilinear_axis(uv.x, s.wrap_u, level.width);
     const AxisTaps<N> ty = bilinear_axis(uv.y, s.wrap_v, level.height);
-    const I row0 = ty.i0 * I(level.width);
-    const I row1 = ty.i1 * I(level.width);
+    static_assert(kMaxImageSize < (1 << 15), "rows and widths multiply as 16-bit numbers");
+    const I row0 = multiply_small(ty.i0, I(level.width));
+    const I row1 = multiply_small(ty.i1, I(level.width));
     BilinearTexels<N, kFormat> b;
     b.frac_x = tx.frac;
     b.frac_y = ty.frac;

@@ -32,6 +32,7 @@ void int_interface() {
     static_assert(std::is_same_v<decltype(a + a), I>);
     static_assert(std::is_same_v<decltype(a - a), I>);
     static_assert(std::is_same_v<decltype(a * a), I>);
+    static_assert(std::is_same_v<decltype(multiply_small(a, a)), I>);
     static_assert(std::is_same_v<decltype(-a), I>);
     static_assert(std::is_same_v<decltype(a & a), I>);
     static_assert(std::is_same_v<decltype(a | a), I>);
@@ -86,6 +87,10 @@ TYPED_TEST(IntLanes, Subtract) {
 }
 TYPED_TEST(IntLanes, MultiplyKeepsLow32Bits) {
     EXPECT_LANES([](auto a, auto b) { return a * b; }, ints(), ints());
+}
+TYPED_TEST(IntLanes, MultiplySmallIsTheProductBelow2To15) {
+    EXPECT_LANES([](auto a, auto b) { return multiply_small(a, b); }, indices(0, 1 << 15),
+                 indices(0, 1 << 15));
 }
 TYPED_TEST(IntLanes, Negate) {
     EXPECT_LANES([](auto a) { return -a; }, ints());

@@ -140,6 +140,8 @@ struct Int<8> {
 
 inline Int<8> min(Int<8> a, Int<8> b) { return Int<8>(_mm256_min_epi32(a.v, b.v)); }
 inline Int<8> max(Int<8> a, Int<8> b) { return Int<8>(_mm256_max_epi32(a.v, b.v)); }
+// As scalar.h's: the high halves are 0, so each lane's sum of two 16-bit products is a * b.
+inline Int<8> multiply_small(Int<8> a, Int<8> b) { return Int<8>(_mm256_madd_epi16(a.v, b.v)); }
 inline Int<8> select(Mask<8> m, Int<8> a, Int<8> b) {
     return Int<8>(_mm256_castps_si256(
         _mm256_blendv_ps(_mm256_castsi256_ps(b.v), _mm256_castsi256_ps(a.v), m.v)));

@@ -154,6 +154,8 @@ struct Int<16> {
 
 inline Int<16> min(Int<16> a, Int<16> b) { return Int<16>(_mm512_min_epi32(a.v, b.v)); }
 inline Int<16> max(Int<16> a, Int<16> b) { return Int<16>(_mm512_max_epi32(a.v, b.v)); }
+// As scalar.h's. The 16-bit multiply-add is AVX-512BW, not F: the full product stands in.
+inline Int<16> multiply_small(Int<16> a, Int<16> b) { return a * b; }
 // blend takes the second source where the mask bit is set.
 inline Int<16> select(Mask<16> m, Int<16> a, Int<16> b) {
     return Int<16>(_mm512_mask_blend_epi32(m.v, b.v, a.v));

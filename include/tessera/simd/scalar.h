@@ -83,6 +83,9 @@ struct Int<1> {
 
 inline Int<1> min(Int<1> a, Int<1> b) { return a.v < b.v ? a : b; }
 inline Int<1> max(Int<1> a, Int<1> b) { return a.v > b.v ? a : b; }
+// a * b for lanes of a and b in [0, 2^15): a texel's row times a level's width. The wider lanes
+// multiply 16-bit halves (PMADDWD, a third of PMULLD's latency) where their ISA has it.
+inline Int<1> multiply_small(Int<1> a, Int<1> b) { return a * b; }
 inline Int<1> select(Mask<1> m, Int<1> a, Int<1> b) { return m.v ? a : b; }
 // Loads through memcpy: gathers also read texels stored as other types (Rgba8), which a plain
 // int32_t access would not be allowed to alias.

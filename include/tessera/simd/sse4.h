@@ -126,6 +126,8 @@ struct Int<4> {
 
 inline Int<4> min(Int<4> a, Int<4> b) { return Int<4>(_mm_min_epi32(a.v, b.v)); }
 inline Int<4> max(Int<4> a, Int<4> b) { return Int<4>(_mm_max_epi32(a.v, b.v)); }
+// As scalar.h's: the high halves are 0, so each lane's sum of two 16-bit products is a * b.
+inline Int<4> multiply_small(Int<4> a, Int<4> b) { return Int<4>(_mm_madd_epi16(a.v, b.v)); }
 inline Int<4> select(Mask<4> m, Int<4> a, Int<4> b) {
     return Int<4>(
         _mm_castps_si128(_mm_blendv_ps(_mm_castsi128_ps(b.v), _mm_castsi128_ps(a.v), m.v)));
