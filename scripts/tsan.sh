@@ -3,7 +3,8 @@
 # lock-order inversion reported fails the run. Left out, as they start no thread (the plain and
 # ASan runs have them): the test folders of the SIMD lanes, math, images, textures, clipping,
 # setup, binning, the depth test and the reference pipeline; the fuzz inputs of the decoders and
-# of the deflate encoder; installing. Installs what it needs. Extra arguments go to ctest
+# of the deflate encoder; installing; the tools' large-page operator new (compiled out under
+# ThreadSanitizer, which brings its own: its tests would time the sanitizer's allocator). Installs what it needs. Extra arguments go to ctest
 # (e.g. -R Pipeline).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,5 +28,5 @@ cmake --build "$build" -j"$(jobs)"
 export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp \
 ${TSAN_OPTIONS:-}"
 ctest --test-dir "$build" --output-on-failure -j"$(jobs)" -LE '^slow$' \
-    -E '^(ImageFuzzRegressions|PngFuzzRegressions|JpegFuzzRegressions)\.|^fuzz_replay\.fuzz_(image|gltf|obj|deflate)$' \
+    -E '^(ImageFuzzRegressions|PngFuzzRegressions|JpegFuzzRegressions|LargePageNew)\.|^fuzz_replay\.fuzz_(image|gltf|obj|deflate)$' \
     "$@"
