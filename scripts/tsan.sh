@@ -4,8 +4,8 @@
 # ASan runs have them): the test folders of the SIMD lanes, math, images, textures, clipping,
 # setup, binning, the depth test and the reference pipeline; the fuzz inputs of the decoders and
 # of the deflate encoder; installing; the tools' large-page operator new (compiled out under
-# ThreadSanitizer, which brings its own: its tests would time the sanitizer's allocator). Installs what it needs. Extra arguments go to ctest
-# (e.g. -R Pipeline).
+# ThreadSanitizer, which brings its own: its tests would time the sanitizer's allocator).
+# Installs what it needs. Extra arguments go to ctest (e.g. -R Pipeline).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh

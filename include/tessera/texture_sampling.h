@@ -211,13 +211,6 @@ struct TexelWords {
     Int<N> word[texel_words<kFormat>];
 };
 
-// Channel c of v, without taking v's address (Vec4::operator[] does, and GCC then keeps a
-// lane vector's four channels in memory and copies them through integer registers).
-template <class T>
-[[gnu::always_inline]] inline const T& channel_of(const Vec4<T>& v, int c) {
-    return c == 0 ? v.x : c == 1 ? v.y : c == 2 ? v.z : v.w;
-}
-
 // (channel(0), ..., channel(3)) for the channels kFormat stores, the others as (0, 0, 0, 1) has
 // them.
 template <int N, TextureFormat kFormat, class Channel>

@@ -268,11 +268,7 @@ TEST(AllocationFailure, ADrawThatCannotAllocateReportsOutOfMemoryAndThePipelineG
             std::optional<Pipeline> open = make_pipeline(config);
             ASSERT_TRUE(open);
             ASSERT_TRUE(draw_mesh(*open, small, expected).ok());
-        }
-        {
-            std::optional<Pipeline> sizing = make_pipeline(config);
-            ASSERT_TRUE(sizing);
-            ASSERT_GT(required(*sizing, 64, 64, indices.size() / 3), 3 * margin);
+            ASSERT_GT(required(*open, 64, 64, indices.size() / 3), 3 * margin);
         }
         expect_in_limited_child(margin, [&]() -> std::string {
             // Made in the child: a forked child has none of its parent's pool threads.
