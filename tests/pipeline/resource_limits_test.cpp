@@ -257,8 +257,9 @@ TEST(AllocationFailure, ADrawThatCannotAllocateReportsOutOfMemoryAndThePipelineG
     for (int threads : {1, 3}) {
         SCOPED_TRACE(threads);
         // The largest batch, 2^21 triangles, reserves about 2^21 x (face + shading) bytes: half a
-        // GiB, three times the child's margin. The margin is wide because a thread's first
-        // allocation may reserve a malloc arena (64 MiB of address space, 128 transiently).
+        // GiB, three times the child's margin. The margin is wider than a malloc arena's
+        // reservation (64 MiB of address space, 128 transiently), should a thread of the child
+        // make one despite expect_in_limited_child's M_ARENA_MAX.
         const size_t margin = size_t(160) << 20;
         const PipelineConfig config{threads, 64, 1 << 21};
         const std::vector<uint32_t> indices(size_t(3) << 21, 0);  // 2^21 degenerate triangles
