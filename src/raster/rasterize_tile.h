@@ -1,7 +1,9 @@
 // Rasterization (seed section 3.3): per tile, the faces of every chunk's bin in chunk order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
-// pixels at a time. Faces of a few pixels skip the block bounds: their three edges are tested
-// together on the lanes that meet the face's box. Output: coverage masks for the fragment stage.
+// pixels at a time. Each face's edges are set up once a tile and stepped from block to block
+// (FaceEdgeSteps); each block row's rejected blocks are left out exactly, with a division per
+// edge. Faces of a few pixels skip the block bounds: their three edges are tested together on
+// the lanes that meet the face's box. Output: coverage masks for the fragment stage.
 //
 // Included once by each rasterizer_<isa>.cpp, after that file has included everything this
 // needs and switched the compiler to its instructions, so each gets its own copy for its lane
@@ -72,42 +74,6 @@ uint64_t edge_block_mask_lanes(const EdgeFunction& e, int bx, int by, int dx = 0
     return bits;
 }
 
-// The pixels of the block covered by every edge in `crossing` (bit i: edge i cuts the block;
-// each of those fits_32bit_lanes), all of them tested together on each group of lanes: one pass
-// over the block rather than one per edge. An edge left out is given values of 0: covered.
-template <int N>
-uint64_t crossing_edges_mask(const RasterFace& face, unsigned crossing, int bx, int by) {
-    using G = PixelGroup<N>;
-    static const GroupLanes<N> lanes;
-    Int<N> row_start[3];
-    int32_t group_step[3], row_step[3];
-    for (int i = 0; i < 3; ++i) {
-        row_start[i] = Int<N>(0), group_step[i] = row_step[i] = 0;
-        if (!(crossing & (1u << i))) continue;
-        const EdgeFunction& e = face.edge[i];
-        // As edge_block_mask_lanes: every value over the block fits 32 bits.
-        const int32_t step_x = int32_t(e.a * kSubPixelScale),
-                      step_y = int32_t(e.b * kSubPixelScale);
-        row_start[i] = Int<N>(int32_t(e.at(centre(bx), centre(by)) + e.bias)) +
-                       Int<N>(step_x) * lanes.x + Int<N>(step_y) * lanes.y;
-        group_step[i] = step_x * G::width;
-        row_step[i] = step_y * G::height;
-    }
-    uint64_t bits = 0;
-    for (int gy = 0; gy < kBlockSize; gy += G::height) {
-        Int<N> v0 = row_start[0], v1 = row_start[1], v2 = row_start[2];
-        for (int gx = 0; gx < kBlockSize; gx += G::width) {
-            const Mask<N> m = (v0 >= Int<N>(0)) & (v1 >= Int<N>(0)) & (v2 >= Int<N>(0));
-            bits |= uint64_t(m.bits()) << (gy * kBlockSize + gx);
-            v0 = v0 + Int<N>(group_step[0]);
-            v1 = v1 + Int<N>(group_step[1]);
-            v2 = v2 + Int<N>(group_step[2]);
-        }
-        for (int i = 0; i < 3; ++i) row_start[i] = row_start[i] + Int<N>(row_step[i]);
-    }
-    return bits;
-}
-
 // The same in 64-bit scalar code, for faces whose edges are too steep for 32-bit lanes.
 uint64_t edge_block_mask_scalar(const EdgeFunction& e, int bx, int by, int dx = 0, int dy = 0) {
     uint64_t bits = 0;
@@ -129,77 +95,101 @@ bool has_short_edges(const RasterFace& face) {
     return true;
 }
 
-// The pixels of such a face in the block (bx, by): the three edges tested together, only on the
-// groups of lanes that meet the face's box, with no bounds of the edges over the block first.
-// The same pixels as the general walk finds (a triangle covers no pixel centre outside its box).
-// Inlined into the tile loop: with two instances of that loop (ExactBoxes), GCC would otherwise
-// call it, 5% slower on a million small triangles.
-// (dx, dy): as for edge_block_mask_lanes.
+// One face's edges stepped over the blocks of one tile, so that each block costs additions
+// only: each edge's value (its bias included) at the first pixel centre of the face's first
+// block there, its change from one block to the next across and down, its least and largest
+// change from there over a block's pixels (and samples, with a sample reach), and, for edges
+// that fit 32-bit lanes, the lanes' offsets within a pixel group and the groups' steps.
 template <int N>
-[[gnu::always_inline]] inline uint64_t short_edged_face_mask(const RasterFace& face, int bx, int by,
-                                                             int dx = 0, int dy = 0) {
+struct FaceEdgeSteps {
     using G = PixelGroup<N>;
-    static const GroupLanes<N> lanes;
-    int32_t origin[3], step_x[3], step_y[3];
-    Int<N> lane_offset[3];
-    for (int i = 0; i < 3; ++i) {
-        const EdgeFunction& e = face.edge[i];
-        origin[i] = int32_t(e.at(centre(bx) + dx, centre(by) + dy) + e.bias);
-        step_x[i] = int32_t(e.a * kSubPixelScale);
-        step_y[i] = int32_t(e.b * kSubPixelScale);
-        lane_offset[i] = Int<N>(step_x[i]) * lanes.x + Int<N>(step_y[i]) * lanes.y;
-    }
-    auto covered = [&](int i, int gx, int gy) {
-        return Int<N>(origin[i] + step_x[i] * gx + step_y[i] * gy) + lane_offset[i] >= Int<N>(0);
-    };
-    const int gx0 = std::max(face.min_x - bx, 0) & ~(G::width - 1);
-    const int gx1 = std::min(face.max_x - bx, kBlockSize - 1);
-    const int gy0 = std::max(face.min_y - by, 0) & ~(G::height - 1);
-    const int gy1 = std::min(face.max_y - by, kBlockSize - 1);
-    uint64_t bits = 0;
-    for (int gy = gy0; gy <= gy1; gy += G::height) {
-        for (int gx = gx0; gx <= gx1; gx += G::width) {
-            const Mask<N> m = covered(0, gx, gy) & covered(1, gx, gy) & covered(2, gx, gy);
-            bits |= uint64_t(m.bits()) << (gy * kBlockSize + gx);
-        }
-    }
-    return bits;
-}
+    static constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubPixelScale;
+    static constexpr int64_t kBlockSpan = int64_t(kBlockSize - 1) * kSubPixelScale;
 
-// The block columns of one row of blocks (pixel rows by .. by1) worth testing: [first, last]
-// narrowed from [x0, x1] (block origins) to leave out blocks that the exact test would reject
-// anyway, so that a long sliver crossing a tile diagonally is not tested on every block of its
-// box. Over a row, an edge's largest value on a block changes monotonically with the block's
-// column (by a * 2048 a block), so each edge rejects a run of blocks at one end. Each run is
-// found with a division in double and shortened by one block, so that rounding can only keep a
-// rejected block, never drop one; the unclamped right corner (x + 7) is never below the clamped
-// one the exact test uses, so a block rejected here is rejected there too. False: an edge
-// rejects the whole row. With a sample reach, of the blocks' samples.
-bool block_columns(const RasterFace& face, int by, int by1, int x0, int sample_reach, int& first,
-                   int& last) {
-    constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubPixelScale;
-    for (const EdgeFunction& e : face.edge) {
-        const int64_t y_part =
-            e.b * centre(e.b >= 0 ? by1 : by) + e.c + e.bias + sample_spread(e, sample_reach);
-        if (e.a == 0) {
-            if (y_part < 0) return false;
-            continue;
-        }
-        // The edge's largest value on the block at x0.
-        const int64_t at_x0 = e.a * centre(e.a > 0 ? x0 + kBlockSize - 1 : x0) + y_part;
-        const int64_t step = e.a * kBlockStep;
-        if (e.a > 0) {
-            if (at_x0 >= 0) continue;
-            const int64_t rejected = int64_t(double(-at_x0) / double(step)) - 1;
-            if (rejected > 0) first = std::max(first, x0 + int(rejected) * kBlockSize);
-        } else {
-            if (at_x0 < 0) return false;  // the row's first block has the row's largest value
-            const int64_t kept = int64_t(double(at_x0) / double(-step)) + 1;
-            if (kept < int64_t(1) << 24) last = std::min(last, x0 + int(kept) * kBlockSize);
+    int64_t origin[3], block_dx[3], block_dy[3], least[3], largest[3];
+    Int<N> lane_offset[3];
+    int32_t pixel_dx[3], pixel_dy[3], group_dx[3], group_dy[3];
+
+    FaceEdgeSteps(const RasterFace& face, int x0, int y0, int sample_reach) {
+        static const GroupLanes<N> lanes;
+        for (int i = 0; i < 3; ++i) {
+            const EdgeFunction& e = face.edge[i];
+            origin[i] = e.at(centre(x0), centre(y0)) + e.bias;
+            block_dx[i] = e.a * kBlockStep;
+            block_dy[i] = e.b * kBlockStep;
+            const int64_t across = e.a * kBlockSpan, down = e.b * kBlockSpan;
+            const int64_t spread = sample_spread(e, sample_reach);
+            least[i] = std::min<int64_t>(across, 0) + std::min<int64_t>(down, 0) - spread;
+            largest[i] = std::max<int64_t>(across, 0) + std::max<int64_t>(down, 0) + spread;
+            // Truncated to 32 bits: meaningful (and used) only where the edge fits the lanes.
+            pixel_dx[i] = int32_t(e.a * kSubPixelScale);
+            pixel_dy[i] = int32_t(e.b * kSubPixelScale);
+            lane_offset[i] = Int<N>(pixel_dx[i]) * lanes.x;
+            if constexpr (G::height > 1)
+                lane_offset[i] = lane_offset[i] + Int<N>(pixel_dy[i]) * lanes.y;
+            group_dx[i] = int32_t(e.a * kSubPixelScale * G::width);
+            group_dy[i] = int32_t(e.b * kSubPixelScale * G::height);
         }
     }
-    return first <= last;
-}
+
+    // The block columns of the block row whose edge values at its first block (x0) are `row`
+    // that no edge rejects: [first, last] narrowed from [x0, last] (block origins). Along a row
+    // an edge's largest value on a block changes by block_dx a block, so each edge rejects a
+    // run of blocks at one end, found exactly with one division. False: an edge rejects the
+    // whole row. The bounds are over whole blocks (beyond the target's ragged border too), so
+    // a block kept here may still have no covered pixel there, never the reverse.
+    bool columns(const int64_t (&row)[3], int x0, int& first, int& last) const {
+        for (int i = 0; i < 3; ++i) {
+            const int64_t at_x0 = row[i] + largest[i];
+            const int64_t step = block_dx[i];
+            if (step >= 0) {
+                if (at_x0 >= 0) continue;
+                if (step == 0) return false;
+                // Blocks k with at_x0 + k * step < 0, k >= 0: ceil(-at_x0 / step) of them.
+                const int64_t rejected = (-at_x0 + step - 1) / step;
+                if (rejected >= int64_t(1) << 24) return false;
+                first = std::max(first, x0 + int(rejected) * kBlockSize);
+            } else {
+                if (at_x0 < 0) return false;  // the row's first block has the row's largest value
+                // Blocks k with at_x0 + k * step >= 0: k <= at_x0 / -step.
+                const int64_t kept = at_x0 / -step;
+                if (kept < int64_t(1) << 24) last = std::min(last, x0 + int(kept) * kBlockSize);
+            }
+        }
+        return first <= last;
+    }
+
+    // The pixels of groups gx0..gx1, gy0..gy1 of a block (pixel offsets, gx0 and gy0 group
+    // aligned) where all three edges are at least 0, edge i being at[i] at the block's first
+    // pixel centre. Every value over those groups must fit 32 bits.
+    [[gnu::always_inline]] uint64_t covered(const int32_t (&at)[3], int gx0, int gx1, int gy0,
+                                            int gy1) const {
+        constexpr uint32_t kGroupBits = N == 32 ? ~0u : (1u << N) - 1;
+        Int<N> row[3];
+        for (int i = 0; i < 3; ++i)
+            row[i] = Int<N>(int32_t(int64_t(at[i]) + int64_t(pixel_dx[i]) * gx0 +
+                                    int64_t(pixel_dy[i]) * gy0)) +
+                     lane_offset[i];
+        uint64_t bits = 0;
+        for (int gy = gy0; gy <= gy1; gy += G::height) {
+            Int<N> v0 = row[0], v1 = row[1], v2 = row[2];
+            for (int gx = gx0; gx <= gx1; gx += G::width) {
+                // A lane is outside where some edge is below 0: the sign of the three ORed.
+                const uint32_t outside = ((v0 | v1 | v2) < Int<N>(0)).bits();
+                bits |= uint64_t(outside ^ kGroupBits) << (gy * kBlockSize + gx);
+                v0 = v0 + Int<N>(group_dx[0]);
+                v1 = v1 + Int<N>(group_dx[1]);
+                v2 = v2 + Int<N>(group_dx[2]);
+            }
+            for (int i = 0; i < 3; ++i) row[i] = row[i] + Int<N>(group_dy[i]);
+        }
+        return bits;
+    }
+};
+
+// A value for an edge that does not cut a block, in place of its own: positive over the whole
+// block whatever the edge's steps there (below 2^28 for edges that fit the lanes).
+inline constexpr int32_t kEdgeClear = int32_t(1) << 30;
 
 // Collects one tile's masks as spans of the worker's segmented buffer.
 //
@@ -266,18 +256,38 @@ class MaskWriter {
 inline int sample_dx(int s) { return kSamplePositions[s].x - kPixelCentre; }
 inline int sample_dy(int s) { return kSamplePositions[s].y - kPixelCentre; }
 
-// One block of a triangle on a multisampled target: the edges bounded over its samples, each
-// sample's pixels tested as rasterize_tile_lanes tests the centres.
+// The pixel groups of the block at (bx, by) that a short-edged face's box meets, as offsets in
+// the block: [gx0, gx1] x [gy0, gy1], gx0 and gy0 group aligned.
 template <int N>
-void multisample_block(const RasterFace& face, uint32_t face_id, int bx, int by, bool short_edges,
+struct GroupsInBox {
+    int gx0, gx1, gy0, gy1;
+    GroupsInBox(const RasterFace& face, int bx, int by)
+        : gx0(std::max(face.min_x - bx, 0) & ~(PixelGroup<N>::width - 1)),
+          gx1(std::min(face.max_x - bx, kBlockSize - 1)),
+          gy0(std::max(face.min_y - by, 0) & ~(PixelGroup<N>::height - 1)),
+          gy1(std::min(face.max_y - by, kBlockSize - 1)) {}
+};
+
+// One block of a triangle on a multisampled target: the edges bounded over its samples, each
+// sample's pixels tested as rasterize_tile_lanes tests the centres. `at`: the edges' values at
+// the block's first pixel centre (FaceEdgeSteps).
+template <int N>
+void multisample_block(const RasterFace& face, const FaceEdgeSteps<N>& steps,
+                       const int64_t (&at)[3], uint32_t face_id, int bx, int by, bool short_edges,
                        bool interior, const PixelRect& drawable, const TileGrid& grid,
                        MaskWriter& writer, WorkerState& out) {
     uint64_t samples[kMultisampleCount];
     const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
     if (short_edges) {
-        for (int s = 0; s < kMultisampleCount; ++s)
-            samples[s] =
-                short_edged_face_mask<N>(face, bx, by, sample_dx(s), sample_dy(s)) & inside;
+        const GroupsInBox<N> g(face, bx, by);
+        for (int s = 0; s < kMultisampleCount; ++s) {
+            int32_t at_sample[3];
+            for (int i = 0; i < 3; ++i) {
+                const EdgeFunction& e = face.edge[i];
+                at_sample[i] = int32_t(at[i] + e.a * sample_dx(s) + e.b * sample_dy(s));
+            }
+            samples[s] = steps.covered(at_sample, g.gx0, g.gx1, g.gy0, g.gy1) & inside;
+        }
         writer.emit_samples(samples, face_id, bx, by, out);
         return;
     }
@@ -335,23 +345,31 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
             const bool lane_edges = !short_edges && fits_32bit_lanes(face.edge[0]) &&
                                     fits_32bit_lanes(face.edge[1]) &&
                                     fits_32bit_lanes(face.edge[2]);
-            for (int by = y0; by <= y1; by += kBlockSize) {
+            const FaceEdgeSteps<N> steps(face, x0, y0, kReach);
+            int64_t row[3] = {steps.origin[0], steps.origin[1], steps.origin[2]};
+            auto next = [](int64_t(&v)[3], const int64_t(&step)[3]) {
+                for (int i = 0; i < 3; ++i) v[i] += step[i];
+            };
+            for (int by = y0; by <= y1; by += kBlockSize, next(row, steps.block_dy)) {
                 int first = x0, last = x1;
-                if (!short_edges &&
-                    !block_columns(face, by, std::min(by + kBlockSize, grid.height) - 1, x0, kReach,
-                                   first, last))
-                    continue;
-                for (int bx = first; bx <= last; bx += kBlockSize) {
+                if (!short_edges && !steps.columns(row, x0, first, last)) continue;
+                int64_t at[3];  // the edges at the block's first pixel centre
+                for (int i = 0; i < 3; ++i)
+                    at[i] = row[i] + (first - x0) / kBlockSize * steps.block_dx[i];
+                for (int bx = first; bx <= last; bx += kBlockSize, next(at, steps.block_dx)) {
                     const bool interior = bx >= drawable.min_x && by >= drawable.min_y &&
                                           bx + kBlockSize - 1 <= drawable.max_x &&
                                           by + kBlockSize - 1 <= drawable.max_y;
                     if constexpr (Multisample) {
-                        multisample_block<N>(face, face_id, bx, by, short_edges, interior, drawable,
-                                             grid, writer, out);
+                        multisample_block<N>(face, steps, at, face_id, bx, by, short_edges,
+                                             interior, drawable, grid, writer, out);
                         continue;
                     }
                     if (short_edges) {
-                        uint64_t bits = short_edged_face_mask<N>(face, bx, by);
+                        // Every value over the groups the box meets fits 32 bits.
+                        const int32_t at32[3] = {int32_t(at[0]), int32_t(at[1]), int32_t(at[2])};
+                        const GroupsInBox<N> g(face, bx, by);
+                        uint64_t bits = steps.covered(at32, g.gx0, g.gx1, g.gy0, g.gy1);
                         if (!interior) bits &= drawable_mask(bx, by, drawable);
                         if (bits == 0) continue;
                         // All 64 pixels: what the general walk calls a block mask.
@@ -360,19 +378,14 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
                         ++(kind == MaskKind::block ? out.masks_block : out.masks_partial);
                         continue;
                     }
-                    const int bx1 = std::min(bx + kBlockSize, grid.width) - 1;
-                    const int by1 = std::min(by + kBlockSize, grid.height) - 1;
-                    bool rejected = false;
-                    unsigned crossing = 0;  // edges that cut the block
+                    // No edge rejects the block (columns); those that cut it are tested.
+                    unsigned crossing = 0;
+                    int32_t at32[3];
                     for (int i = 0; i < 3; ++i) {
-                        const EdgeFunction& e = face.edge[i];
-                        if (edge_max(e, bx, by, bx1, by1) < 0) {
-                            rejected = true;
-                            break;
-                        }
-                        if (edge_min(e, bx, by, bx1, by1) < 0) crossing |= 1u << i;
+                        const bool cuts = at[i] + steps.least[i] < 0;
+                        crossing |= unsigned(cuts) << i;
+                        at32[i] = cuts ? int32_t(at[i]) : kEdgeClear;
                     }
-                    if (rejected) continue;
                     const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
                     if (crossing == 0 && inside == ~0ull) {
                         writer.emit(~0ull, face_id, bx, by, MaskKind::block);
@@ -380,10 +393,8 @@ void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& 
                         continue;
                     }
                     uint64_t bits = inside;
-                    // One crossing edge alone: its own pass, unless 16 lanes make the pass
-                    // over all three as short (measured on 2CylinderEngine's slivers).
-                    if (lane_edges && (N >= 16 || (crossing & (crossing - 1)) != 0)) {
-                        bits &= crossing_edges_mask<N>(face, crossing, bx, by);
+                    if (lane_edges) {
+                        bits &= steps.covered(at32, 0, kBlockSize - 1, 0, kBlockSize - 1);
                     } else {
                         for (int i = 0; i < 3 && bits; ++i) {
                             if (!(crossing & (1u << i))) continue;

@@ -83,8 +83,8 @@ TEST(SmallFaces, EveryIsaRasterizesThemAsTheReferenceDoes) {
 
 // Long thin faces at every angle, crossing many blocks of a tile diagonally: the general walk
 // leaves out each block row's blocks that an edge rejects before testing them
-// (block_columns), which must never leave out a covered block, at the target's ragged right
-// border either.
+// (FaceEdgeSteps::columns), which must never leave out a covered block, at the target's ragged
+// right border either.
 Mesh slivers(uint32_t seed, int w, int h, int count) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> cx(-20.0f, float(w) + 20.0f),
