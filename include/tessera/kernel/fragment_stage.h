@@ -91,6 +91,12 @@ class TileShader {
     static constexpr int T = int(kFormats.size());
     static constexpr bool kOneRgba8 = T == 1 && kFormats[0] == ColorFormat::rgba8;
     static_assert(kOneRgba8 || Color != ColorMode::blend_by_source_alpha);
+    // Small faces' pixels are queued to fill the shader's lanes (not with the stencil test: the
+    // queue does not carry its updates). Not for a shader with neither varyings nor colour to
+    // write (a depth or shadow pass): it has next to nothing to run on full lanes, and queueing
+    // (a gather of the stored depth, lane by lane writes) would cost more than it saves.
+    static constexpr bool kQueuesSmallFaces = N > 1 && Depth != DepthMode::stencil &&
+                                              (K > 0 || Color != ColorMode::none);
     using F = Float<N>;
     using G = simd::PixelGroup<N>;
     using Output = FragmentOutputOf<S, N>;
@@ -186,8 +192,7 @@ class TileShader {
 
     void shade_block(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                      ShadeCounters& counters) {
-        // Not with the stencil test: the queue does not carry its updates.
-        if constexpr (N > 1 && Depth != DepthMode::stencil && Samples == 1) {
+        if constexpr (kQueuesSmallFaces && Samples == 1) {
             // A face's few pixels (a small face) wait in the queue for other faces' pixels.
             if (std::popcount(bits) <= N) {
                 queue_face(face, bx, by, bits, counters);
@@ -362,7 +367,7 @@ class TileShader {
     // those covering sample s.
     void shade_block_samples(const FaceShading<K>& face, int bx, int by, uint64_t bits,
                              const uint64_t (&sample_bits)[Samples], ShadeCounters& counters) {
-        if constexpr (N > 1) {
+        if constexpr (kQueuesSmallFaces) {
             if (std::popcount(bits) <= N) {
                 queue_face_samples(face, bx, by, bits, sample_bits, counters);
                 return;
