@@ -1,7 +1,7 @@
 // Rasterization (seed section 3.3): per tile, the faces of every chunk's bin in chunk order;
 // 8x8 blocks trivially rejected or accepted by the three edges; partial blocks tested a lane of
 // pixels at a time. Each face's edges are set up once a tile and stepped from block to block
-// (FaceEdgeSteps); each block row's rejected blocks are left out exactly, with a division per
+// (EdgeBlockSteps); each block row's rejected blocks are left out exactly, with a division per
 // edge. Faces of a few pixels skip the block bounds: their three edges are tested together on
 // the lanes that meet the face's box. Output: coverage masks for the fragment stage.
 //
@@ -95,23 +95,69 @@ bool has_short_edges(const RasterFace& face) {
     return true;
 }
 
+// One face's edges in 32-bit lanes: each edge's step from pixel to pixel, the lanes' offsets
+// within a pixel group and the step from group to group. Meaningful (and used) only for edges
+// that fit the lanes: the steps are truncated to 32 bits.
+template <int N>
+struct EdgeLanes {
+    using G = PixelGroup<N>;
+
+    Int<N> lane_offset[3];
+    int32_t pixel_dx[3], pixel_dy[3], group_dx[3], group_dy[3];
+
+    explicit EdgeLanes(const RasterFace& face) {
+        static const GroupLanes<N> lanes;
+        for (int i = 0; i < 3; ++i) {
+            const EdgeFunction& e = face.edge[i];
+            pixel_dx[i] = int32_t(e.a * kSubPixelScale);
+            pixel_dy[i] = int32_t(e.b * kSubPixelScale);
+            lane_offset[i] = Int<N>(pixel_dx[i]) * lanes.x;
+            if constexpr (G::height > 1)
+                lane_offset[i] = lane_offset[i] + Int<N>(pixel_dy[i]) * lanes.y;
+            group_dx[i] = int32_t(e.a * kSubPixelScale * G::width);
+            group_dy[i] = int32_t(e.b * kSubPixelScale * G::height);
+        }
+    }
+
+    // The pixels of groups gx0..gx1, gy0..gy1 of a block (pixel offsets, gx0 and gy0 group
+    // aligned) where all three edges are at least 0, edge i being at[i] at the block's first
+    // pixel centre. Every value over those groups must fit 32 bits.
+    [[gnu::always_inline]] uint64_t covered(const int32_t (&at)[3], int gx0, int gx1, int gy0,
+                                            int gy1) const {
+        constexpr uint32_t kGroupBits = N == 32 ? ~0u : (1u << N) - 1;
+        Int<N> row[3];
+        for (int i = 0; i < 3; ++i)
+            row[i] = Int<N>(int32_t(int64_t(at[i]) + int64_t(pixel_dx[i]) * gx0 +
+                                    int64_t(pixel_dy[i]) * gy0)) +
+                     lane_offset[i];
+        uint64_t bits = 0;
+        for (int gy = gy0; gy <= gy1; gy += G::height) {
+            Int<N> v0 = row[0], v1 = row[1], v2 = row[2];
+            for (int gx = gx0; gx <= gx1; gx += G::width) {
+                // A lane is outside where some edge is below 0: the sign of the three ORed.
+                const uint32_t outside = ((v0 | v1 | v2) < Int<N>(0)).bits();
+                bits |= uint64_t(outside ^ kGroupBits) << (gy * kBlockSize + gx);
+                v0 = v0 + Int<N>(group_dx[0]);
+                v1 = v1 + Int<N>(group_dx[1]);
+                v2 = v2 + Int<N>(group_dx[2]);
+            }
+            for (int i = 0; i < 3; ++i) row[i] = row[i] + Int<N>(group_dy[i]);
+        }
+        return bits;
+    }
+};
+
 // One face's edges stepped over the blocks of one tile, so that each block costs additions
 // only: each edge's value (its bias included) at the first pixel centre of the face's first
-// block there, its change from one block to the next across and down, its least and largest
-// change from there over a block's pixels (and samples, with a sample reach), and, for edges
-// that fit 32-bit lanes, the lanes' offsets within a pixel group and the groups' steps.
-template <int N>
-struct FaceEdgeSteps {
-    using G = PixelGroup<N>;
+// block there, its change from one block to the next across and down, and its least and
+// largest change from there over a block's pixels (and samples, with a sample reach).
+struct EdgeBlockSteps {
     static constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubPixelScale;
     static constexpr int64_t kBlockSpan = int64_t(kBlockSize - 1) * kSubPixelScale;
 
     int64_t origin[3], block_dx[3], block_dy[3], least[3], largest[3];
-    Int<N> lane_offset[3];
-    int32_t pixel_dx[3], pixel_dy[3], group_dx[3], group_dy[3];
 
-    FaceEdgeSteps(const RasterFace& face, int x0, int y0, int sample_reach) {
-        static const GroupLanes<N> lanes;
+    EdgeBlockSteps(const RasterFace& face, int x0, int y0, int sample_reach) {
         for (int i = 0; i < 3; ++i) {
             const EdgeFunction& e = face.edge[i];
             origin[i] = e.at(centre(x0), centre(y0)) + e.bias;
@@ -121,14 +167,6 @@ struct FaceEdgeSteps {
             const int64_t spread = sample_spread(e, sample_reach);
             least[i] = std::min<int64_t>(across, 0) + std::min<int64_t>(down, 0) - spread;
             largest[i] = std::max<int64_t>(across, 0) + std::max<int64_t>(down, 0) + spread;
-            // Truncated to 32 bits: meaningful (and used) only where the edge fits the lanes.
-            pixel_dx[i] = int32_t(e.a * kSubPixelScale);
-            pixel_dy[i] = int32_t(e.b * kSubPixelScale);
-            lane_offset[i] = Int<N>(pixel_dx[i]) * lanes.x;
-            if constexpr (G::height > 1)
-                lane_offset[i] = lane_offset[i] + Int<N>(pixel_dy[i]) * lanes.y;
-            group_dx[i] = int32_t(e.a * kSubPixelScale * G::width);
-            group_dy[i] = int32_t(e.b * kSubPixelScale * G::height);
         }
     }
 
@@ -157,33 +195,6 @@ struct FaceEdgeSteps {
             }
         }
         return first <= last;
-    }
-
-    // The pixels of groups gx0..gx1, gy0..gy1 of a block (pixel offsets, gx0 and gy0 group
-    // aligned) where all three edges are at least 0, edge i being at[i] at the block's first
-    // pixel centre. Every value over those groups must fit 32 bits.
-    [[gnu::always_inline]] uint64_t covered(const int32_t (&at)[3], int gx0, int gx1, int gy0,
-                                            int gy1) const {
-        constexpr uint32_t kGroupBits = N == 32 ? ~0u : (1u << N) - 1;
-        Int<N> row[3];
-        for (int i = 0; i < 3; ++i)
-            row[i] = Int<N>(int32_t(int64_t(at[i]) + int64_t(pixel_dx[i]) * gx0 +
-                                    int64_t(pixel_dy[i]) * gy0)) +
-                     lane_offset[i];
-        uint64_t bits = 0;
-        for (int gy = gy0; gy <= gy1; gy += G::height) {
-            Int<N> v0 = row[0], v1 = row[1], v2 = row[2];
-            for (int gx = gx0; gx <= gx1; gx += G::width) {
-                // A lane is outside where some edge is below 0: the sign of the three ORed.
-                const uint32_t outside = ((v0 | v1 | v2) < Int<N>(0)).bits();
-                bits |= uint64_t(outside ^ kGroupBits) << (gy * kBlockSize + gx);
-                v0 = v0 + Int<N>(group_dx[0]);
-                v1 = v1 + Int<N>(group_dx[1]);
-                v2 = v2 + Int<N>(group_dx[2]);
-            }
-            for (int i = 0; i < 3; ++i) row[i] = row[i] + Int<N>(group_dy[i]);
-        }
-        return bits;
     }
 };
 
@@ -249,9 +260,6 @@ class MaskWriter {
     CoverageSpan open_{nullptr, 0};
 };
 
-// ExactBoxes: lines and points, whose boxes end them (LineSetup), within the drawable
-// rectangle: each face's box takes the drawable rectangle's place. A triangle covers no pixel
-// centre outside its box, so its box needs no such cut.
 // A sample's offset from its pixel's centre, in fixed point.
 inline int sample_dx(int s) { return kSamplePositions[s].x - kPixelCentre; }
 inline int sample_dy(int s) { return kSamplePositions[s].y - kPixelCentre; }
@@ -268,149 +276,201 @@ struct GroupsInBox {
           gy1(std::min(face.max_y - by, kBlockSize - 1)) {}
 };
 
-// One block of a triangle on a multisampled target: the edges bounded over its samples, each
-// sample's pixels tested as rasterize_tile_lanes tests the centres. `at`: the edges' values at
-// the block's first pixel centre (FaceEdgeSteps).
-template <int N>
-void multisample_block(const RasterFace& face, const FaceEdgeSteps<N>& steps,
-                       const int64_t (&at)[3], uint32_t face_id, int bx, int by, bool short_edges,
-                       bool interior, const PixelRect& drawable, const TileGrid& grid,
-                       MaskWriter& writer, WorkerState& out) {
-    uint64_t samples[kMultisampleCount];
-    const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
-    if (short_edges) {
-        const GroupsInBox<N> g(face, bx, by);
-        for (int s = 0; s < kMultisampleCount; ++s) {
-            int32_t at_sample[3];
-            for (int i = 0; i < 3; ++i) {
-                const EdgeFunction& e = face.edge[i];
-                at_sample[i] = int32_t(at[i] + e.a * sample_dx(s) + e.b * sample_dy(s));
-            }
-            samples[s] = steps.covered(at_sample, g.gx0, g.gx1, g.gy0, g.gy1) & inside;
-        }
-        writer.emit_samples(samples, face_id, bx, by, out);
-        return;
-    }
-    const int bx1 = std::min(bx + kBlockSize, grid.width) - 1;
-    const int by1 = std::min(by + kBlockSize, grid.height) - 1;
-    unsigned crossing = 0;
+// The edges' values at the first pixel centre of the block at (bx, by), moved by (dx, dy)
+// fixed-point units (a sample's offset), in 32 bits: for a short-edged face, whose values fit
+// them over every block its box meets.
+inline void short_edges_at(const RasterFace& face, int bx, int by, int dx, int dy,
+                           int32_t (&at)[3]) {
     for (int i = 0; i < 3; ++i) {
         const EdgeFunction& e = face.edge[i];
-        const int64_t spread = sample_spread(e, kMultisampleReach);
-        if (edge_max(e, bx, by, bx1, by1) + spread < 0) return;
-        if (edge_min(e, bx, by, bx1, by1) - spread < 0) crossing |= 1u << i;
+        at[i] = int32_t(e.at(centre(bx) + dx, centre(by) + dy) + e.bias);
     }
-    for (int s = 0; s < kMultisampleCount; ++s) {
-        samples[s] = inside;
-        for (int i = 0; i < 3 && samples[s]; ++i) {
-            if (!(crossing & (1u << i))) continue;
-            const EdgeFunction& e = face.edge[i];
-            samples[s] &= fits_32bit_lanes(e)
-                              ? edge_block_mask_lanes<N>(e, bx, by, sample_dx(s), sample_dy(s))
-                              : edge_block_mask_scalar(e, bx, by, sample_dx(s), sample_dy(s));
-        }
-    }
-    writer.emit_samples(samples, face_id, bx, by, out);
 }
 
-// Multisample: triangles on a multisampled target (multisample_block).
+// One tile's rasterization: its bins' faces to coverage masks (rasterize_tile_lanes).
+// Multisample: triangles on a multisampled target (multisample_block). ExactBoxes: lines and
+// points, whose boxes end them (LineSetup), within the drawable rectangle: each face's box takes
+// the drawable rectangle's place. A triangle covers no pixel centre outside its box, so its box
+// needs no such cut.
 template <int N, bool ExactBoxes, bool Multisample>
-void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& drawable_rect,
-                          BatchSlot& batch, WorkerState& out) {
+class TileRasterizer {
+  public:
     static_assert(!(ExactBoxes && Multisample));
-    constexpr int kReach = Multisample ? kMultisampleReach : 0;
-    const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
-    const int px0 = tx * grid.tile_size, py0 = ty * grid.tile_size;
-    const int px1 = std::min(px0 + grid.tile_size, grid.width) - 1;
-    const int py1 = std::min(py0 + grid.tile_size, grid.height) - 1;
-    MaskWriter writer(out.coverage, batch.queue.masks[tile]);
+    static constexpr int kReach = Multisample ? kMultisampleReach : 0;
 
+    TileRasterizer(uint32_t tile, const TileGrid& grid, const PixelRect& drawable, BatchSlot& batch,
+                   WorkerState& out)
+        : grid_(grid),
+          drawable_(drawable),
+          writer_(out.coverage, batch.queue.masks[tile]),
+          out_(out) {
+        const int tx = int(tile) % grid.columns, ty = int(tile) / grid.columns;
+        px0_ = tx * grid.tile_size, py0_ = ty * grid.tile_size;
+        px1_ = std::min(px0_ + grid.tile_size, grid.width) - 1;
+        py1_ = std::min(py0_ + grid.tile_size, grid.height) - 1;
+    }
+
+    void whole_tile(uint32_t face_id) {
+        writer_.emit(~0ull, face_id, px0_, py0_, MaskKind::tile);
+        ++out_.masks_tile;
+    }
+
+    [[gnu::always_inline]] void face(const RasterFace& face, uint32_t face_id) {
+        const PixelRect face_box{face.min_x, face.min_y, face.max_x, face.max_y};
+        const PixelRect& drawable = ExactBoxes ? face_box : drawable_;
+        const int x0 = std::max(face.min_x, px0_) & ~(kBlockSize - 1);
+        const int y0 = std::max(face.min_y, py0_) & ~(kBlockSize - 1);
+        const int x1 = std::min(face.max_x, px1_), y1 = std::min(face.max_y, py1_);
+        if (has_short_edges(face)) {
+            short_face(face, face_id, drawable, x0, y0, x1, y1);
+            return;
+        }
+        const bool lane_edges = fits_32bit_lanes(face.edge[0]) && fits_32bit_lanes(face.edge[1]) &&
+                                fits_32bit_lanes(face.edge[2]);
+        const EdgeLanes<N> lanes(face);
+        const EdgeBlockSteps steps(face, x0, y0, kReach);
+        int64_t row[3] = {steps.origin[0], steps.origin[1], steps.origin[2]};
+        for (int by = y0; by <= y1; by += kBlockSize, advance(row, steps.block_dy)) {
+            int first = x0, last = x1;
+            if (!steps.columns(row, x0, first, last)) continue;
+            int64_t at[3];  // the edges at the block's first pixel centre
+            for (int i = 0; i < 3; ++i)
+                at[i] = row[i] + (first - x0) / kBlockSize * steps.block_dx[i];
+            for (int bx = first; bx <= last; bx += kBlockSize, advance(at, steps.block_dx)) {
+                const bool interior = is_interior(bx, by, drawable);
+                if constexpr (Multisample) {
+                    multisample_block(face, face_id, bx, by, interior);
+                    continue;
+                }
+                // No edge rejects the block (columns); those that cut it are tested.
+                unsigned crossing = 0;
+                int32_t at32[3];
+                for (int i = 0; i < 3; ++i) {
+                    const bool cuts = at[i] + steps.least[i] < 0;
+                    crossing |= unsigned(cuts) << i;
+                    at32[i] = cuts ? int32_t(at[i]) : kEdgeClear;
+                }
+                const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
+                if (crossing == 0 && inside == ~0ull) {
+                    writer_.emit(~0ull, face_id, bx, by, MaskKind::block);
+                    ++out_.masks_block;
+                    continue;
+                }
+                uint64_t bits = inside;
+                if (lane_edges) {
+                    bits &= lanes.covered(at32, 0, kBlockSize - 1, 0, kBlockSize - 1);
+                } else {
+                    for (int i = 0; i < 3 && bits; ++i) {
+                        if (!(crossing & (1u << i))) continue;
+                        const EdgeFunction& e = face.edge[i];
+                        bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<N>(e, bx, by)
+                                                    : edge_block_mask_scalar(e, bx, by);
+                    }
+                }
+                if (bits == 0) continue;  // never emit a mask of invisible pixels
+                writer_.emit(bits, face_id, bx, by, MaskKind::partial);
+                ++out_.masks_partial;
+            }
+        }
+    }
+
+    void finish() { writer_.finish(); }
+
+  private:
+    static void advance(int64_t (&at)[3], const int64_t (&step)[3]) {
+        for (int i = 0; i < 3; ++i) at[i] += step[i];
+    }
+    static bool is_interior(int bx, int by, const PixelRect& drawable) {
+        return bx >= drawable.min_x && by >= drawable.min_y &&
+               bx + kBlockSize - 1 <= drawable.max_x && by + kBlockSize - 1 <= drawable.max_y;
+    }
+
+    // A short-edged face: its three edges tested together on the groups its box meets in each
+    // block, without bounds of the edges over the block first. The same pixels as the general
+    // walk finds (a triangle covers no pixel centre outside its box).
+    [[gnu::always_inline]] void short_face(const RasterFace& face, uint32_t face_id,
+                                           const PixelRect& drawable, int x0, int y0, int x1,
+                                           int y1) {
+        const EdgeLanes<N> lanes(face);
+        for (int by = y0; by <= y1; by += kBlockSize) {
+            for (int bx = x0; bx <= x1; bx += kBlockSize) {
+                const bool interior = is_interior(bx, by, drawable);
+                const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
+                const GroupsInBox<N> g(face, bx, by);
+                if constexpr (Multisample) {
+                    uint64_t samples[kMultisampleCount];
+                    for (int s = 0; s < kMultisampleCount; ++s) {
+                        int32_t at[3];
+                        short_edges_at(face, bx, by, sample_dx(s), sample_dy(s), at);
+                        samples[s] = lanes.covered(at, g.gx0, g.gx1, g.gy0, g.gy1) & inside;
+                    }
+                    writer_.emit_samples(samples, face_id, bx, by, out_);
+                    continue;
+                }
+                int32_t at[3];
+                short_edges_at(face, bx, by, 0, 0, at);
+                const uint64_t bits = lanes.covered(at, g.gx0, g.gx1, g.gy0, g.gy1) & inside;
+                if (bits == 0) continue;
+                // All 64 pixels: what the general walk calls a block mask.
+                const MaskKind kind = bits == ~0ull ? MaskKind::block : MaskKind::partial;
+                writer_.emit(bits, face_id, bx, by, kind);
+                ++(kind == MaskKind::block ? out_.masks_block : out_.masks_partial);
+            }
+        }
+    }
+
+    // One block of a triangle on a multisampled target: the edges bounded over its samples,
+    // each sample's pixels tested as the general walk tests the centres.
+    void multisample_block(const RasterFace& face, uint32_t face_id, int bx, int by,
+                           bool interior) {
+        uint64_t samples[kMultisampleCount];
+        const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable_);
+        const int bx1 = std::min(bx + kBlockSize, grid_.width) - 1;
+        const int by1 = std::min(by + kBlockSize, grid_.height) - 1;
+        unsigned crossing = 0;
+        for (int i = 0; i < 3; ++i) {
+            const EdgeFunction& e = face.edge[i];
+            const int64_t spread = sample_spread(e, kMultisampleReach);
+            if (edge_max(e, bx, by, bx1, by1) + spread < 0) return;
+            if (edge_min(e, bx, by, bx1, by1) - spread < 0) crossing |= 1u << i;
+        }
+        for (int s = 0; s < kMultisampleCount; ++s) {
+            samples[s] = inside;
+            for (int i = 0; i < 3 && samples[s]; ++i) {
+                if (!(crossing & (1u << i))) continue;
+                const EdgeFunction& e = face.edge[i];
+                samples[s] &= fits_32bit_lanes(e)
+                                  ? edge_block_mask_lanes<N>(e, bx, by, sample_dx(s), sample_dy(s))
+                                  : edge_block_mask_scalar(e, bx, by, sample_dx(s), sample_dy(s));
+            }
+        }
+        writer_.emit_samples(samples, face_id, bx, by, out_);
+    }
+
+    const TileGrid& grid_;
+    const PixelRect& drawable_;
+    MaskWriter writer_;
+    WorkerState& out_;
+    int px0_, py0_, px1_, py1_;
+};
+
+// Per tile, the bins in chunk order (= submission order), so the masks keep the faces' order.
+template <int N, bool ExactBoxes, bool Multisample>
+void rasterize_tile_lanes(uint32_t tile, const TileGrid& grid, const PixelRect& drawable,
+                          BatchSlot& batch, WorkerState& out) {
+    TileRasterizer<N, ExactBoxes, Multisample> rasterizer(tile, grid, drawable, batch, out);
     for (size_t c = 0; c < batch.chunks.size(); ++c) {
         const BinnedChunk& chunk = batch.chunks[c];
         for (const uint32_t entry : chunk.bins[tile]) {
             const uint32_t index = entry & ~kBinAccepted;
             const uint32_t face_id = uint32_t(c) << kFaceIndexBits | index;
-            if (entry & kBinAccepted) {
-                writer.emit(~0ull, face_id, px0, py0, MaskKind::tile);
-                ++out.masks_tile;
-                continue;
-            }
-            const RasterFace& face = chunk.faces.raster[index];
-            const PixelRect face_box{face.min_x, face.min_y, face.max_x, face.max_y};
-            const PixelRect& drawable = ExactBoxes ? face_box : drawable_rect;
-            const int x0 = std::max(face.min_x, px0) & ~(kBlockSize - 1);
-            const int y0 = std::max(face.min_y, py0) & ~(kBlockSize - 1);
-            const int x1 = std::min(face.max_x, px1), y1 = std::min(face.max_y, py1);
-            const bool short_edges = has_short_edges(face);
-            const bool lane_edges = !short_edges && fits_32bit_lanes(face.edge[0]) &&
-                                    fits_32bit_lanes(face.edge[1]) &&
-                                    fits_32bit_lanes(face.edge[2]);
-            const FaceEdgeSteps<N> steps(face, x0, y0, kReach);
-            int64_t row[3] = {steps.origin[0], steps.origin[1], steps.origin[2]};
-            auto next = [](int64_t(&v)[3], const int64_t(&step)[3]) {
-                for (int i = 0; i < 3; ++i) v[i] += step[i];
-            };
-            for (int by = y0; by <= y1; by += kBlockSize, next(row, steps.block_dy)) {
-                int first = x0, last = x1;
-                if (!short_edges && !steps.columns(row, x0, first, last)) continue;
-                int64_t at[3];  // the edges at the block's first pixel centre
-                for (int i = 0; i < 3; ++i)
-                    at[i] = row[i] + (first - x0) / kBlockSize * steps.block_dx[i];
-                for (int bx = first; bx <= last; bx += kBlockSize, next(at, steps.block_dx)) {
-                    const bool interior = bx >= drawable.min_x && by >= drawable.min_y &&
-                                          bx + kBlockSize - 1 <= drawable.max_x &&
-                                          by + kBlockSize - 1 <= drawable.max_y;
-                    if constexpr (Multisample) {
-                        multisample_block<N>(face, steps, at, face_id, bx, by, short_edges,
-                                             interior, drawable, grid, writer, out);
-                        continue;
-                    }
-                    if (short_edges) {
-                        // Every value over the groups the box meets fits 32 bits.
-                        const int32_t at32[3] = {int32_t(at[0]), int32_t(at[1]), int32_t(at[2])};
-                        const GroupsInBox<N> g(face, bx, by);
-                        uint64_t bits = steps.covered(at32, g.gx0, g.gx1, g.gy0, g.gy1);
-                        if (!interior) bits &= drawable_mask(bx, by, drawable);
-                        if (bits == 0) continue;
-                        // All 64 pixels: what the general walk calls a block mask.
-                        const MaskKind kind = bits == ~0ull ? MaskKind::block : MaskKind::partial;
-                        writer.emit(bits, face_id, bx, by, kind);
-                        ++(kind == MaskKind::block ? out.masks_block : out.masks_partial);
-                        continue;
-                    }
-                    // No edge rejects the block (columns); those that cut it are tested.
-                    unsigned crossing = 0;
-                    int32_t at32[3];
-                    for (int i = 0; i < 3; ++i) {
-                        const bool cuts = at[i] + steps.least[i] < 0;
-                        crossing |= unsigned(cuts) << i;
-                        at32[i] = cuts ? int32_t(at[i]) : kEdgeClear;
-                    }
-                    const uint64_t inside = interior ? ~0ull : drawable_mask(bx, by, drawable);
-                    if (crossing == 0 && inside == ~0ull) {
-                        writer.emit(~0ull, face_id, bx, by, MaskKind::block);
-                        ++out.masks_block;
-                        continue;
-                    }
-                    uint64_t bits = inside;
-                    if (lane_edges) {
-                        bits &= steps.covered(at32, 0, kBlockSize - 1, 0, kBlockSize - 1);
-                    } else {
-                        for (int i = 0; i < 3 && bits; ++i) {
-                            if (!(crossing & (1u << i))) continue;
-                            const EdgeFunction& e = face.edge[i];
-                            bits &= fits_32bit_lanes(e) ? edge_block_mask_lanes<N>(e, bx, by)
-                                                        : edge_block_mask_scalar(e, bx, by);
-                        }
-                    }
-                    if (bits == 0) continue;  // never emit a mask of invisible pixels
-                    writer.emit(bits, face_id, bx, by, MaskKind::partial);
-                    ++out.masks_partial;
-                }
-            }
+            if (entry & kBinAccepted)
+                rasterizer.whole_tile(face_id);
+            else
+                rasterizer.face(chunk.faces.raster[index], face_id);
         }
     }
-    writer.finish();
+    rasterizer.finish();
 }
 
 // The rasterizer of one lane width (rasterizer.h's RasterizeTile).
