@@ -153,6 +153,38 @@ inline PixelLanes<N> pixel_lanes(uint64_t bits) {
     return {Int<N>::load(bit), count};
 }
 
+// At 4 and 8 lanes: each pixel's index as a byte of one 64-bit register (lane 0's repeated
+// past `count`), widened to lanes; no round trip through memory, whose store-to-load forwarding
+// fails for a vector load of scalar stores (a small face's queueing waited on it: 16% of its
+// samples at 8 lanes).
+inline uint64_t pixel_index_bytes(uint64_t bits, int& count) {
+    uint64_t packed = uint64_t(std::countr_zero(bits)) * 0x0101010101010101ull;
+    count = 0;
+    for (uint64_t b = bits; b != 0; b &= b - 1, ++count) {
+        const int shift = 8 * count;
+        packed = (packed & ~(uint64_t(0xFF) << shift)) | (uint64_t(std::countr_zero(b)) << shift);
+    }
+    return packed;
+}
+
+#if TESSERA_SIMD_WIDTH >= 4
+template <>
+inline PixelLanes<4> pixel_lanes(uint64_t bits) {
+    int count;
+    const uint64_t packed = pixel_index_bytes(bits, count);
+    return {Int<4>(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int32_t(uint32_t(packed))))), count};
+}
+#endif
+
+#if TESSERA_SIMD_WIDTH >= 8
+template <>
+inline PixelLanes<8> pixel_lanes(uint64_t bits) {
+    int count;
+    const uint64_t packed = pixel_index_bytes(bits, count);
+    return {Int<8>(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(int64_t(packed)))), count};
+}
+#endif
+
 #if TESSERA_SIMD_WIDTH >= 16
 // GCC 12's false -Wuninitialized inside AVX-512 intrinsics, as in avx512.h.
 #if defined(__GNUC__) && !defined(__clang__)
