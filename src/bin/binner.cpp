@@ -18,6 +18,29 @@ void bin_face_to_tiles(const RasterFace& face, uint32_t index, const TileGrid& g
     const int shift = grid.tile_shift, size = grid.tile_size;
     const int tx0 = face.min_x >> shift, tx1 = face.max_x >> shift;
     const int ty0 = face.min_y >> shift, ty1 = face.max_y >> shift;
+    auto add = [&](int tx, int ty, bool accepted) __attribute__((always_inline)) {
+        const uint32_t tile = uint32_t(ty * grid.columns + tx);
+        std::vector<uint32_t>& bin = chunk.bins[tile];
+        if (bin.empty()) chunk.binned_tiles.push_back(tile);
+        bin.push_back(index | (accepted ? kBinAccepted : 0u));
+        ++worker.bin_entries;
+        // Read before the exchange: after its first face a tile is already queued, and a
+        // plain load keeps the workers from fighting over the flag's cache line.
+        std::atomic<uint8_t>& queued = queue.queued[tile];
+        if (queued.load(std::memory_order_relaxed) == 0 &&
+            queued.exchange(1, std::memory_order_relaxed) == 0)
+            queue.tiles[queue.size.fetch_add(1, std::memory_order_relaxed)] = tile;
+    };
+    // A face whose box lies in one tile, smaller than the tile (most faces of a detailed
+    // scene): binned there without testing its edges on the tile. A tile the edges would
+    // reject holds no pixel of the face, which the rasterizer then finds; the bins stay a
+    // superset of the coverage, as they must.
+    if (tx0 == tx1 && ty0 == ty1 &&
+        (face.max_x - face.min_x < size - 1 || face.max_y - face.min_y < size - 1)) {
+        add(tx0, ty0, false);
+        ++worker.binned;
+        return;
+    }
     bool any = false;
     for (int ty = ty0; ty <= ty1; ++ty) {
         const int py0 = ty << shift, py1 = std::min(py0 + size, grid.height) - 1;
@@ -36,19 +59,8 @@ void bin_face_to_tiles(const RasterFace& face, uint32_t index, const TileGrid& g
                 if (accepted && edge_min(e, px0, py0, px1, py1) - spread < 0) accepted = false;
             }
             if (rejected) continue;
-
-            const uint32_t tile = uint32_t(ty * grid.columns + tx);
-            std::vector<uint32_t>& bin = chunk.bins[tile];
-            if (bin.empty()) chunk.binned_tiles.push_back(tile);
-            bin.push_back(index | (accepted ? kBinAccepted : 0u));
-            ++worker.bin_entries;
+            add(tx, ty, accepted);
             any = true;
-            // Read before the exchange: after its first face a tile is already queued, and a
-            // plain load keeps the workers from fighting over the flag's cache line.
-            std::atomic<uint8_t>& queued = queue.queued[tile];
-            if (queued.load(std::memory_order_relaxed) == 0 &&
-                queued.exchange(1, std::memory_order_relaxed) == 0)
-                queue.tiles[queue.size.fetch_add(1, std::memory_order_relaxed)] = tile;
         }
     }
     if (any) ++worker.binned;

@@ -321,6 +321,18 @@ class TileRasterizer {
         const int x0 = std::max(face.min_x, px0_) & ~(kBlockSize - 1);
         const int y0 = std::max(face.min_y, py0_) & ~(kBlockSize - 1);
         const int x1 = std::min(face.max_x, px1_), y1 = std::min(face.max_y, py1_);
+        if constexpr (!Multisample) {
+            // The face's pixels here that the drawable rectangle keeps.
+            const PixelRect box{std::max({face.min_x, px0_, drawable.min_x}),
+                                std::max({face.min_y, py0_, drawable.min_y}),
+                                std::min(x1, drawable.max_x), std::min(y1, drawable.max_y)};
+            if (box.max_x < box.min_x || box.max_y < box.min_y) return;  // none of its pixels
+            if (box.max_x - box.min_x <= 1 && box.max_y - box.min_y <= 1 &&
+                ((box.min_x ^ box.max_x) | (box.min_y ^ box.max_y)) < kBlockSize) {
+                tiny_face(face, face_id, box);
+                return;
+            }
+        }
         if (has_short_edges(face)) {
             short_face(face, face_id, drawable, x0, y0, x1, y1);
             return;
@@ -383,6 +395,33 @@ class TileRasterizer {
     static bool is_interior(int bx, int by, const PixelRect& drawable) {
         return bx >= drawable.min_x && by >= drawable.min_y &&
                bx + kBlockSize - 1 <= drawable.max_x && by + kBlockSize - 1 <= drawable.max_y;
+    }
+
+    // A face whose pixels here are at most 2x2 within one block (a scene of a million
+    // triangles is mostly such faces): its four pixels tested in 64-bit scalar code without
+    // branches, at no cost of setting up lanes; those outside `box` left out.
+    [[gnu::always_inline]] void tiny_face(const RasterFace& face, uint32_t face_id,
+                                          const PixelRect& box) {
+        const uint64_t wide = box.max_x > box.min_x, tall = box.max_y > box.min_y;
+        uint64_t outside[4] = {};  // sign bits: pixel (0, 0), (1, 0), (0, 1), (1, 1) of the box
+        for (int i = 0; i < 3; ++i) {
+            const EdgeFunction& e = face.edge[i];
+            const int64_t v = e.at(centre(box.min_x), centre(box.min_y)) + e.bias;
+            const int64_t dx = e.a * kSubPixelScale, dy = e.b * kSubPixelScale;
+            outside[0] |= uint64_t(v);
+            outside[1] |= uint64_t(v + dx);
+            outside[2] |= uint64_t(v + dy);
+            outside[3] |= uint64_t(v + dx + dy);
+        }
+        auto covered = [&](int p) { return ~outside[p] >> 63; };
+        const int bit = (box.min_y % kBlockSize) * kBlockSize + box.min_x % kBlockSize;
+        const uint64_t bits = covered(0) << bit | (covered(1) & wide) << (bit + 1) |
+                              (covered(2) & tall) << (bit + kBlockSize) |
+                              (covered(3) & wide & tall) << (bit + kBlockSize + 1);
+        if (bits == 0) return;
+        writer_.emit(bits, face_id, box.min_x & ~(kBlockSize - 1), box.min_y & ~(kBlockSize - 1),
+                     MaskKind::partial);
+        ++out_.masks_partial;
     }
 
     // A short-edged face: its three edges tested together on the groups its box meets in each
