@@ -23,6 +23,8 @@ inline constexpr int kBlockSize = 8;  // rasterizer blocks are 8x8 pixels: one 6
 struct RasterFace {
     EdgeFunction edge[3];
     int min_x, min_y, max_x, max_y;  // pixel bounding box, clamped to the target
+    // Left unset: the vertex stage writes each face whole as it appends it (append_face).
+    RasterFace() {}  // NOLINT: deliberately leaves the members unset
 };
 
 // A byte that a vector's resize() leaves as it is: the vertex stage writes each face's shading

@@ -33,14 +33,15 @@ inline namespace TESSERA_KERNEL_NAMESPACE {
 // buffer's memory was last read by the back end, often on another core, and taking each line
 // over only when a store reaches it made the stores wait for that core (a million small
 // triangles' vertex stage at two threads on cores that share no cache: 84.5 -> 70.9 ms a worker).
+//
+// The edges are copied word by word, straight into the buffer: the set-up code has just stored
+// them a word at a time, and the wider loads of a plain struct copy cannot take their bytes from
+// several stores (store-to-load forwarding), so they waited for the stores to reach the cache
+// (a fifth of append_face's samples on a million small triangles).
 template <int K>
 void append_face(const EdgeFunction (&edge)[3], const PixelRect& box, const TriangleSetup& shading,
                  const float* const (&varyings)[3], FaceBuffer& faces) {
     constexpr size_t kAhead = 8;  // faces
-    RasterFace face;
-    for (int e = 0; e < 3; ++e) face.edge[e] = edge[e];
-    face.min_x = box.min_x, face.min_y = box.min_y;
-    face.max_x = box.max_x, face.max_y = box.max_y;
     if (faces.shared && faces.raster.size() + kAhead < faces.raster.capacity()) {
         const auto* ahead =
             reinterpret_cast<const char*>(faces.raster.data() + faces.raster.size() + kAhead);
@@ -54,7 +55,14 @@ void append_face(const EdgeFunction (&edge)[3], const PixelRect& box, const Tria
         for (size_t b = 0; b < faces.stride; b += 64) simd::prefetch_for_write(ahead + b);
         simd::prefetch_for_write(ahead + faces.stride - 1);
     }
-    faces.raster.push_back(face);
+    RasterFace& face = faces.raster.emplace_back();
+    for (int e = 0; e < 3; ++e) {
+        int64_t a = edge[e].a, b = edge[e].b, c = edge[e].c, bias = edge[e].bias;
+        asm("" : "+r"(a), "+r"(b), "+r"(c), "+r"(bias));  // kept as words: no vector copy
+        face.edge[e] = {a, b, c, bias};
+    }
+    face.min_x = box.min_x, face.min_y = box.min_y;
+    face.max_x = box.max_x, face.max_y = box.max_y;
     const size_t offset = faces.shading.size();
     faces.shading.resize(offset + faces.stride);
     new (static_cast<void*>(faces.shading.data() + offset))
