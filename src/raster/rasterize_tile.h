@@ -3,7 +3,8 @@
 // pixels at a time. Each face's edges are set up once a tile and stepped from block to block
 // (EdgeBlockSteps); each block row's rejected blocks are left out exactly, with a division per
 // edge. Faces of a few pixels skip the block bounds: their three edges are tested together on
-// the lanes that meet the face's box. Output: coverage masks for the fragment stage.
+// the lanes that meet the face's box; those of at most 2x2 pixels in one block, in scalar code
+// (tiny_face). Output: coverage masks for the fragment stage.
 //
 // Included once by each rasterizer_<isa>.cpp, after that file has included everything this
 // needs and switched the compiler to its instructions, so each gets its own copy for its lane
