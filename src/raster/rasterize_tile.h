@@ -416,9 +416,12 @@ class TileRasterizer {
         }
         auto covered = [&](int p) { return ~outside[p] >> 63; };
         const int bit = (box.min_y % kBlockSize) * kBlockSize + box.min_x % kBlockSize;
-        const uint64_t bits = covered(0) << bit | (covered(1) & wide) << (bit + 1) |
-                              (covered(2) & tall) << (bit + kBlockSize) |
-                              (covered(3) & wide & tall) << (bit + kBlockSize + 1);
+        // A pixel past the box may lie past the block (a shift of 64 or more): its bit is 0
+        // then, and its shift taken modulo 64 keeps the expression defined.
+        auto at = [&](int offset) { return (bit + offset) & 63; };
+        const uint64_t bits = covered(0) << bit | (covered(1) & wide) << at(1) |
+                              (covered(2) & tall) << at(kBlockSize) |
+                              (covered(3) & wide & tall) << at(kBlockSize + 1);
         if (bits == 0) return;
         writer_.emit(bits, face_id, box.min_x & ~(kBlockSize - 1), box.min_y & ~(kBlockSize - 1),
                      MaskKind::partial);
