@@ -13,6 +13,19 @@ int first_pixel_at_or_after(int64_t v) {
 }
 int last_pixel_at_or_before(int64_t v) { return int((v - kPixelCentre) >> kSubPixelBits); }
 
+// Whether the set-up triangle covers the centre of a pixel of its box.
+bool covers_a_centre(const TriangleSetup& t) {
+    for (int y = t.min_y; y <= t.max_y; ++y) {
+        for (int x = t.min_x; x <= t.max_x; ++x) {
+            const int64_t cx = int64_t(x) * kSubPixelScale + kPixelCentre;
+            const int64_t cy = int64_t(y) * kSubPixelScale + kPixelCentre;
+            if (t.edge[0].covers(cx, cy) && t.edge[1].covers(cx, cy) && t.edge[2].covers(cx, cy))
+                return true;
+        }
+    }
+    return false;
+}
+
 }  // namespace
 
 SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const WindowVertex& c,
@@ -40,6 +53,11 @@ SetupResult setup_triangle(const WindowVertex& a, const WindowVertex& b, const W
     out.min_y = std::max(first_pixel_at_or_after(y0), drawable.min_y);
     out.max_y = std::min(last_pixel_at_or_before(y1), drawable.max_y);
     if (out.min_x > out.max_x || out.min_y > out.max_y) return SetupResult::empty;
+    // Most triangles of a dense mesh are this small, and many fall between pixel centres: culled
+    // here, they cost no face, bin entry or rasterization (cull_and_bound decides the same).
+    if (is_small_box(out.min_x, out.min_y, out.max_x, out.max_y, sample_reach) &&
+        !covers_a_centre(out))
+        return SetupResult::empty;
     return SetupResult::ok;
 }
 

@@ -14,7 +14,8 @@ enum class SetupResult {
     ok,
     culled,      // facing rejected by the cull mode
     degenerate,  // zero area after snapping
-    empty,       // no pixel centre of the target inside the bounding box
+    empty,       // no pixel centre of the target inside the bounding box, or a small box
+                 // (is_small_box) with none inside the triangle
 };
 
 // (orient_triangle, the part after facing and culling: kernel/triangle_edges.h.)

@@ -1,7 +1,8 @@
 // cull_and_bound (kernel/triangle_lanes.h) at every lane width the build has, against
 // setup_triangle, the 64-bit scalar setup every pipeline uses otherwise: the same facing,
-// culling, degenerate and empty decisions, the same area and box, for every triangle whose
-// corner differences are under the 32-bit bound; triangles beyond it are reported as not exact.
+// culling, degenerate and empty decisions (a small box's centres missed among them), the same
+// area and box, for every triangle whose corner differences are under the 32-bit bound;
+// triangles beyond it are reported as not exact.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -69,7 +70,7 @@ TYPED_TEST_SUITE(TriangleLanesTest, Widths, WidthName);
 TYPED_TEST(TriangleLanesTest, DecidesAsSetupTriangleDoesWhereExact) {
     constexpr int N = TypeParam::value;
     const int sizes[][2] = {{1, 1}, {7, 5}, {37, 64}};
-    int exact_seen = 0, kept_seen = 0, inexact_seen = 0;
+    int exact_seen = 0, kept_seen = 0, inexact_seen = 0, between_centres_seen = 0;
     for (const auto& size : sizes) {
         const int width = size[0], height = size[1];
         const std::vector<Corners> triangles =
@@ -112,6 +113,9 @@ TYPED_TEST(TriangleLanesTest, DecidesAsSetupTriangleDoesWhereExact) {
                     const int64_t expected_area = (int64_t(c.y[2]) - c.y[1]) * (c.x[0] - c.x[1]) -
                                                   (int64_t(c.x[2]) - c.x[1]) * (c.y[0] - c.y[1]);
                     EXPECT_EQ(area[l], expected_area);
+                    // A small box whose centres the triangle misses (is_small_box).
+                    between_centres_seen +=
+                        r == SetupResult::empty && s.min_x <= s.max_x && s.min_y <= s.max_y;
                     if (!kept) continue;
                     ++kept_seen;
                     EXPECT_EQ(area[l], s.front_facing ? s.area : -s.area);
@@ -127,6 +131,7 @@ TYPED_TEST(TriangleLanesTest, DecidesAsSetupTriangleDoesWhereExact) {
     EXPECT_GT(kept_seen, 1000);
     EXPECT_GT(exact_seen - kept_seen, 1000);
     EXPECT_GT(inexact_seen, 1000);
+    EXPECT_GT(between_centres_seen, 100);
 }
 
 }  // namespace

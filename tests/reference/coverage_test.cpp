@@ -177,7 +177,9 @@ TEST_P(FullScreenQuad, CoversEveryPixelOnce) {
     std::vector<ClipSpaceVertex> v{
         {{-1, -1, 0, 1}, {}}, {{1, -1, 0, 1}, {}}, {{1, 1, 0, 1}, {}}, {{-1, 1, 0, 1}, {}}};
     const DrawStats stats = run.draw(v, {0, 1, 2, 0, 2, 3}, CullMode::back);
-    EXPECT_EQ(stats.triangles_rasterized, 2u);
+    // On a 1x1 target the diagonal passes through the only centre, which belongs to one of the
+    // two: the other covers no centre of its small box and is culled in setup (is_small_box).
+    EXPECT_EQ(stats.triangles_rasterized, w == 1 && h == 1 ? 1u : 2u);
     int wrong = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) wrong += run.at(x, y) != 1;

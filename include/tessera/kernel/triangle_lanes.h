@@ -34,6 +34,47 @@ struct TriangleLanes {
 // products are then at most 2^30 in magnitude and their difference below 2^31.
 inline constexpr int32_t kLaneExtentLimit = 1 << 15;
 
+// Whether each lane's triangle covers the centre of a pixel of its box, for boxes of at most 2x2
+// pixels: setup_triangle's covers_a_centre (src/geometry/triangle_setup.cpp) in lanes. Exact in
+// 32-bit lanes for the exact ones (TriangleLanes::exact): corner differences, and the offsets of
+// the box's centres from the corners, are below 2^15 in magnitude, so each product of an edge
+// function is below 2^30.
+template <int N>
+Mask<N> covers_a_centre(const Int<N> (&x)[3], const Int<N> (&y)[3], const TriangleLanes<N>& t) {
+    using I = Int<N>;
+    const Mask<N> front = t.area > I(0);
+    // Edge i runs from corner i+1 to corner i+2 of a front-facing triangle, the other way round
+    // of a back-facing one (orient_triangle), with the top-left rule's bias (edge_through).
+    I dx[3], dy[3], bias[3];
+    for (int i = 0; i < 3; ++i) {
+        const int from = (i + 1) % 3, to = (i + 2) % 3;
+        dx[i] = select(front, x[to] - x[from], x[from] - x[to]);
+        dy[i] = select(front, y[to] - y[from], y[from] - y[to]);
+        const Mask<N> top_left = (dy[i] > I(0)) | ((dy[i] == I(0)) & (dx[i] < I(0)));
+        bias[i] = select(top_left, I(0), I(-1));
+    }
+    const I first_x = (t.min_x << kSubPixelBits) + I(kPixelCentre);
+    const I first_y = (t.min_y << kSubPixelBits) + I(kPixelCentre);
+    const Mask<N> two_columns = t.max_x > t.min_x, two_rows = t.max_y > t.min_y;
+    Mask<N> covered(false);
+    for (int row = 0; row < 2; ++row) {
+        for (int column = 0; column < 2; ++column) {
+            const I cx = first_x + I(column * kSubPixelScale),
+                    cy = first_y + I(row * kSubPixelScale);
+            I outside(0);  // sign bit set where an edge leaves the centre out
+            for (int i = 0; i < 3; ++i) {
+                const int from = (i + 1) % 3;
+                outside = outside | (dy[i] * (cx - x[from]) - dx[i] * (cy - y[from]) + bias[i]);
+            }
+            Mask<N> in_box = outside >= I(0);
+            if (column == 1) in_box = in_box & two_columns;
+            if (row == 1) in_box = in_box & two_rows;
+            covered = covered | in_box;
+        }
+    }
+    return covered;
+}
+
 // setup_triangle's decisions, a lane per triangle, from corners (x[i], y[i]) in fixed point as
 // to_window makes them (within +-2^24, so that corner differences never wrap).
 template <int N>
@@ -61,6 +102,10 @@ TriangleLanes<N> cull_and_bound(const Int<N> (&x)[3], const Int<N> (&y)[3], Cull
     t.max_x = min((max(max(x[0], x[1]), x[2]) - to_last) >> kSubPixelBits, I(drawable.max_x));
     t.max_y = min((max(max(y[0], y[1]), y[2]) - to_last) >> kSubPixelBits, I(drawable.max_y));
     t.kept = t.exact & drawn & (t.min_x <= t.max_x) & (t.min_y <= t.max_y);
+    if (sample_reach == 0) {  // is_small_box
+        const Mask<N> small = t.kept & (t.max_x - t.min_x <= I(1)) & (t.max_y - t.min_y <= I(1));
+        if (any(small)) t.kept = t.kept & (~small | covers_a_centre<N>(x, y, t));
+    }
     return t;
 }
 
