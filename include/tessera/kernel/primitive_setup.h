@@ -111,12 +111,14 @@ inline float window_depth(double z) {
     return float(std::clamp(z, -kFloatMax, kFloatMax));
 }
 
-// A triangle's box of at most 2x2 pixels with one sample each (no sample reach). Setup keeps a
-// triangle of such a box only when it covers one of those pixel centres (setup_triangle, and
-// cull_and_bound in lanes): in a dense mesh most triangles are this small and many fall between
-// centres, and culled in setup they cost no face, bin entry or rasterization.
+// A triangle's box of at most kSmallBoxPixels x kSmallBoxPixels pixels with one sample each (no
+// sample reach). Setup keeps a triangle of such a box only when it covers one of those pixel
+// centres (setup_triangle, and cull_and_bound in lanes): in a dense mesh most triangles are this
+// small and many fall between centres (slivers most of all), and culled in setup they cost no
+// face, bin entry or rasterization.
+inline constexpr int kSmallBoxPixels = 3;
 inline bool is_small_box(int min_x, int min_y, int max_x, int max_y, int sample_reach) {
-    return sample_reach == 0 && max_x - min_x <= 1 && max_y - min_y <= 1;
+    return sample_reach == 0 && max_x - min_x < kSmallBoxPixels && max_y - min_y < kSmallBoxPixels;
 }
 
 // A vertex after the perspective divide and viewport transform.

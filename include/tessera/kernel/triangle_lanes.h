@@ -34,43 +34,42 @@ struct TriangleLanes {
 // products are then at most 2^30 in magnitude and their difference below 2^31.
 inline constexpr int32_t kLaneExtentLimit = 1 << 15;
 
-// Whether each lane's triangle covers the centre of a pixel of its box, for boxes of at most 2x2
-// pixels: setup_triangle's covers_a_centre (src/geometry/triangle_setup.cpp) in lanes. Exact in
-// 32-bit lanes for the exact ones (TriangleLanes::exact): corner differences, and the offsets of
-// the box's centres from the corners, are below 2^15 in magnitude, so each product of an edge
-// function is below 2^30.
+// Whether each lane's triangle covers the centre of a pixel of its box, for small boxes
+// (is_small_box): setup_triangle's covers_a_centre (src/geometry/triangle_setup.cpp) in lanes.
+// Exact in 32-bit lanes for the exact ones (TriangleLanes::exact): corner differences, and the
+// offsets of the box's centres from the corners, are below 2^15 in magnitude, so every edge
+// value at a centre of the box fits, and stepping to it by wrapping additions arrives there.
 template <int N>
 Mask<N> covers_a_centre(const Int<N> (&x)[3], const Int<N> (&y)[3], const TriangleLanes<N>& t) {
     using I = Int<N>;
     const Mask<N> front = t.area > I(0);
-    // Edge i runs from corner i+1 to corner i+2 of a front-facing triangle, the other way round
-    // of a back-facing one (orient_triangle), with the top-left rule's bias (edge_through).
-    I dx[3], dy[3], bias[3];
-    for (int i = 0; i < 3; ++i) {
-        const int from = (i + 1) % 3, to = (i + 2) % 3;
-        dx[i] = select(front, x[to] - x[from], x[from] - x[to]);
-        dy[i] = select(front, y[to] - y[from], y[from] - y[to]);
-        const Mask<N> top_left = (dy[i] > I(0)) | ((dy[i] == I(0)) & (dx[i] < I(0)));
-        bias[i] = select(top_left, I(0), I(-1));
-    }
     const I first_x = (t.min_x << kSubPixelBits) + I(kPixelCentre);
     const I first_y = (t.min_y << kSubPixelBits) + I(kPixelCentre);
-    const Mask<N> two_columns = t.max_x > t.min_x, two_rows = t.max_y > t.min_y;
+    // Edge i runs from corner i+1 to corner i+2 of a front-facing triangle, the other way round
+    // of a back-facing one (orient_triangle), with the top-left rule's bias (edge_through):
+    // its value at the first centre, and its steps to the next column and row.
+    I at_row[3], column_step[3], row_step[3];
+    for (int i = 0; i < 3; ++i) {
+        const int from = (i + 1) % 3, to = (i + 2) % 3;
+        const I dx = select(front, x[to] - x[from], x[from] - x[to]);
+        const I dy = select(front, y[to] - y[from], y[from] - y[to]);
+        const Mask<N> top_left = (dy > I(0)) | ((dy == I(0)) & (dx < I(0)));
+        at_row[i] =
+            dy * (first_x - x[from]) - dx * (first_y - y[from]) + select(top_left, I(0), I(-1));
+        column_step[i] = dy << kSubPixelBits;
+        row_step[i] = I(0) - (dx << kSubPixelBits);
+    }
+    const I last_column = t.max_x - t.min_x, last_row = t.max_y - t.min_y;
     Mask<N> covered(false);
-    for (int row = 0; row < 2; ++row) {
-        for (int column = 0; column < 2; ++column) {
-            const I cx = first_x + I(column * kSubPixelScale),
-                    cy = first_y + I(row * kSubPixelScale);
-            I outside(0);  // sign bit set where an edge leaves the centre out
-            for (int i = 0; i < 3; ++i) {
-                const int from = (i + 1) % 3;
-                outside = outside | (dy[i] * (cx - x[from]) - dx[i] * (cy - y[from]) + bias[i]);
-            }
-            Mask<N> in_box = outside >= I(0);
-            if (column == 1) in_box = in_box & two_columns;
-            if (row == 1) in_box = in_box & two_rows;
-            covered = covered | in_box;
+    for (int row = 0; row < kSmallBoxPixels; ++row) {
+        I at[3] = {at_row[0], at_row[1], at_row[2]};
+        for (int column = 0; column < kSmallBoxPixels; ++column) {
+            const I outside = at[0] | at[1] | at[2];  // sign bit set where an edge leaves it out
+            covered =
+                covered | ((outside >= I(0)) & (last_column >= I(column)) & (last_row >= I(row)));
+            for (int i = 0; i < 3; ++i) at[i] = at[i] + column_step[i];
         }
+        for (int i = 0; i < 3; ++i) at_row[i] = at_row[i] + row_step[i];
     }
     return covered;
 }
@@ -103,7 +102,8 @@ TriangleLanes<N> cull_and_bound(const Int<N> (&x)[3], const Int<N> (&y)[3], Cull
     t.max_y = min((max(max(y[0], y[1]), y[2]) - to_last) >> kSubPixelBits, I(drawable.max_y));
     t.kept = t.exact & drawn & (t.min_x <= t.max_x) & (t.min_y <= t.max_y);
     if (sample_reach == 0) {  // is_small_box
-        const Mask<N> small = t.kept & (t.max_x - t.min_x <= I(1)) & (t.max_y - t.min_y <= I(1));
+        const I last(kSmallBoxPixels - 1);
+        const Mask<N> small = t.kept & (t.max_x - t.min_x <= last) & (t.max_y - t.min_y <= last);
         if (any(small)) t.kept = t.kept & (~small | covers_a_centre<N>(x, y, t));
     }
     return t;
