@@ -19,6 +19,11 @@ include(cmake/TesseraShaders.cmake)  # tessera_add_shaders
 include(GNUInstallDirs)
 
 set(TESSERA_WARNINGS -Wall -Wextra)
+# GCC 12 at -O3 warns of overlapping copies inside std::string's own concatenation (GCC bug
+# 105329, a false positive): off there, so that a Release build with TESSERA_WERROR builds.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND TESSERA_WARNINGS -Wno-restrict)
+endif()
 if(TESSERA_WERROR)
   list(APPEND TESSERA_WARNINGS -Werror)
 endif()

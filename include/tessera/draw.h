@@ -292,6 +292,8 @@ class Indices {
 
     size_t size() const { return count_; }
     IndexType type() const { return type_; }
+    // The first index: size() of them, uint16_t or uint32_t as type() says.
+    const void* data() const { return data_; }
     uint32_t operator[](size_t i) const {
         return type_ == IndexType::u16 ? static_cast<const uint16_t*>(data_)[i]
                                        : static_cast<const uint32_t*>(data_)[i];

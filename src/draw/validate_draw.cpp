@@ -229,6 +229,23 @@ Status validate_draw(size_t vertex_count, const Indices& indices, const Instance
                 "draw: " + std::to_string(indices.size()) +
                     " indices is not a whole number of lines (a multiple of 2)"};
     }
+    // Whether any index is out of range first, in a loop with no branch an index that the
+    // compiler vectorises (a draw of a million triangles checks three million indices every
+    // frame); which one it is, only when there is one. The comparison is a signed one of the
+    // values with their top bit flipped: SSE2, the library's baseline, compares 32-bit lanes
+    // signed only.
+    if (vertex_count > UINT32_MAX) return Status::success();
+    const auto limit = int32_t(uint32_t(vertex_count) ^ 0x80000000u);
+    auto any_out_of_range = [&](const auto* index) {
+        uint32_t out = 0;
+        for (size_t i = 0; i < indices.size(); ++i)
+            out |= uint32_t(int32_t(uint32_t(index[i]) ^ 0x80000000u) >= limit);
+        return out != 0;
+    };
+    if (!(indices.type() == IndexType::u16
+              ? any_out_of_range(static_cast<const uint16_t*>(indices.data()))
+              : any_out_of_range(static_cast<const uint32_t*>(indices.data()))))
+        return Status::success();
     for (size_t i = 0; i < indices.size(); ++i) {
         if (indices[i] >= vertex_count) {
             return {ErrorCode::out_of_range,

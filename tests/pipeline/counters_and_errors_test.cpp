@@ -167,6 +167,38 @@ TEST(DrawErrors, SameCodesAsTheReferenceAndNothingDrawn) {
                        DrawState{}, t.framebuffer());
     EXPECT_EQ(r16.status().code(), ErrorCode::out_of_range);
 
+    // One index out of range at every position of long index lists of both types (the check
+    // runs over many indices at once), and its message names that position; the largest index
+    // in range is accepted.
+    for (const uint32_t bad : {4u, 5u, 0x7fffffffu, 0x80000000u, 0xffffffffu}) {
+        for (size_t length : {size_t(3), size_t(48), size_t(99)}) {
+            for (size_t at = 0; at < length; at += 7) {
+                std::vector<uint32_t> i32(length, 3u);
+                std::vector<uint16_t> i16(length, uint16_t(3));
+                i32[at] = bad;
+                i16[at] = uint16_t(bad > 0xffffu ? 0xffffu : bad);
+                const std::string named = "index " + std::to_string(at) + " is";
+                const Result<DrawStats> r32 =
+                    pipeline->draw(shader, std::span<const SceneVertex>(v),
+                                   std::span<const uint32_t>(i32), DrawState{}, t.framebuffer());
+                EXPECT_EQ(r32.status().code(), ErrorCode::out_of_range) << bad << " at " << at;
+                EXPECT_NE(r32.status().message().find(named), std::string::npos)
+                    << r32.status().message();
+                const Result<DrawStats> r =
+                    pipeline->draw(shader, std::span<const SceneVertex>(v),
+                                   std::span<const uint16_t>(i16), DrawState{}, t.framebuffer());
+                EXPECT_EQ(r.status().code(), ErrorCode::out_of_range) << bad << " at " << at;
+                EXPECT_NE(r.status().message().find(named), std::string::npos)
+                    << r.status().message();
+            }
+        }
+    }
+    const std::vector<uint32_t> largest(99, 3u);
+    EXPECT_TRUE(pipeline
+                    ->draw(shader, std::span<const SceneVertex>(v),
+                           std::span<const uint32_t>(largest), DrawState{}, t.framebuffer())
+                    .ok());
+
     // No indices, or no vertices and no indices: nothing to do, not an error.
     const std::vector<uint32_t> none;
     const Result<DrawStats> empty_draw =

@@ -583,9 +583,10 @@ class TileShader {
 
     // The queued fragments: the shader on one register, writes one pixel at a time.
     void shade_queue(ShadeCounters& counters) {
-        // One lane queues nothing (shade_block); compiled out, GCC cannot tell the empty queue
-        // is never read.
-        if constexpr (N == 1) return;
+        // A kernel that queues nothing (one lane, a stencil or a depth-only pass) compiles it
+        // out: otherwise GCC cannot tell the empty queue is never read, and warns that it may
+        // be read uninitialised (an error with TESSERA_WERROR in a Release build).
+        if constexpr (!kQueuesSmallFaces) return;
         if (queue_.count == 0) return;
         FragmentInput<N, K> in;
         in.position = {F::load(queue_.x), F::load(queue_.y)};
