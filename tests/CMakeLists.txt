@@ -18,11 +18,12 @@ set(TESSERA_SKIP_TEST_MODULES "" CACHE STRING "test folders (tests/<name>) not t
 # Tessera's own headers: GCC 12 then reports its own intrinsics headers' self-initialisations.
 # GCC 12 also loses track, through a precompiled header, of which inlined code came from a system
 # header, and reports its known false -Warray-bounds and -Wstringop-overflow in std::string's
-# operator+ (AddressSanitizer checks the tests' bounds for real).
+# operator+, and at -O3 a false -Wstringop-overread in std::vector::insert of an initializer
+# list (AddressSanitizer checks the tests' bounds for real).
 set(tessera_test_pch "")
 set(tessera_test_warnings ${TESSERA_WARNINGS})
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  list(APPEND tessera_test_warnings -Wno-array-bounds -Wno-stringop-overflow)
+  list(APPEND tessera_test_warnings -Wno-array-bounds -Wno-stringop-overflow -Wno-stringop-overread)
 endif()
 function(tessera_test_module module label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
