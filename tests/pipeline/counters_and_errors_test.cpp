@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
 #include <thread>
+#include <type_traits>
 
 #include "pipeline/compare.h"
 #include "pipeline/scenes.h"
@@ -178,18 +180,18 @@ TEST(DrawErrors, SameCodesAsTheReferenceAndNothingDrawn) {
                 i32[at] = bad;
                 i16[at] = uint16_t(bad > 0xffffu ? 0xffffu : bad);
                 const std::string named = "index " + std::to_string(at) + " is";
-                const Result<DrawStats> r32 =
-                    pipeline->draw(shader, std::span<const SceneVertex>(v),
-                                   std::span<const uint32_t>(i32), DrawState{}, t.framebuffer());
-                EXPECT_EQ(r32.status().code(), ErrorCode::out_of_range) << bad << " at " << at;
-                EXPECT_NE(r32.status().message().find(named), std::string::npos)
-                    << r32.status().message();
-                const Result<DrawStats> r =
-                    pipeline->draw(shader, std::span<const SceneVertex>(v),
-                                   std::span<const uint16_t>(i16), DrawState{}, t.framebuffer());
-                EXPECT_EQ(r.status().code(), ErrorCode::out_of_range) << bad << " at " << at;
-                EXPECT_NE(r.status().message().find(named), std::string::npos)
-                    << r.status().message();
+                auto expect_refused = [&](const auto& indices) {
+                    using Index = typename std::decay_t<decltype(indices)>::value_type;
+                    const Result<DrawStats> r = pipeline->draw(
+                        shader, std::span<const SceneVertex>(v), std::span<const Index>(indices),
+                        DrawState{}, t.framebuffer());
+                    EXPECT_EQ(r.status().code(), ErrorCode::out_of_range)
+                        << bad << " at " << at << " (" << sizeof(Index) << "-byte indices)";
+                    EXPECT_NE(r.status().message().find(named), std::string::npos)
+                        << r.status().message();
+                };
+                expect_refused(i32);
+                expect_refused(i16);
             }
         }
     }
