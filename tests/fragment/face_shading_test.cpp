@@ -4,7 +4,8 @@
 // arithmetic's own error, 2^-50 (|c0 v0| + |c1 v1| + |c2 v2|). Float arithmetic would not stay
 // within this where the sums cancel, and the fast pipeline's pictures would then differ from
 // the reference's (the fill and colour tests hold them bit-identical). Triangles of every size,
-// corners at unequal q, varyings of every magnitude and nearly equal ones.
+// corners at unequal q, varyings of every magnitude and nearly equal ones. Every field is also
+// held bit for bit to the scalar expressions the lanes compute.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,6 +20,46 @@ namespace {
 
 constexpr long double kU = 1.0L / 16777216.0L;                    // 2^-24
 constexpr long double kDoubleError = 1.0L / 1125899906842624.0L;  // 2^-50
+
+// make_face_shading computes in double lanes; each lane must be the plain scalar expression,
+// term by term in the same order (so that every ISA's kernels and the reference agree bit for
+// bit): the planes as sums ((0 + c0 v0) + c1 v1) + c2 v2, the varyings' from the barycentric
+// planes scaled by each corner's q.
+template <int K>
+void expect_scalar_planes(const TriangleSetup& t, const float* const (&varyings)[3],
+                          const FaceShading<K>& f, const double (&l)[3], const double (&dl_dx)[3],
+                          const double (&dl_dy)[3]) {
+    auto sum = [](const double(&c)[3], const double(&v)[3]) {
+        double s = 0;
+        for (int i = 0; i < 3; ++i) s += c[i] * v[i];
+        return s;
+    };
+    const double z[3] = {t.v[0].z, t.v[1].z, t.v[2].z}, q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
+    EXPECT_EQ(f.x0, float(t.min_x) + 0.5f);
+    EXPECT_EQ(f.y0, float(t.min_y) + 0.5f);
+    EXPECT_EQ(f.z_ref, sum(l, z));
+    EXPECT_EQ(f.z_ref_dx, sum(dl_dx, z));
+    EXPECT_EQ(f.z_ref_dy, sum(dl_dy, z));
+    EXPECT_EQ(f.z_dx, float(sum(dl_dx, z)));
+    EXPECT_EQ(f.z_dy, float(sum(dl_dy, z)));
+    EXPECT_EQ(f.steep_depth, (std::fabs(f.z_ref_dx) + std::fabs(f.z_ref_dy)) * 7.0 > 2.0);
+    EXPECT_EQ(f.q0, float(sum(l, q)));
+    EXPECT_EQ(f.gradients.dq_dx, float(sum(dl_dx, q)));
+    EXPECT_EQ(f.gradients.dq_dy, float(sum(dl_dy, q)));
+    EXPECT_EQ(f.front_facing, t.front_facing);
+    for (int j = 0; j < K; ++j) {
+        const double v[3] = {varyings[0][j], varyings[1][j], varyings[2][j]};
+        double lq[3], lq_dx[3], lq_dy[3];
+        for (int i = 0; i < 3; ++i)
+            lq[i] = l[i] * q[i], lq_dx[i] = dl_dx[i] * q[i], lq_dy[i] = dl_dy[i] * q[i];
+        // Bit for bit: EXPECT_EQ on floats compares them exactly.
+        EXPECT_EQ(f.p0[j], float(lq[0] * v[0] + lq[1] * v[1] + lq[2] * v[2])) << j;
+        EXPECT_EQ(f.gradients.dx[j], float(lq_dx[0] * v[0] + lq_dx[1] * v[1] + lq_dx[2] * v[2]))
+            << j;
+        EXPECT_EQ(f.gradients.dy[j], float(lq_dy[0] * v[0] + lq_dy[1] * v[1] + lq_dy[2] * v[2]))
+            << j;
+    }
+}
 
 template <int K>
 void expect_planes_within_bound(uint32_t seed) {
@@ -80,6 +121,7 @@ void expect_planes_within_bound(uint32_t seed) {
             expect_near(dl_dx, j, f.gradients.dx[j], "dx");
             expect_near(dl_dy, j, f.gradients.dy[j], "dy");
         }
+        expect_scalar_planes(t, varyings, f, l, dl_dx, dl_dy);
         ++checked;
     }
     EXPECT_GT(checked, 1000);

@@ -8,6 +8,7 @@
 
 #include "tessera/kernel/primitive_setup.h"
 #include "tessera/shader.h"
+#include "tessera/simd/double_lanes.h"
 
 namespace tessera::detail {
 
@@ -40,54 +41,57 @@ inline namespace TESSERA_KERNEL_NAMESPACE {
 template <int K>
 FaceShading<K> make_face_shading(const TriangleSetup& t, const float* const (&varyings)[3],
                                  int min_x, int min_y) {
+    using simd::Double4;
     FaceShading<K> f;
-    const double inv_area = 1.0 / double(t.area);
-    const double rx = double(min_x) + 0.5, ry = double(min_y) + 0.5;
-    double l[3], dl_dx[3], dl_dy[3];
+    // Corner i's barycentric plane as lanes (value at the reference point, d/dx, d/dy, unused),
+    // so that every plane below is a sum over the three corners in lanes, each lane the same
+    // double expression as the scalar plane: ((0 + l0 v0) + l1 v1) + l2 v2, and each varying a
+    // lane of its own. GCC vectorised only part of the scalar loops (8 of 11 varyings, the
+    // corners' planes not at all): in lanes a face of the small-triangle scene takes about 15 ns
+    // instead of 21 (AVX2).
+    const Double4 inv_area = Double4::splat(1.0 / double(t.area));
+    const int64_t ref_x = int64_t(min_x) * kSubPixelScale + kPixelCentre,
+                  ref_y = int64_t(min_y) * kSubPixelScale + kPixelCentre;
+    Double4 corner[3];
     for (int i = 0; i < 3; ++i) {
-        dl_dx[i] = double(t.edge[i].a) * kSubPixelScale * inv_area;
-        dl_dy[i] = double(t.edge[i].b) * kSubPixelScale * inv_area;
-        l[i] = double(t.edge[i].at(int64_t(min_x) * kSubPixelScale + kPixelCentre,
-                                   int64_t(min_y) * kSubPixelScale + kPixelCentre)) *
-               inv_area;
+        const EdgeFunction& e = t.edge[i];
+        corner[i] = Double4::set(double(e.at(ref_x, ref_y)), double(e.a) * kSubPixelScale,
+                                 double(e.b) * kSubPixelScale, 0.0) *
+                    inv_area;
     }
-    // Always inlined: called once per varying, and GCC's unit-growth limits leave them out of
-    // line in a unit of many kernels, which costs the vertex stage a tenth.
-    auto plane_d = [&](const double value[3], double& at_ref, double& d_dx, double& d_dy)
-        __attribute__((always_inline)) {
-        at_ref = d_dx = d_dy = 0;
-        for (int i = 0; i < 3; ++i) {
-            at_ref += l[i] * value[i];
-            d_dx += dl_dx[i] * value[i];
-            d_dy += dl_dy[i] * value[i];
-        }
+    auto plane = [&](double v0, double v1, double v2) __attribute__((always_inline)) {
+        return Double4::splat(0.0) + corner[0] * Double4::splat(v0) +
+               corner[1] * Double4::splat(v1) + corner[2] * Double4::splat(v2);
     };
-    auto plane = [&](const double value[3], float& at_ref, float& d_dx, float& d_dy)
-        __attribute__((always_inline)) {
-        double r, gx, gy;
-        plane_d(value, r, gx, gy);
-        at_ref = float(r), d_dx = float(gx), d_dy = float(gy);
-    };
-    f.x0 = float(rx);
-    f.y0 = float(ry);
-    const double z[3] = {t.v[0].z, t.v[1].z, t.v[2].z};
-    plane_d(z, f.z_ref, f.z_ref_dx, f.z_ref_dy);
+    f.x0 = float(double(min_x) + 0.5);
+    f.y0 = float(double(min_y) + 0.5);
+    const Double4 z = plane(t.v[0].z, t.v[1].z, t.v[2].z);
+    f.z_ref = z.get<0>(), f.z_ref_dx = z.get<1>(), f.z_ref_dy = z.get<2>();
     f.z_dx = float(f.z_ref_dx);
     f.z_dy = float(f.z_ref_dy);
     f.steep_depth = (std::fabs(f.z_ref_dx) + std::fabs(f.z_ref_dy)) * 7.0 > 2.0;
-    const double q[3] = {t.v[0].q, t.v[1].q, t.v[2].q};
-    plane(q, f.q0, f.gradients.dq_dx, f.gradients.dq_dy);
-    // The varyings' planes are those of varying * q: the barycentric gradients are scaled by
-    // each corner's q once, not once per varying (within double rounding of the same planes).
-    double lq[3], lq_dx[3], lq_dy[3];
-    for (int i = 0; i < 3; ++i)
-        lq[i] = l[i] * q[i], lq_dx[i] = dl_dx[i] * q[i], lq_dy[i] = dl_dy[i] * q[i];
-    for (int j = 0; j < K; ++j) {
-        const double v0 = varyings[0][j], v1 = varyings[1][j], v2 = varyings[2][j];
-        f.p0[j] = float(lq[0] * v0 + lq[1] * v1 + lq[2] * v2);
-        f.gradients.dx[j] = float(lq_dx[0] * v0 + lq_dx[1] * v1 + lq_dx[2] * v2);
-        f.gradients.dy[j] = float(lq_dy[0] * v0 + lq_dy[1] * v1 + lq_dy[2] * v2);
-    }
+    const Double4 q = plane(t.v[0].q, t.v[1].q, t.v[2].q);
+    f.q0 = float(q.get<0>()), f.gradients.dq_dx = float(q.get<1>());
+    f.gradients.dq_dy = float(q.get<2>());
+    // The varyings' planes are those of varying * q: the barycentric planes are scaled by each
+    // corner's q once, not once per varying (within double rounding of the same planes).
+    const Double4 lq[3] = {corner[0] * Double4::splat(t.v[0].q),
+                           corner[1] * Double4::splat(t.v[1].q),
+                           corner[2] * Double4::splat(t.v[2].q)};
+    const Double4 a0 = lq[0].broadcast<0>(), a1 = lq[1].broadcast<0>(), a2 = lq[2].broadcast<0>();
+    const Double4 x0 = lq[0].broadcast<1>(), x1 = lq[1].broadcast<1>(), x2 = lq[2].broadcast<1>();
+    const Double4 y0 = lq[0].broadcast<2>(), y1 = lq[1].broadcast<2>(), y2 = lq[2].broadcast<2>();
+    // Four varyings at a time, each lane float(lq0 v0 + lq1 v1 + lq2 v2).
+    auto planes = [&]<int Count>(int j) __attribute__((always_inline)) {
+        const Double4 v0 = Double4::widen<Count>(varyings[0] + j),
+                      v1 = Double4::widen<Count>(varyings[1] + j),
+                      v2 = Double4::widen<Count>(varyings[2] + j);
+        (a0 * v0 + a1 * v1 + a2 * v2).template narrow_to<Count>(f.p0.data() + j);
+        (x0 * v0 + x1 * v1 + x2 * v2).template narrow_to<Count>(f.gradients.dx.data() + j);
+        (y0 * v0 + y1 * v1 + y2 * v2).template narrow_to<Count>(f.gradients.dy.data() + j);
+    };
+    for (int j = 0; j + 4 <= K; j += 4) planes.template operator()<4>(j);
+    if constexpr (K % 4 != 0) planes.template operator()<K % 4>(K - K % 4);
     f.front_facing = t.front_facing;
     return f;
 }
