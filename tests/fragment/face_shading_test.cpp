@@ -47,11 +47,11 @@ void expect_scalar_planes(const TriangleSetup& t, const float* const (&varyings)
     EXPECT_EQ(f.gradients.dq_dx, float(sum(dl_dx, q)));
     EXPECT_EQ(f.gradients.dq_dy, float(sum(dl_dy, q)));
     EXPECT_EQ(f.front_facing, t.front_facing);
+    double lq[3], lq_dx[3], lq_dy[3];
+    for (int i = 0; i < 3; ++i)
+        lq[i] = l[i] * q[i], lq_dx[i] = dl_dx[i] * q[i], lq_dy[i] = dl_dy[i] * q[i];
     for (int j = 0; j < K; ++j) {
         const double v[3] = {varyings[0][j], varyings[1][j], varyings[2][j]};
-        double lq[3], lq_dx[3], lq_dy[3];
-        for (int i = 0; i < 3; ++i)
-            lq[i] = l[i] * q[i], lq_dx[i] = dl_dx[i] * q[i], lq_dy[i] = dl_dy[i] * q[i];
         // Bit for bit: EXPECT_EQ on floats compares them exactly.
         EXPECT_EQ(f.p0[j], float(lq[0] * v[0] + lq[1] * v[1] + lq[2] * v[2])) << j;
         EXPECT_EQ(f.gradients.dx[j], float(lq_dx[0] * v[0] + lq_dx[1] * v[1] + lq_dx[2] * v[2]))
